@@ -1,0 +1,102 @@
+//! What `legible doctor` reports: the environment, the libpython this process really loaded,
+//! and whether each engine imports and runs.
+
+use pyo3::prelude::*;
+
+use super::interpreter::{environment, import, with_python};
+use super::torch;
+
+/// One engine's state: its version, or why it does not load.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct EngineStatus {
+    pub name: String,
+    pub version: Option<String>,
+    pub error: Option<String>,
+}
+
+/// The whole report.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct DoctorReport {
+    pub python: Option<String>,
+    pub python_version: Option<String>,
+    /// The `libpython*.so` mapped into this process (from `/proc/self/maps`).
+    pub libpython_loaded: Option<String>,
+    /// The `libtorch_cpu.so` mapped into this process.
+    pub libtorch_loaded: Option<String>,
+    pub engines: Vec<EngineStatus>,
+}
+
+impl DoctorReport {
+    /// Whether every engine loads.
+    pub fn healthy(&self) -> bool {
+        self.python.is_some() && self.engines.iter().all(|engine| engine.error.is_none())
+    }
+}
+
+/// Imports each engine (drake, mujoco, torch from Python; libtorch through tch) and reports.
+pub fn diagnose() -> DoctorReport {
+    let mut report = DoctorReport {
+        python: None,
+        python_version: None,
+        libpython_loaded: None,
+        libtorch_loaded: None,
+        engines: Vec::new(),
+    };
+    match environment() {
+        Ok(env) => {
+            report.python = Some(env.python.display().to_string());
+            report.python_version = Some(env.version.clone());
+        }
+        Err(error) => {
+            report.engines.push(EngineStatus {
+                name: "python".into(),
+                version: None,
+                error: Some(error.to_string()),
+            });
+            return report;
+        }
+    }
+    for (name, module) in [
+        ("drake", "pydrake.multibody.plant"),
+        ("mujoco", "mujoco"),
+        ("torch (Python)", "torch"),
+    ] {
+        let distribution = name.split(' ').next().unwrap_or(name);
+        let result = with_python(&format!("import {module}"), |py| {
+            import(py, module)?;
+            import(py, "importlib.metadata")?
+                .call_method1("version", (distribution,))?
+                .extract::<String>()
+        });
+        report.engines.push(EngineStatus {
+            name: name.into(),
+            version: result.as_ref().ok().cloned(),
+            error: result.err().map(|error| error.to_string()),
+        });
+    }
+    let libtorch = torch::check();
+    report.engines.push(EngineStatus {
+        name: "libtorch (tch)".into(),
+        version: libtorch
+            .as_ref()
+            .ok()
+            .map(|info| format!("cuda: {}, cpu threads: {}", info.cuda, info.cpu_threads)),
+        error: libtorch.err().map(|error| error.to_string()),
+    });
+    report.libpython_loaded = mapped_library("libpython");
+    report.libtorch_loaded = mapped_library("libtorch_cpu");
+    report
+}
+
+/// The path of the first mapped shared library whose file name starts with `prefix`.
+fn mapped_library(prefix: &str) -> Option<String> {
+    let maps = std::fs::read_to_string("/proc/self/maps").ok()?;
+    maps.lines()
+        .filter_map(|line| line.split_whitespace().nth(5))
+        .find(|path| {
+            path.rsplit('/')
+                .next()
+                .is_some_and(|file| file.starts_with(prefix))
+        })
+        .map(str::to_string)
+}

@@ -1,0 +1,150 @@
+//! Checks an MJCF scene before Drake parses it.
+//!
+//! Drake's MJCF parser aborts the whole process (not an exception) on `<inertial mass="0">`
+//! and rejects STL meshes, and it reads primitives and `.obj` meshes only. So every scene is read
+//! here first, and anything Drake would choke on is an error naming the element and its line.
+
+use std::path::{Path, PathBuf};
+
+/// A scene file neither engine should be handed.
+#[derive(Debug, thiserror::Error)]
+pub enum MjcfError {
+    #[error("scene {path}: cannot read: {source}")]
+    Read {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("scene {path}: malformed XML: {message}")]
+    Malformed { path: PathBuf, message: String },
+    #[error("scene {path}: the root element is <{found}>, expected <mujoco>")]
+    NotMjcf { path: PathBuf, found: String },
+    #[error("scene {path}, line {line}: <{element}{name}>: {reason}")]
+    Element {
+        path: PathBuf,
+        line: u32,
+        element: String,
+        /// ` name="..."` when the element has one, else empty.
+        name: String,
+        reason: String,
+    },
+}
+
+/// Reads `path` and checks that Drake's MJCF parser can take it (see the module doc).
+pub fn validate(path: &Path) -> Result<(), MjcfError> {
+    let text = std::fs::read_to_string(path).map_err(|source| MjcfError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    validate_text(path, &text)
+}
+
+/// [`validate`] on text already read; `path` is only used in messages.
+pub fn validate_text(path: &Path, text: &str) -> Result<(), MjcfError> {
+    let document = roxmltree::Document::parse(text).map_err(|error| MjcfError::Malformed {
+        path: path.to_path_buf(),
+        message: error.to_string(),
+    })?;
+    let root = document.root_element();
+    if root.tag_name().name() != "mujoco" {
+        return Err(MjcfError::NotMjcf {
+            path: path.to_path_buf(),
+            found: root.tag_name().name().to_string(),
+        });
+    }
+    for node in root.descendants().filter(|node| node.is_element()) {
+        if let Some(reason) = problem(&node) {
+            let name = node
+                .attribute("name")
+                .map(|name| format!(" name=\"{name}\""))
+                .unwrap_or_default();
+            return Err(MjcfError::Element {
+                path: path.to_path_buf(),
+                line: document.text_pos_at(node.range().start).row,
+                element: node.tag_name().name().to_string(),
+                name,
+                reason,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// What is wrong with one element, if anything.
+fn problem(node: &roxmltree::Node<'_, '_>) -> Option<String> {
+    match node.tag_name().name() {
+        "inertial" => match node.attribute("mass").map(str::parse::<f64>) {
+            None => Some("no mass attribute".into()),
+            Some(Err(_)) => Some(format!(
+                "mass {:?} is not a number",
+                node.attribute("mass")?
+            )),
+            Some(Ok(mass)) if !(mass > 0.0 && mass.is_finite()) => Some(format!(
+                "mass {mass} must be positive (Drake aborts the process on a massless inertial)"
+            )),
+            Some(Ok(_)) => None,
+        },
+        "mesh" => {
+            let file = node.attribute("file").unwrap_or_default();
+            let lower = file.to_ascii_lowercase();
+            (!lower.ends_with(".obj")).then(|| {
+                format!("mesh file {file:?}: Drake's MJCF parser reads .obj meshes only (no STL)")
+            })
+        }
+        "include" => Some("<include> is not supported: keep the scene in one file".into()),
+        _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn check(text: &str) -> Result<(), MjcfError> {
+        validate_text(Path::new("scene.xml"), text)
+    }
+
+    #[test]
+    fn a_massless_inertial_is_named_with_its_line() {
+        let text = "<mujoco>\n<worldbody>\n<body name=\"link\">\n<inertial pos=\"0 0 0\" mass=\"0\"/>\n</body>\n</worldbody>\n</mujoco>";
+        let message = check(text).unwrap_err().to_string();
+        assert_eq!(
+            message,
+            "scene scene.xml, line 4: <inertial>: mass 0 must be positive (Drake aborts the process on a massless inertial)"
+        );
+    }
+
+    #[test]
+    fn an_stl_mesh_is_rejected_by_name() {
+        let text = "<mujoco><asset><mesh name=\"hand\" file=\"hand.STL\"/></asset></mujoco>";
+        let message = check(text).unwrap_err().to_string();
+        assert!(message.contains("<mesh name=\"hand\">"), "{message}");
+        assert!(message.contains("reads .obj meshes only"), "{message}");
+    }
+
+    #[test]
+    fn malformed_xml_and_other_roots_are_errors() {
+        assert!(matches!(
+            check("<mujoco><worldbody></mujoco>"),
+            Err(MjcfError::Malformed { .. })
+        ));
+        assert!(matches!(check("<robot/>"), Err(MjcfError::NotMjcf { .. })));
+    }
+
+    #[test]
+    fn a_missing_file_names_the_path() {
+        let error = validate(Path::new("/nonexistent/scene.xml")).unwrap_err();
+        assert!(
+            error
+                .to_string()
+                .starts_with("scene /nonexistent/scene.xml: cannot read")
+        );
+    }
+
+    #[test]
+    fn primitives_and_obj_meshes_pass() {
+        let text = r#"<mujoco><asset><mesh name="m" file="m.obj"/></asset>
+            <worldbody><body><inertial pos="0 0 0" mass="0.5" diaginertia="1 1 1"/>
+            <geom type="capsule" size="0.05 0.1"/></body></worldbody></mujoco>"#;
+        check(text).unwrap();
+    }
+}

@@ -1,0 +1,232 @@
+//! MuJoCo's side of the bridge (`python/mujoco_sim.py`): N environments of one scene stepped
+//! together, one call per control step for the whole batch.
+//!
+//! The controller lives on the Python side next to the physics: each control step (20 Hz by
+//! default) turns an end-effector position target into joint targets by damped least squares
+//! and runs the physics steps (500 Hz) in between. Gripper commands follow robomimic: −1 open,
+//! +1 closed.
+
+use std::path::Path;
+
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use super::arrays::{self, Array};
+use super::drake::{EndEffectorKinematics, read_kinematics};
+use super::interpreter::{import, with_python};
+use super::{EngineError, Joints, Vec3, mjcf};
+
+/// A batch of N MuJoCo environments.
+pub struct MujocoSim {
+    sim: Py<PyAny>,
+    environments: usize,
+}
+
+/// What every environment shows after a reset or a step; each field has N entries.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Observation {
+    /// End-effector (`ee` body) position (m).
+    pub ee_position: Vec<Vec3>,
+    /// Distance between the fingers (m).
+    pub gripper_opening: Vec<f64>,
+    /// Left and right block centres (m).
+    pub blocks: Vec<[Vec3; 2]>,
+    /// Arm joint angles (rad).
+    pub arm_joints: Vec<Joints>,
+    /// Simulation time (s).
+    pub time: Vec<f64>,
+}
+
+/// One geom of the scene in the world frame, for drawing it to scale.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneGeometry {
+    pub name: String,
+    /// MuJoCo's geom type: `box`, `capsule`, `sphere`, `cylinder`, `plane`, ...
+    pub kind: String,
+    /// MuJoCo's `size`: half-extents for a box, (radius, half-length) for a capsule.
+    pub size: Vec3,
+    /// Centre (m).
+    pub position: Vec3,
+    /// world_from_geom rotation, row-major.
+    pub rotation: [[f64; 3]; 3],
+    /// Whether it collides (contype or conaffinity non-zero).
+    pub collides: bool,
+}
+
+impl MujocoSim {
+    /// Validates the MJCF and loads `environments` copies of it, controlled at `control_hz`,
+    /// with block positions jittered by up to ±`jitter_m` in x and y at each reset.
+    pub fn load(
+        scene: &Path,
+        environments: usize,
+        control_hz: f64,
+        jitter_m: f64,
+    ) -> Result<Self, EngineError> {
+        mjcf::validate(scene)?;
+        let path = scene.to_string_lossy().into_owned();
+        with_python("mujoco_sim.BlockReachSim", |py| {
+            let sim = import(py, "mujoco_sim")?
+                .call_method1("BlockReachSim", (path, environments, control_hz, jitter_m))?;
+            Ok(Self {
+                sim: sim.unbind(),
+                environments,
+            })
+        })
+    }
+
+    /// N, the number of environments.
+    pub fn environments(&self) -> usize {
+        self.environments
+    }
+
+    /// Resets every environment to the home keyframe, blocks jittered by each one's seed.
+    pub fn reset(&self, seeds: &[u64]) -> Result<Observation, EngineError> {
+        self.check_batch("reset", seeds.len())?;
+        self.call_observing("reset", |py| {
+            Ok((seeds.to_vec(),).into_pyobject(py)?.into_any())
+        })
+    }
+
+    /// One control step toward end-effector targets `(N, 3)` with gripper commands `(N,)`.
+    pub fn step(&self, ee_targets: &[Vec3], gripper: &[f64]) -> Result<Observation, EngineError> {
+        self.check_batch("step", ee_targets.len())?;
+        self.check_batch("step", gripper.len())?;
+        self.call_observing("step", |py| {
+            Ok(
+                (arrays::matrix(py, ee_targets)?, arrays::vector(py, gripper))
+                    .into_pyobject(py)?
+                    .into_any(),
+            )
+        })
+    }
+
+    /// One control step toward joint targets `(N, 7)` (a planned trajectory) with gripper
+    /// commands `(N,)`.
+    pub fn step_joints(
+        &self,
+        q_targets: &[Joints],
+        gripper: &[f64],
+    ) -> Result<Observation, EngineError> {
+        self.check_batch("step_joints", q_targets.len())?;
+        self.check_batch("step_joints", gripper.len())?;
+        self.call_observing("step_joints", |py| {
+            Ok(
+                (arrays::matrix(py, q_targets)?, arrays::vector(py, gripper))
+                    .into_pyobject(py)?
+                    .into_any(),
+            )
+        })
+    }
+
+    /// The current observation, without stepping.
+    pub fn observe(&self) -> Result<Observation, EngineError> {
+        self.call_observing("observe", |py| {
+            Ok(pyo3::types::PyTuple::empty(py).into_any())
+        })
+    }
+
+    /// MuJoCo's FK and Jacobian of the `ee` body at each configuration of `q` `(N, 7)` (on a
+    /// scratch state: the environments are untouched). The counterpart of
+    /// [`super::DrakeArm::fk_jacobian`].
+    pub fn fk_jacobian(&self, q: &[Joints]) -> Result<Vec<EndEffectorKinematics>, EngineError> {
+        let call = "mujoco_sim.BlockReachSim.fk_jacobian";
+        let [position, jacobian] = with_python(call, |py| {
+            let sim = self.sim.bind(py);
+            Array::unpack(&sim.call_method1("fk_jacobian", (arrays::matrix(py, q)?,))?)
+        })?;
+        read_kinematics(call, position, jacobian, q.len())
+    }
+
+    /// Every geom at configuration `q` (blocks at their keyframe poses), world frame.
+    pub fn scene_geometry(&self, q: &Joints) -> Result<Vec<SceneGeometry>, EngineError> {
+        let call = "mujoco_sim.BlockReachSim.scene_geometry";
+        let rows = with_python(call, |py| {
+            let list = self
+                .sim
+                .bind(py)
+                .call_method1("scene_geometry", (arrays::vector(py, q),))?;
+            let mut rows = Vec::new();
+            for item in list.try_iter()? {
+                let item = item?;
+                let field = |key: &str| item.get_item(key);
+                rows.push((
+                    field("name")?.extract::<String>()?,
+                    field("type")?.extract::<String>()?,
+                    Array::extract(&field("size")?)?,
+                    Array::extract(&field("pos")?)?,
+                    Array::extract(&field("mat")?)?,
+                    field("collides")?.extract::<bool>()?,
+                ));
+            }
+            Ok(rows)
+        })?;
+        rows.into_iter()
+            .map(|(name, kind, size, position, rotation, collides)| {
+                let rotation: [f64; 9] = rotation.expect_vector(call)?;
+                Ok(SceneGeometry {
+                    name,
+                    kind,
+                    size: size.expect_vector(call)?,
+                    position: position.expect_vector(call)?,
+                    rotation: std::array::from_fn(|row| {
+                        std::array::from_fn(|col| rotation[row * 3 + col])
+                    }),
+                    collides,
+                })
+            })
+            .collect()
+    }
+
+    fn check_batch(&self, call: &str, length: usize) -> Result<(), EngineError> {
+        if length == self.environments {
+            Ok(())
+        } else {
+            Err(EngineError::Input {
+                call: format!("mujoco_sim.BlockReachSim.{call}"),
+                message: format!("{length} entries for {} environments", self.environments),
+            })
+        }
+    }
+
+    /// Calls `method` with the arguments `arguments` builds and reads the observation dict it
+    /// returns.
+    fn call_observing(
+        &self,
+        method: &str,
+        arguments: impl for<'py> FnOnce(Python<'py>) -> PyResult<Bound<'py, PyAny>>,
+    ) -> Result<Observation, EngineError> {
+        let call = format!("mujoco_sim.BlockReachSim.{method}");
+        let fields = with_python(&call, |py| {
+            let arguments = arguments(py)?;
+            let arguments = arguments.cast_into::<pyo3::types::PyTuple>()?;
+            let observation = self.sim.bind(py).call_method1(method, arguments)?;
+            let observation = observation.cast_into::<PyDict>()?;
+            let field = |key: &str| -> PyResult<Array> {
+                let value = observation.get_item(key)?.ok_or_else(|| {
+                    pyo3::exceptions::PyKeyError::new_err(format!("observation has no {key:?}"))
+                })?;
+                Array::extract(&value)
+            };
+            Ok([
+                field("ee_pos")?,
+                field("gripper_opening")?,
+                field("blocks")?,
+                field("qpos_arm")?,
+                field("time")?,
+            ])
+        })?;
+        let n = self.environments;
+        let [ee, gripper, blocks, joints, time] = fields;
+        let blocks: Vec<[f64; 6]> = arrays::into_rows(blocks.expect(&call, &[n, 2, 3])?);
+        Ok(Observation {
+            ee_position: ee.expect_rows(&call, n)?,
+            gripper_opening: gripper.expect(&call, &[n])?,
+            blocks: blocks
+                .into_iter()
+                .map(|b| [[b[0], b[1], b[2]], [b[3], b[4], b[5]]])
+                .collect(),
+            arm_joints: joints.expect_rows(&call, n)?,
+            time: time.expect(&call, &[n])?,
+        })
+    }
+}

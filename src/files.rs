@@ -1,0 +1,55 @@
+//! Writing result files so that none is ever half-written under its final name: every write
+//! goes to a temporary file in the same folder and is renamed into place (atomic on POSIX).
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// A write that failed, naming the file.
+#[derive(Debug, thiserror::Error)]
+#[error("cannot write {path}: {source}")]
+pub struct WriteError {
+    pub path: PathBuf,
+    pub source: std::io::Error,
+}
+
+/// Writes `bytes` to `path` atomically, creating the parent folder if needed.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
+    let error = |source| WriteError {
+        path: path.to_path_buf(),
+        source,
+    };
+    let temporary = temporary_path(path);
+    if let Some(parent) = path
+        .parent()
+        .filter(|parent| !parent.as_os_str().is_empty())
+    {
+        std::fs::create_dir_all(parent).map_err(error)?;
+    }
+    let mut file = std::fs::File::create(&temporary).map_err(error)?;
+    file.write_all(bytes)
+        .and_then(|()| file.sync_all())
+        .map_err(error)?;
+    std::fs::rename(&temporary, path).map_err(error)
+}
+
+/// Renames a finished temporary file (see [`temporary_path`]) to `path`.
+pub fn commit(temporary: &Path, path: &Path) -> Result<(), WriteError> {
+    std::fs::rename(temporary, path).map_err(|source| WriteError {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// `dir/.name.partial.ext`: hidden, in the same folder (so the rename is atomic), keeping the
+/// extension (tools that infer the format from it still work).
+pub fn temporary_path(path: &Path) -> PathBuf {
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy())
+        .unwrap_or_default();
+    let name = match path.extension() {
+        Some(extension) => format!(".{stem}.partial.{}", extension.to_string_lossy()),
+        None => format!(".{stem}.partial"),
+    };
+    path.with_file_name(name)
+}

@@ -1,0 +1,23 @@
+//! # legible
+//!
+//! A planning-versus-learning study of *legible* robot motion: motion that lets an observer
+//! tell the robot's goal early (Dragan & Srinivasa 2013). Three arms act in the same MuJoCo
+//! scenes and are scored by the same code:
+//!
+//! - an **oracle** that maximizes Dragan's legibility functional
+//!   `legibility[ξ] = Σ_t P(G* | ξ_{0→t}) f(t) / Σ_t f(t)` over a joint trajectory ξ, subject to a
+//!   predictability budget, joint limits and a collision margin (Drake kinematics and signed
+//!   distances, one Clarabel QP per iteration);
+//! - **Legibility Diffuser** (Bronars, Cheng, Xu), a goal-conditioned diffusion policy guided
+//!   "toward g*, away from g⁻";
+//! - **Diffusion Policy**, the same network without guidance.
+//!
+//! The crate's folders are the stages of the data flow (see `DESIGN.md` and `ARCHITECTURE.md`):
+//! [`engine`] (the bridge to Drake, MuJoCo and libtorch) at the bottom, [`scene`] on it,
+//! [`plot`] for figures, [`cli`] on top.
+
+pub mod cli;
+pub mod engine;
+pub mod files;
+pub mod plot;
+pub mod scene;

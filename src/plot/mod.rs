@@ -1,0 +1,76 @@
+//! Figures with plotters: every figure is drawn once by a function generic over the backend
+//! and written both as PNG (bitmap backend, text with the embedded DejaVu Sans, no system
+//! fonts) and as SVG (for the paper), each written atomically.
+
+pub mod geometry;
+pub mod scene_view;
+
+use std::path::{Path, PathBuf};
+use std::sync::Once;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::files::{self, WriteError};
+
+/// A figure that could not be drawn or written.
+#[derive(Debug, thiserror::Error)]
+pub enum PlotError {
+    #[error("drawing {figure}: {message}")]
+    Draw { figure: String, message: String },
+    #[error(transparent)]
+    Write(#[from] WriteError),
+}
+
+/// The font family every figure uses.
+pub const FONT: &str = "sans-serif";
+
+/// Registers the embedded DejaVu Sans as [`FONT`] (once per process).
+fn register_fonts() {
+    static REGISTER: Once = Once::new();
+    REGISTER.call_once(|| {
+        plotters::style::register_font(FONT, FontStyle::Normal, dejavu::sans::regular())
+            .unwrap_or_else(|_| panic!("the embedded DejaVu Sans is a valid font"));
+        plotters::style::register_font(FONT, FontStyle::Bold, dejavu::sans::bold())
+            .unwrap_or_else(|_| panic!("the embedded DejaVu Sans Bold is a valid font"));
+    });
+}
+
+/// Draws a figure on any backend. Implementors draw on the given root area.
+pub trait Figure {
+    /// Pixel size (width, height).
+    fn size(&self) -> (u32, u32);
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String>;
+}
+
+/// Writes `figure` to `base.png` and `base.svg`; returns both paths.
+pub fn save(figure: &impl Figure, base: &Path) -> Result<[PathBuf; 2], PlotError> {
+    register_fonts();
+    let png = base.with_extension("png");
+    let svg = base.with_extension("svg");
+    let failed = |message: String| PlotError::Draw {
+        figure: base.display().to_string(),
+        message,
+    };
+    if let Some(parent) = base.parent() {
+        std::fs::create_dir_all(parent).map_err(|source| WriteError {
+            path: parent.to_path_buf(),
+            source,
+        })?;
+    }
+    let temporary_png = files::temporary_path(&png);
+    {
+        let root = BitMapBackend::new(&temporary_png, figure.size()).into_drawing_area();
+        figure.draw(&root).map_err(failed)?;
+        root.present().map_err(|error| failed(error.to_string()))?;
+    }
+    files::commit(&temporary_png, &png)?;
+    let mut text = String::new();
+    {
+        let root = SVGBackend::with_string(&mut text, figure.size()).into_drawing_area();
+        figure.draw(&root).map_err(failed)?;
+        root.present().map_err(|error| failed(error.to_string()))?;
+    }
+    files::write_atomic(&svg, text.as_bytes())?;
+    Ok([png, svg])
+}

@@ -1,0 +1,120 @@
+//! A scene drawn to scale from above or from the side: every geom's projected outline, the
+//! arm at the configuration the geometry was taken at, blocks coloured by side.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::geometry::{View, convex_hull, surface_points};
+use super::{FONT, Figure};
+use crate::engine::SceneGeometry;
+
+/// Colour of the left block in every figure (the right one is [`RIGHT_BLOCK`]).
+pub const LEFT_BLOCK: RGBColor = RGBColor(214, 39, 40);
+pub const RIGHT_BLOCK: RGBColor = RGBColor(31, 119, 180);
+const ARM: RGBColor = RGBColor(90, 90, 100);
+const TABLE: RGBColor = RGBColor(205, 180, 140);
+
+/// One view of a scene.
+pub struct SceneView<'a> {
+    pub geometry: &'a [SceneGeometry],
+    pub view: View,
+    pub title: String,
+}
+
+/// Outlines in the view plane, far to near, with their fill colour and opacity.
+fn outlines(geometry: &[SceneGeometry], view: View) -> Vec<(Vec<(f64, f64)>, RGBColor, f64)> {
+    let mut shapes: Vec<(f64, Vec<(f64, f64)>, RGBColor, f64)> = geometry
+        .iter()
+        .filter_map(|geom| {
+            let points = surface_points(geom);
+            if points.is_empty() {
+                return None;
+            }
+            let depth = points
+                .iter()
+                .map(|p| view.depth(*p))
+                .fold(f64::MIN, f64::max);
+            let hull = convex_hull(points.iter().map(|p| view.project(*p)).collect());
+            let (colour, opacity) = match geom.name.as_str() {
+                name if name.contains("block_left") => (LEFT_BLOCK, 1.0),
+                name if name.contains("block_right") => (RIGHT_BLOCK, 1.0),
+                name if name.contains("table") => (TABLE, 1.0),
+                _ if geom.collides => (ARM, 0.55),
+                _ => (ARM, 0.25),
+            };
+            Some((depth, hull, colour, opacity))
+        })
+        .collect();
+    shapes.sort_by(|a, b| a.0.total_cmp(&b.0));
+    shapes
+        .into_iter()
+        .map(|(_, hull, c, o)| (hull, c, o))
+        .collect()
+}
+
+/// The bounds of all outlines, padded, with equal scale on both axes for a `width × height` plot.
+fn equal_aspect_bounds(
+    outlines: &[(Vec<(f64, f64)>, RGBColor, f64)],
+    width: f64,
+    height: f64,
+) -> ((f64, f64), (f64, f64)) {
+    let points = || outlines.iter().flat_map(|(hull, _, _)| hull.iter());
+    let (mut x0, mut x1) = (f64::MAX, f64::MIN);
+    let (mut y0, mut y1) = (f64::MAX, f64::MIN);
+    for &(x, y) in points() {
+        (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
+    }
+    let pad = 0.05 * (x1 - x0).max(y1 - y0);
+    let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
+    let scale = ((x1 - x0 + 2.0 * pad) / width).max((y1 - y0 + 2.0 * pad) / height);
+    let (half_w, half_h) = (scale * width / 2.0, scale * height / 2.0);
+    ((cx - half_w, cx + half_w), (cy - half_h, cy + half_h))
+}
+
+impl Figure for SceneView<'_> {
+    fn size(&self) -> (u32, u32) {
+        (900, 700)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let text = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+        root.fill(&WHITE).map_err(text)?;
+        let shapes = outlines(self.geometry, self.view);
+        // Plot area ≈ figure minus margins and label areas.
+        let (x_range, y_range) = equal_aspect_bounds(&shapes, 900.0 - 100.0, 700.0 - 100.0);
+        let (h, v, _) = self.view.axes();
+        let axis = ["x (m)", "y (m)", "z (m)"];
+        let mut chart = ChartBuilder::on(root)
+            .caption(&self.title, (FONT, 24))
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(55)
+            .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)
+            .map_err(text)?;
+        chart
+            .configure_mesh()
+            .x_desc(axis[h])
+            .y_desc(axis[v])
+            .label_style((FONT, 15))
+            .light_line_style(WHITE.mix(0.0))
+            .draw()
+            .map_err(text)?;
+        for (hull, colour, opacity) in shapes {
+            chart
+                .draw_series(std::iter::once(Polygon::new(
+                    hull.clone(),
+                    colour.mix(opacity).filled(),
+                )))
+                .map_err(text)?;
+            let mut closed = hull.clone();
+            closed.extend(hull.first().copied());
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    closed,
+                    BLACK.mix(0.6).stroke_width(1),
+                )))
+                .map_err(text)?;
+        }
+        Ok(())
+    }
+}

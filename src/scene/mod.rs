@@ -1,0 +1,6 @@
+//! Scenes: one MJCF file that both engines load (see `studies/scenes/`), and the checks that
+//! they agree on it.
+
+pub mod agreement;
+
+pub use agreement::{EngineAgreement, compare_engines, random_configurations};
