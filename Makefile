@@ -11,15 +11,17 @@ export LIBTORCH_USE_PYTORCH := 1
 # The environment's bin/ first: tch's build asks `python` for torch, osqp's build needs cmake.
 export PATH := $(dir $(PYTHON)):$(PATH)
 
-STUDY ?= studies/block_reach.toml
 LEGIBLE := target/release/legible
 
 .PHONY: build study test bench
 build:
 	cargo build --release
 
+# Until `legible study` exists (issue 6), the main job is the foundation end to end.
 study: build
-	$(LEGIBLE) study $(STUDY)
+	$(LEGIBLE) doctor
+	$(LEGIBLE) scene check studies/scenes/block_reach.xml
+	$(LEGIBLE) scene show studies/scenes/block_reach.xml --out runs/block_reach/scene
 
 test:
 	cargo test --release

@@ -13,11 +13,15 @@
 //! - **Diffusion Policy**, the same network without guidance.
 //!
 //! The crate's folders are the stages of the data flow (see `DESIGN.md` and `ARCHITECTURE.md`):
-//! [`engine`] (the bridge to Drake, MuJoCo and libtorch) at the bottom, [`scene`] on it,
-//! [`plot`] for figures, [`cli`] on top.
+//! [`engine`] (the bridge to Drake, MuJoCo and libtorch), [`legibility`] (pure maths: the
+//! observer model, the functional and the paper's scores) and [`stats`] at the bottom;
+//! [`scene`] on the engine; [`plot`] for figures; [`cli`] on top.
 
 pub mod cli;
 pub mod engine;
 pub mod files;
+pub mod legibility;
+pub mod oracle;
 pub mod plot;
 pub mod scene;
+pub mod stats;

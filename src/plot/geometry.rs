@@ -93,6 +93,25 @@ fn world_from_geom(geometry: &SceneGeometry, local: Vec3) -> Vec3 {
     })
 }
 
+/// The bounds of `points`, padded by 5 % of their larger extent, with equal scale on both
+/// axes for a plot area of `width × height` pixels: ((x_min, x_max), (y_min, y_max)).
+pub fn equal_aspect_bounds(
+    points: impl Iterator<Item = (f64, f64)>,
+    width: f64,
+    height: f64,
+) -> ((f64, f64), (f64, f64)) {
+    let (mut x0, mut x1) = (f64::MAX, f64::MIN);
+    let (mut y0, mut y1) = (f64::MAX, f64::MIN);
+    for (x, y) in points {
+        (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
+    }
+    let pad = 0.05 * (x1 - x0).max(y1 - y0);
+    let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
+    let scale = ((x1 - x0 + 2.0 * pad) / width).max((y1 - y0 + 2.0 * pad) / height);
+    let (half_w, half_h) = (scale * width / 2.0, scale * height / 2.0);
+    ((cx - half_w, cx + half_w), (cy - half_h, cy + half_h))
+}
+
 /// Convex hull (Andrew's monotone chain), counter-clockwise, without repeated endpoints.
 pub fn convex_hull(mut points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
     points.sort_by(|p, q| p.0.total_cmp(&q.0).then(p.1.total_cmp(&q.1)));

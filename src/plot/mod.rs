@@ -2,7 +2,9 @@
 //! and written both as PNG (bitmap backend, text with the embedded DejaVu Sans, no system
 //! fonts) and as SVG (for the paper), each written atomically.
 
+pub mod dataset_view;
 pub mod geometry;
+pub mod plan_view;
 pub mod scene_view;
 
 use std::path::{Path, PathBuf};
@@ -34,6 +36,12 @@ fn register_fonts() {
         plotters::style::register_font(FONT, FontStyle::Bold, dejavu::sans::bold())
             .unwrap_or_else(|_| panic!("the embedded DejaVu Sans Bold is a valid font"));
     });
+}
+
+/// Tick labels with one decimal, without the "-0.0" that rounding a tiny negative gives.
+pub fn tick_label(value: &f64) -> String {
+    let rounded = (value * 10.0).round() / 10.0;
+    format!("{:.1}", if rounded == 0.0 { 0.0 } else { rounded })
 }
 
 /// Draws a figure on any backend. Implementors draw on the given root area.

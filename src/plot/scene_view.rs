@@ -4,7 +4,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::geometry::{View, convex_hull, surface_points};
+use super::geometry::{View, convex_hull, equal_aspect_bounds, surface_points};
 use super::{FONT, Figure};
 use crate::engine::SceneGeometry;
 
@@ -52,25 +52,6 @@ fn outlines(geometry: &[SceneGeometry], view: View) -> Vec<(Vec<(f64, f64)>, RGB
         .collect()
 }
 
-/// The bounds of all outlines, padded, with equal scale on both axes for a `width × height` plot.
-fn equal_aspect_bounds(
-    outlines: &[(Vec<(f64, f64)>, RGBColor, f64)],
-    width: f64,
-    height: f64,
-) -> ((f64, f64), (f64, f64)) {
-    let points = || outlines.iter().flat_map(|(hull, _, _)| hull.iter());
-    let (mut x0, mut x1) = (f64::MAX, f64::MIN);
-    let (mut y0, mut y1) = (f64::MAX, f64::MIN);
-    for &(x, y) in points() {
-        (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
-    }
-    let pad = 0.05 * (x1 - x0).max(y1 - y0);
-    let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
-    let scale = ((x1 - x0 + 2.0 * pad) / width).max((y1 - y0 + 2.0 * pad) / height);
-    let (half_w, half_h) = (scale * width / 2.0, scale * height / 2.0);
-    ((cx - half_w, cx + half_w), (cy - half_h, cy + half_h))
-}
-
 impl Figure for SceneView<'_> {
     fn size(&self) -> (u32, u32) {
         (900, 700)
@@ -81,7 +62,8 @@ impl Figure for SceneView<'_> {
         root.fill(&WHITE).map_err(text)?;
         let shapes = outlines(self.geometry, self.view);
         // Plot area ≈ figure minus margins and label areas.
-        let (x_range, y_range) = equal_aspect_bounds(&shapes, 900.0 - 100.0, 700.0 - 100.0);
+        let points = shapes.iter().flat_map(|(hull, _, _)| hull.iter().copied());
+        let (x_range, y_range) = equal_aspect_bounds(points, 900.0 - 100.0, 700.0 - 100.0);
         let (h, v, _) = self.view.axes();
         let axis = ["x (m)", "y (m)", "z (m)"];
         let mut chart = ChartBuilder::on(root)
@@ -96,6 +78,8 @@ impl Figure for SceneView<'_> {
             .x_desc(axis[h])
             .y_desc(axis[v])
             .label_style((FONT, 15))
+            .x_label_formatter(&super::tick_label)
+            .y_label_formatter(&super::tick_label)
             .light_line_style(WHITE.mix(0.0))
             .draw()
             .map_err(text)?;

@@ -1,0 +1,260 @@
+"""MuJoCo side of legible: batched simulation of the block-reach scene with a task-space
+controller, for demonstrations and policy rollouts.
+
+One MjModel is shared by n_envs MjData. Physics runs at the model's timestep (500 Hz); every
+control step (control_hz, 20 Hz by default) takes one command per environment, then advances
+each environment by n_substeps = physics rate / control rate (25) physics steps. All batch
+arrays have the environment first (N = n_envs).
+"""
+
+import numpy as np
+import mujoco
+
+ARM_JOINTS = tuple(f"joint{i}" for i in range(1, 8))
+FINGER_JOINTS = ("finger_joint1", "finger_joint2")
+BLOCKS = ("block_left", "block_right")
+EE_BODY = "ee"
+GRIPPER_ACTUATOR = "gripper"
+HOME_KEY = "home"
+
+
+def versions() -> dict:
+    """Versions of the engines this module uses: {"mujoco": "4.0.1"}."""
+    return {"mujoco": mujoco.__version__}
+
+
+class BlockReachSim:
+    """n_envs copies of the block-reach scene.
+
+    mjcf_path: the scene; control_hz: control rate (must divide the physics rate);
+    jitter_m: half-width of the uniform jitter of each block's x and y at reset (m).
+    """
+
+    # Task-space controller, per control step (see _ik_step):
+    MAX_STEP = 0.04  # m, largest end-effector displacement asked for in one step
+    ROT_WEIGHT = 0.5  # weight of the orientation task (keep the hand as at home) vs position
+    DAMPING = 0.05  # lambda of the damped least squares
+    NULL_GAIN = 0.1  # fraction of the way back to the home posture, in the task's null space
+    LIMIT_MARGIN = 0.01  # rad kept clear of every joint limit
+
+    def __init__(self, mjcf_path: str, n_envs: int, control_hz: float = 20.0,
+                 jitter_m: float = 0.0):
+        self.model = mujoco.MjModel.from_xml_path(mjcf_path)
+        m = self.model
+        ratio = 1.0 / (control_hz * m.opt.timestep)
+        if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+            raise ValueError(f"control rate {control_hz} Hz does not divide the physics rate "
+                             f"{1.0 / m.opt.timestep:g} Hz")
+        self.n_substeps = int(round(ratio))
+        self.control_dt = self.n_substeps * m.opt.timestep
+        self.n_envs = n_envs
+        self.jitter_m = jitter_m
+        self.data = [mujoco.MjData(m) for _ in range(n_envs)]
+        self._scratch = mujoco.MjData(m)
+
+        self._arm_qpos = np.array([m.joint(n).qposadr[0] for n in ARM_JOINTS])
+        self._arm_dof = np.array([m.joint(n).dofadr[0] for n in ARM_JOINTS])
+        self._finger_qpos = np.array([m.joint(n).qposadr[0] for n in FINGER_JOINTS])
+        self._block_qpos = np.array([m.jnt_qposadr[m.body(n).jntadr[0]] for n in BLOCKS])
+        self._block_body = np.array([m.body(n).id for n in BLOCKS])
+        self._ee_body = m.body(EE_BODY).id
+        self._arm_act = np.array([self._actuator_for(n) for n in ARM_JOINTS])
+        self._gripper_act = m.actuator(GRIPPER_ACTUATOR).id
+        self._gripper_range = m.actuator_ctrlrange[self._gripper_act].copy()
+        self._home_key = m.key(HOME_KEY).id
+
+        self._lower, self._upper = m.jnt_range[[m.joint(n).id for n in ARM_JOINTS]].T
+        self._home_q = m.key_qpos[self._home_key][self._arm_qpos].copy()
+        # Orientation the controller holds: the end effector's at home (gripper down).
+        mujoco.mj_resetDataKeyframe(m, self._scratch, self._home_key)
+        mujoco.mj_kinematics(m, self._scratch)
+        self._R_hold = self._scratch.xmat[self._ee_body].reshape(3, 3).copy()
+
+    def _actuator_for(self, joint_name: str) -> int:
+        """Index of the actuator driving a joint."""
+        jid = self.model.joint(joint_name).id
+        for a in range(self.model.nu):
+            if (self.model.actuator_trntype[a] == mujoco.mjtTrn.mjTRN_JOINT
+                    and self.model.actuator_trnid[a, 0] == jid):
+                return a
+        raise ValueError(f"no actuator drives {joint_name}")
+
+    def home_q(self) -> np.ndarray:
+        """The arm's home configuration (keyframe "home"): (7,)."""
+        return self._home_q.copy()
+
+    def joint_limits(self) -> tuple[np.ndarray, np.ndarray]:
+        """Lower and upper limits of joint1..joint7: ((7,), (7,)) radians."""
+        return self._lower.copy(), self._upper.copy()
+
+    def reset(self, seeds: list[int]) -> dict:
+        """Puts every environment at the home keyframe, with each block's x and y jittered
+        uniformly in +-jitter_m by numpy.random.default_rng(seed) (same seed, same positions).
+
+        seeds: n_envs integers. Returns observe().
+        """
+        if len(seeds) != self.n_envs:
+            raise ValueError(f"expected {self.n_envs} seeds, got {len(seeds)}")
+        for d, seed in zip(self.data, seeds):
+            mujoco.mj_resetDataKeyframe(self.model, d, self._home_key)
+            offsets = np.random.default_rng(seed).uniform(-self.jitter_m, self.jitter_m, (2, 2))
+            for adr, offset in zip(self._block_qpos, offsets):
+                d.qpos[adr:adr + 2] += offset
+            mujoco.mj_forward(self.model, d)
+        return self.observe()
+
+    def step(self, ee_targets: np.ndarray, gripper: np.ndarray) -> dict:
+        """One control step toward end-effector position targets.
+
+        ee_targets: (N, 3) world positions (m); gripper: (N,) in [-1, 1], -1 open, +1 closed.
+        Each arm's joint targets move by one damped-least-squares step from its current
+        configuration (see _ik_step); then the physics runs one control period. Returns observe().
+        """
+        ee_targets = np.asarray(ee_targets, dtype=float).reshape(self.n_envs, 3)
+        q = np.array([d.qpos[self._arm_qpos] for d in self.data])
+        return self.step_joints(q + self._ik_step(self.data, q, ee_targets), gripper)
+
+    def step_joints(self, q_targets: np.ndarray, gripper: np.ndarray) -> dict:
+        """One control step with joint position targets (e.g. a planned joint trajectory).
+
+        q_targets: (N, 7) radians, clipped to the joint limits; gripper: (N,) in [-1, 1].
+        Returns observe().
+        """
+        q_targets = np.asarray(q_targets, dtype=float).reshape(self.n_envs, 7)
+        q_targets = np.clip(q_targets, self._lower + self.LIMIT_MARGIN, self._upper - self.LIMIT_MARGIN)
+        opening = self._gripper_ctrl(np.asarray(gripper, dtype=float).reshape(self.n_envs))
+        for d, q, g in zip(self.data, q_targets, opening):
+            d.ctrl[self._arm_act] = q
+            d.ctrl[self._gripper_act] = g
+            mujoco.mj_step(self.model, d, nstep=self.n_substeps)
+            # mj_step leaves positions-derived quantities one integration behind qpos.
+            mujoco.mj_kinematics(self.model, d)
+            mujoco.mj_comPos(self.model, d)
+        return self.observe()
+
+    def _gripper_ctrl(self, command: np.ndarray) -> np.ndarray:
+        """Gripper command (N,) in [-1, 1] to the actuator's target (N,): each finger's opening,
+        upper end of its range when -1 (open), lower end when +1 (closed)."""
+        lo, hi = self._gripper_range
+        return hi + (lo - hi) * (np.clip(command, -1.0, 1.0) + 1.0) / 2.0
+
+    def _ik_step(self, datas: list, q: np.ndarray, targets: np.ndarray) -> np.ndarray:
+        """Joint increments (N, 7) toward end-effector targets (N, 3), from the kinematics in
+        datas (N MjData, at least mj_kinematics + mj_comPos done) at arm angles q (N, 7).
+
+        Position error clipped to MAX_STEP, stacked with the orientation error to the held
+        (gripper-down) orientation, weighted by ROT_WEIGHT; increment
+        J^T (J J^T + lambda^2 I)^-1 e plus NULL_GAIN of the way to home projected on the null
+        space of J, scaled back so that q + increment stays within the joint limits less
+        LIMIT_MARGIN.
+        """
+        n, m = len(datas), self.model
+        J = np.empty((n, 6, 7))
+        p = np.empty((n, 3))
+        R = np.empty((n, 3, 3))
+        jacp = np.empty((3, m.nv))
+        jacr = np.empty((3, m.nv))
+        for i, d in enumerate(datas):
+            p[i] = d.xpos[self._ee_body]
+            R[i] = d.xmat[self._ee_body].reshape(3, 3)
+            mujoco.mj_jac(m, d, jacp, jacr, p[i], self._ee_body)
+            J[i, :3] = jacp[:, self._arm_dof]
+            J[i, 3:] = self.ROT_WEIGHT * jacr[:, self._arm_dof]
+
+        e_p = targets - p
+        dist = np.linalg.norm(e_p, axis=1, keepdims=True)
+        e_p *= np.minimum(1.0, self.MAX_STEP / np.maximum(dist, 1e-12))
+        e_r = 0.5 * np.cross(R, self._R_hold, axis=1).sum(axis=2)  # small-angle rotation error
+        e = np.concatenate([e_p, self.ROT_WEIGHT * e_r], axis=1)
+
+        Jt = np.swapaxes(J, 1, 2)
+        dq = (Jt @ np.linalg.solve(J @ Jt + self.DAMPING ** 2 * np.eye(6), e[..., None]))[..., 0]
+        # Exact null-space projector, so the posture pull never disturbs the task.
+        null = np.eye(7) - np.linalg.pinv(J) @ J
+        dq += (null @ (self.NULL_GAIN * (self._home_q - q))[..., None])[..., 0]
+
+        lo = self._lower + self.LIMIT_MARGIN - q
+        hi = self._upper - self.LIMIT_MARGIN - q
+        with np.errstate(divide="ignore", invalid="ignore"):
+            room = np.where(dq > 0, hi / dq, np.where(dq < 0, lo / dq, np.inf))
+        return dq * np.clip(room.min(axis=1, keepdims=True), 0.0, 1.0)
+
+    def observe(self) -> dict:
+        """Observation of every environment, numpy arrays:
+        ee_pos (N, 3) m; gripper_opening (N,) m between the finger pads; blocks (N, 2, 3) centres
+        of block_left, block_right; qpos_arm (N, 7) rad; time (N,) s."""
+        return {
+            "ee_pos": np.array([d.xpos[self._ee_body] for d in self.data]),
+            "gripper_opening": np.array([d.qpos[self._finger_qpos].sum() for d in self.data]),
+            "blocks": np.array([d.xpos[self._block_body] for d in self.data]),
+            "qpos_arm": np.array([d.qpos[self._arm_qpos] for d in self.data]),
+            "time": np.array([d.time for d in self.data]),
+        }
+
+    def fk_jacobian(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """World position of the `ee` body origin and its translational Jacobian, on a scratch
+        MjData (the MuJoCo counterpart of DrakeArm.fk_jacobian).
+
+        q: (N, 7). Returns pos (N, 3) and jac (N, 3, 7) = d pos / d q.
+        """
+        q = np.atleast_2d(np.asarray(q, dtype=float))
+        m, d = self.model, self._scratch
+        pos = np.empty((len(q), 3))
+        jac = np.empty((len(q), 3, 7))
+        jacp = np.empty((3, m.nv))
+        d.qpos[:] = m.key_qpos[self._home_key]
+        for i, qi in enumerate(q):
+            d.qpos[self._arm_qpos] = qi
+            mujoco.mj_kinematics(m, d)
+            mujoco.mj_comPos(m, d)
+            pos[i] = d.xpos[self._ee_body]
+            mujoco.mj_jac(m, d, jacp, None, pos[i], self._ee_body)
+            jac[i] = jacp[:, self._arm_dof]
+        return pos, jac
+
+    def scene_geometry(self, q: np.ndarray) -> list[dict]:
+        """Every geom in the world frame with the arm at q (7,), the rest at the home keyframe,
+        for drawing the scene to scale.
+
+        Returns dicts with name, type (MuJoCo's geom type name: box, capsule, ...), size (3,),
+        pos (3,), mat (9,) world_from_geom row-major, and collides (contype or conaffinity set).
+        """
+        m, d = self.model, self._scratch
+        d.qpos[:] = m.key_qpos[self._home_key]
+        d.qpos[self._arm_qpos] = np.asarray(q, dtype=float)
+        mujoco.mj_kinematics(m, d)
+        geoms = []
+        for g in range(m.ngeom):
+            name = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_GEOM, g) or f"geom{g}"
+            geoms.append({
+                "name": name,
+                "type": mujoco.mjtGeom(m.geom_type[g]).name.removeprefix("mjGEOM_").lower(),
+                "size": m.geom_size[g].copy(),
+                "pos": d.geom_xpos[g].copy(),
+                "mat": d.geom_xmat[g].copy(),
+                "collides": bool(m.geom_contype[g] or m.geom_conaffinity[g]),
+            })
+        return geoms
+
+    def solve_ik(self, ee_targets: np.ndarray, q_init: np.ndarray | None = None,
+                 iterations: int = 300, tol: float = 1e-7) -> np.ndarray:
+        """Arm configurations that put the end effector at the targets with the controller's
+        held (gripper-down) orientation, by iterating the controller's IK step kinematically.
+
+        ee_targets: (N, 3); q_init: (N, 7) or (7,), home if None. Returns q (N, 7).
+        """
+        ee_targets = np.atleast_2d(np.asarray(ee_targets, dtype=float))
+        q_init = self._home_q if q_init is None else np.asarray(q_init, dtype=float)
+        q = np.array(np.broadcast_to(q_init, (len(ee_targets), 7)))
+        m, d = self.model, self._scratch
+        d.qpos[:] = m.key_qpos[self._home_key]
+        for i, target in enumerate(ee_targets):
+            for _ in range(iterations):
+                d.qpos[self._arm_qpos] = q[i]
+                mujoco.mj_kinematics(m, d)
+                mujoco.mj_comPos(m, d)
+                dq = self._ik_step([d], q[i:i + 1], target[None])[0]
+                q[i] += dq
+                if np.abs(dq).max() < tol:
+                    break
+        return q

@@ -1,0 +1,162 @@
+//! The paper's automatic legibility scores, Eq. 8 (block reach) and Eq. 9 (selective
+//! interaction). Demos and rollouts are scored by the same functions, on plain slices.
+
+/// Eq. 8, the block-reach score before normalization:
+///
+/// ```text
+/// L = Σ_{k=1}^{K} ‖g⁻_xy − x_{k τ_a, xy}‖ / k
+/// ```
+///
+/// `ee_path` holds one end-effector position per control step, from step 0 (the start);
+/// `opposing_goal` is g⁻ (only x and y count: distance across the table); `lift_step` the
+/// control step of the lift, `None` if the target was never lifted; `action_steps` τ_a.
+///
+/// Samples: the path is sampled where the policy replans, at control steps k·τ_a for
+/// k = 1, 2, …, K, the largest k with k·τ_a ≤ the lift step (or ≤ the last recorded step when
+/// there is no lift, or the lift lies past the recording); sample k gets weight 1/k. The start,
+/// step 0, is not a sample: it is set by the scene, not by the policy, and as t = 1 it would
+/// carry the largest weight. A path shorter than τ_a + 1 steps scores 0.
+///
+/// # Panics
+/// If `action_steps` is 0.
+pub fn block_reach_score(
+    ee_path: &[[f64; 3]],
+    opposing_goal: [f64; 3],
+    lift_step: Option<usize>,
+    action_steps: usize,
+) -> f64 {
+    assert!(action_steps > 0, "τ_a must be at least one control step");
+    let Some(last_recorded) = ee_path.len().checked_sub(1) else {
+        return 0.0;
+    };
+    let last_step = lift_step.map_or(last_recorded, |lift| lift.min(last_recorded));
+    (1..=last_step / action_steps)
+        .map(|k| {
+            let position = ee_path[k * action_steps];
+            let across_table =
+                (opposing_goal[0] - position[0]).hypot(opposing_goal[1] - position[1]);
+            across_table / k as f64
+        })
+        .sum()
+}
+
+/// Normalization of Eq. 8 scores, fitted on the raw scores of the successful demos with one
+/// target (the paper: "normalized based on the minimum and maximum values in the training
+/// dataset").
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ScoreNormalization {
+    pub min: f64,
+    pub max: f64,
+}
+
+impl ScoreNormalization {
+    /// The min and max of `raw_scores`; `None` if there are none, any is not finite, or they
+    /// are all equal (a zero range cannot normalize).
+    pub fn fit(raw_scores: &[f64]) -> Option<Self> {
+        if raw_scores.iter().any(|score| !score.is_finite()) {
+            return None;
+        }
+        let min = raw_scores.iter().copied().reduce(f64::min)?;
+        let max = raw_scores.iter().copied().reduce(f64::max)?;
+        (max > min).then_some(Self { min, max })
+    }
+
+    /// (raw − min) / (max − min). Not clamped: a rollout more legible than every demo scores
+    /// above 1, as in the paper's Table I (1.14 ± .15).
+    pub fn normalize(&self, raw_score: f64) -> f64 {
+        (raw_score - self.min) / (self.max - self.min)
+    }
+}
+
+/// Eq. 9, the selective-interaction score:
+///
+/// ```text
+/// L = (t_max − t_o*) / t_max · 1[o* before o⁻],   t_o* = t_max if o* is never touched
+/// ```
+///
+/// `target_step` and `opposing_step` are the control steps of the first interaction with o*
+/// and o⁻ (`None`: never); `max_step` is t_max, the longest demo in the training data.
+/// "Before" is strict: touching both at the same step scores 0. A first interaction with o*
+/// at or after t_max scores 0 (t_o* is capped at t_max), so L ∈ [0, 1].
+///
+/// # Panics
+/// If `max_step` is 0.
+pub fn selective_interaction_score(
+    target_step: Option<usize>,
+    opposing_step: Option<usize>,
+    max_step: usize,
+) -> f64 {
+    assert!(max_step > 0, "t_max must be at least one step");
+    let Some(target_step) = target_step else {
+        return 0.0;
+    };
+    if opposing_step.is_some_and(|opposing| opposing <= target_step) {
+        return 0.0;
+    }
+    (max_step - target_step.min(max_step)) as f64 / max_step as f64
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Control steps 0..=7; steps 2, 4, 6 lie on 3-4-5 triangles from g⁻ = (0, 0) in xy,
+    /// the others far away so that sampling them would show. z is ignored.
+    fn reach_path() -> Vec<[f64; 3]> {
+        vec![
+            [9.0, 9.0, 0.0],
+            [9.0, 9.0, 0.0],
+            [0.3, 0.4, 0.7],
+            [9.0, 9.0, 0.0],
+            [0.6, 0.8, -2.0],
+            [9.0, 9.0, 0.0],
+            [0.9, 1.2, 5.0],
+            [9.0, 9.0, 0.0],
+        ]
+    }
+
+    #[test]
+    fn block_reach_samples_every_action_chunk_until_the_lift() {
+        let opposing = [0.0, 0.0, 3.0];
+        // τ_a = 2, lift at step 5: samples at steps 2, 4 (6 > 5).
+        // L = ‖(0.3, 0.4)‖/1 + ‖(0.6, 0.8)‖/2 = 0.5 + 1.0/2 = 1.0
+        assert!((block_reach_score(&reach_path(), opposing, Some(5), 2) - 1.0).abs() < 1e-12);
+        // Lift exactly at step 6 includes it: + ‖(0.9, 1.2)‖/3 = 1.5/3 → 1.5.
+        assert!((block_reach_score(&reach_path(), opposing, Some(6), 2) - 1.5).abs() < 1e-12);
+        // No lift: up to the last recorded step, 7: samples 2, 4, 6 → 1.5.
+        assert!((block_reach_score(&reach_path(), opposing, None, 2) - 1.5).abs() < 1e-12);
+        // τ_a = 3, no lift: samples at steps 3, 6: ‖(9, 9)‖/1 + ‖(0.9, 1.2)‖/2 = 9√2 + 0.75.
+        let expected = 9.0 * 2f64.sqrt() + 0.75;
+        assert!((block_reach_score(&reach_path(), opposing, None, 3) - expected).abs() < 1e-12);
+        // Lift before the first sample, or an empty path: nothing to score.
+        assert_eq!(block_reach_score(&reach_path(), opposing, Some(1), 2), 0.0);
+        assert_eq!(block_reach_score(&[], opposing, None, 2), 0.0);
+    }
+
+    #[test]
+    fn normalization_maps_the_demo_range_to_the_unit_interval() {
+        let fitted = ScoreNormalization::fit(&[2.0, 5.0, 3.0]).unwrap();
+        assert_eq!(fitted, ScoreNormalization { min: 2.0, max: 5.0 });
+        // (3.5 − 2) / (5 − 2) = 0.5; (5.6 − 2) / 3 = 1.2, not clamped.
+        assert!((fitted.normalize(3.5) - 0.5).abs() < 1e-12);
+        assert!((fitted.normalize(5.6) - 1.2).abs() < 1e-12);
+        assert_eq!(ScoreNormalization::fit(&[]), None);
+        assert_eq!(ScoreNormalization::fit(&[4.0, 4.0]), None);
+        assert_eq!(ScoreNormalization::fit(&[1.0, f64::NAN]), None);
+    }
+
+    #[test]
+    fn selective_interaction_hand_cases() {
+        // t_max = 200, o* at 50, o⁻ at 120 or never: (200 − 50) / 200 = 0.75.
+        assert_eq!(selective_interaction_score(Some(50), Some(120), 200), 0.75);
+        assert_eq!(selective_interaction_score(Some(50), None, 200), 0.75);
+        // o⁻ first (30 < 50), or at the same step: 0.
+        assert_eq!(selective_interaction_score(Some(50), Some(30), 200), 0.0);
+        assert_eq!(selective_interaction_score(Some(50), Some(50), 200), 0.0);
+        // o* never: t_o* = t_max, (200 − 200) / 200 = 0; after t_max: capped, 0.
+        assert_eq!(selective_interaction_score(None, None, 200), 0.0);
+        assert_eq!(selective_interaction_score(Some(250), None, 200), 0.0);
+        // o* at step 0: 1.
+        assert_eq!(selective_interaction_score(Some(0), Some(10), 200), 1.0);
+    }
+}

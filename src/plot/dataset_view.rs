@@ -1,0 +1,116 @@
+//! `dataset.png|svg`: every demonstration's end-effector path seen from above, coloured by its
+//! target, over the blocks drawn to scale at their nominal poses (the paper's Fig. 4,
+//! "dataset" panel).
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::geometry::{View, convex_hull, equal_aspect_bounds, surface_points};
+use super::scene_view::{LEFT_BLOCK, RIGHT_BLOCK};
+use super::{FONT, Figure};
+use crate::engine::{Demonstration, SceneGeometry};
+
+const OTHER: RGBColor = RGBColor(90, 90, 100);
+const SIZE: (u32, u32) = (900, 800);
+
+pub struct DatasetView<'a> {
+    pub demos: &'a [Demonstration],
+    /// The scene; its geoms named `block_*` are drawn.
+    pub geometry: &'a [SceneGeometry],
+    pub title: String,
+}
+
+/// The colour of a block or of the demos reaching for it, by the block's name.
+fn colour_of(name: &str) -> RGBColor {
+    match name {
+        name if name.contains("block_left") => LEFT_BLOCK,
+        name if name.contains("block_right") => RIGHT_BLOCK,
+        _ => OTHER,
+    }
+}
+
+impl Figure for DatasetView<'_> {
+    fn size(&self) -> (u32, u32) {
+        SIZE
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let text = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+        root.fill(&WHITE).map_err(text)?;
+        let view = View::Top;
+        let blocks: Vec<(Vec<(f64, f64)>, RGBColor)> = self
+            .geometry
+            .iter()
+            .filter(|geom| geom.name.starts_with("block_"))
+            .map(|geom| {
+                let outline = surface_points(geom).into_iter().map(|p| view.project(p));
+                (convex_hull(outline.collect()), colour_of(&geom.name))
+            })
+            .collect();
+        let paths: Vec<(Vec<(f64, f64)>, RGBColor)> = self
+            .demos
+            .iter()
+            .map(|demo| {
+                let path = demo.ee_position.iter().map(|p| view.project(*p)).collect();
+                (path, colour_of(&demo.target))
+            })
+            .collect();
+        let points = blocks
+            .iter()
+            .chain(&paths)
+            .flat_map(|(points, _)| points.iter().copied());
+        let (width, height) = (f64::from(SIZE.0) - 110.0, f64::from(SIZE.1) - 110.0);
+        let (x_range, y_range) = equal_aspect_bounds(points, width, height);
+        let mut chart = ChartBuilder::on(root)
+            .caption(&self.title, (FONT, 22))
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(60)
+            .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)
+            .map_err(text)?;
+        chart
+            .configure_mesh()
+            .x_desc("x (m)")
+            .y_desc("y (m)")
+            .label_style((FONT, 15))
+            .light_line_style(WHITE.mix(0.0))
+            .draw()
+            .map_err(text)?;
+        for (outline, colour) in &blocks {
+            let mut closed = outline.clone();
+            closed.extend(outline.first().copied());
+            chart
+                .draw_series([
+                    Polygon::new(outline.clone(), colour.mix(0.8).filled()).into_dyn(),
+                    PathElement::new(closed, BLACK.mix(0.6).stroke_width(1)).into_dyn(),
+                ])
+                .map_err(text)?;
+        }
+        for (path, colour) in &paths {
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    path.clone(),
+                    colour.mix(0.45).stroke_width(2),
+                )))
+                .map_err(text)?;
+        }
+        for (name, colour) in [("block_left", LEFT_BLOCK), ("block_right", RIGHT_BLOCK)] {
+            let count = self.demos.iter().filter(|demo| demo.target == name).count();
+            chart
+                .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
+                .map_err(text)?
+                .label(format!("target {name} ({count} demos)"))
+                .legend(move |(x, y)| {
+                    PathElement::new([(x, y), (x + 20, y)], colour.stroke_width(3))
+                });
+        }
+        chart
+            .configure_series_labels()
+            .label_font((FONT, 15))
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK.mix(0.3))
+            .draw()
+            .map_err(text)?;
+        Ok(())
+    }
+}
