@@ -14,14 +14,19 @@
 //!
 //! The crate's folders are the stages of the data flow (see `DESIGN.md` and `ARCHITECTURE.md`):
 //! [`engine`] (the bridge to Drake, MuJoCo and libtorch), [`legibility`] (pure maths: the
-//! observer model, the functional and the paper's scores) and [`stats`] at the bottom;
-//! [`scene`] on the engine; [`plot`] for figures; [`cli`] on top.
+//! observer model, the functional and the paper's scores), [`stats`] and [`settings`] (the
+//! study file) at the bottom; [`scene`] and the dataset format ([`engine::dataset`]) on the
+//! engine; [`demos`] (scripted demonstrations recorded in MuJoCo) on those; [`plot`] for
+//! figures; [`cli`] on top.
 
+pub mod bench;
 pub mod cli;
+pub mod demos;
 pub mod engine;
 pub mod files;
 pub mod legibility;
 pub mod oracle;
 pub mod plot;
 pub mod scene;
+pub mod settings;
 pub mod stats;

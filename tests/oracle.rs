@@ -3,6 +3,7 @@
 //! QP saved from a real iteration, and an infeasible budget.
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use legible::engine::{DrakeArm, Joints};
 use legible::legibility::ObserverModel;
@@ -22,10 +23,7 @@ fn scene() -> PathBuf {
 const BLOCKS: [[f64; 3]; 2] = [[0.55, 0.10, 0.025], [0.55, -0.10, 0.025]];
 
 /// The left-block problem and its predictable trajectory.
-fn left_problem<'a>(
-    arm: &'a DrakeArm,
-    settings: &OracleSettings,
-) -> (LegibleReach<'a>, Vec<Joints>) {
+fn left_problem(arm: &Arc<DrakeArm>, settings: &OracleSettings) -> (LegibleReach, Vec<Joints>) {
     let (lower, upper) = arm.joint_limits().unwrap();
     let goals: Vec<[f64; 3]> = BLOCKS
         .iter()
@@ -41,7 +39,7 @@ fn left_problem<'a>(
     .unwrap()
     .expect("the left pre-grasp pose is reachable");
     let problem = LegibleReach {
-        arm,
+        arm: Arc::clone(arm),
         goals,
         target: 0,
         observer: ObserverModel {
@@ -59,7 +57,7 @@ fn left_problem<'a>(
 
 #[test]
 fn every_gradient_matches_central_differences() {
-    let arm = DrakeArm::load(&scene()).unwrap();
+    let arm = Arc::new(DrakeArm::load(&scene()).unwrap());
     let settings = OracleSettings {
         waypoints: 12,
         ..OracleSettings::default()
@@ -129,10 +127,18 @@ fn every_gradient_matches_central_differences() {
 
 #[test]
 fn the_optimized_plan_is_more_legible_and_keeps_every_constraint() {
-    let arm = DrakeArm::load(&scene()).unwrap();
+    let arm = Arc::new(DrakeArm::load(&scene()).unwrap());
     let settings = OracleSettings::default();
     let plan = plan_reach(&arm, BLOCKS, 0, &settings).unwrap();
     let outcome = &plan.outcome;
+    eprintln!(
+        "EXP status {:?} L {:.5} pred {:.5} iters {} secs {:.2}",
+        outcome.status,
+        outcome.legibility,
+        plan.predictable_legibility,
+        outcome.iterations.len(),
+        outcome.seconds
+    );
     assert_eq!(outcome.status, PlanStatus::Converged);
     assert!(
         outcome.legibility > plan.predictable_legibility + 0.1,
@@ -168,7 +174,7 @@ fn the_optimized_plan_is_more_legible_and_keeps_every_constraint() {
 
 #[test]
 fn a_budget_below_the_straight_path_is_infeasible() {
-    let arm = DrakeArm::load(&scene()).unwrap();
+    let arm = Arc::new(DrakeArm::load(&scene()).unwrap());
     let settings = OracleSettings {
         budget: 0.9,
         ..OracleSettings::default()
@@ -180,7 +186,7 @@ fn a_budget_below_the_straight_path_is_infeasible() {
 
 #[test]
 fn an_unreachable_target_is_a_status() {
-    let arm = DrakeArm::load(&scene()).unwrap();
+    let arm = Arc::new(DrakeArm::load(&scene()).unwrap());
     let far = [[3.0, 0.1, 0.025], [3.0, -0.1, 0.025]];
     let plan = plan_reach(&arm, far, 0, &OracleSettings::default()).unwrap();
     assert_eq!(plan.outcome.status, PlanStatus::Unreachable);
@@ -194,7 +200,7 @@ const SAVED_QP: &str = concat!(
 );
 
 fn first_qp() -> QpProblem {
-    let arm = DrakeArm::load(&scene()).unwrap();
+    let arm = Arc::new(DrakeArm::load(&scene()).unwrap());
     let settings = OracleSettings::default();
     let (problem, initial) = left_problem(&arm, &settings);
     let evaluation = problem.evaluate(&initial).unwrap();

@@ -1,5 +1,7 @@
 //! The command line: parses arguments and calls the library; nothing here computes.
 
+mod bench;
+mod demos;
 mod doctor;
 mod scene;
 
@@ -26,9 +28,44 @@ pub struct Cli {
 pub enum Command {
     /// Python, libpython, drake / mujoco / torch versions, and whether each engine loads.
     Doctor,
+    /// Run peers side by side on the same problem and print medians and ratios.
+    #[command(subcommand)]
+    Bench(BenchCommand),
     /// Check or draw a scene file.
     #[command(subcommand)]
     Scene(SceneCommand),
+    /// Record the scripted demonstrations of STUDY in MuJoCo: DIR/dataset.hdf5 (robomimic
+    /// layout) and DIR/figures/dataset.png|svg, with a summary.
+    Demos {
+        study: PathBuf,
+        #[arg(long)]
+        out: PathBuf,
+        /// Successful demos to keep (default: the study's `demos.count`).
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+        demos: Option<u64>,
+        /// Seed of the demonstrator (default: the study's `demos.seed`).
+        #[arg(long)]
+        seed: Option<u64>,
+    },
+}
+
+#[derive(Debug, Subcommand)]
+pub enum BenchCommand {
+    /// The oracle's problem solved by Drake's NLP solver (SNOPT or IPOPT), by the oracle with
+    /// OSQP and by the oracle with Clarabel.
+    Oracle {
+        #[arg(long, default_value = "studies/scenes/block_reach.xml")]
+        scene: PathBuf,
+        /// Target block.
+        #[arg(long, value_parser = ["left", "right"], default_value = "left")]
+        target: String,
+        /// Runs of each method; the median time is reported.
+        #[arg(long, default_value_t = 3)]
+        repeats: usize,
+        /// T, the trajectory's steps (default: the oracle's).
+        #[arg(long)]
+        waypoints: Option<usize>,
+    },
 }
 
 #[derive(Debug, Subcommand)]
@@ -63,5 +100,17 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             tolerance,
         }) => scene::check(&file, configurations, seed, tolerance, cli.json),
         Command::Scene(SceneCommand::Show { file, out }) => scene::show(&file, &out, cli.json),
+        Command::Bench(BenchCommand::Oracle {
+            scene,
+            target,
+            repeats,
+            waypoints,
+        }) => bench::oracle(&scene, &target, repeats, waypoints, cli.json),
+        Command::Demos {
+            study,
+            out,
+            demos,
+            seed,
+        } => demos::run(&study, &out, demos, seed, cli.quiet, cli.json),
     }
 }

@@ -107,6 +107,16 @@ impl DrakeArm {
         .expect_vector(call)
     }
 
+    /// Left and right block centres as the scene places them (m).
+    pub fn block_positions(&self) -> Result<[Vec3; 2], EngineError> {
+        let call = "drake_kinematics.DrakeArm.block_positions";
+        let rows = with_python(call, |py| {
+            Array::extract(&self.arm.bind(py).call_method0("block_positions")?)
+        })?
+        .expect_rows::<3>(call, 2)?;
+        Ok([rows[0], rows[1]])
+    }
+
     /// Lower and upper joint limits (rad).
     pub fn joint_limits(&self) -> Result<(Joints, Joints), EngineError> {
         let call = "drake_kinematics.DrakeArm.joint_limits";

@@ -18,6 +18,8 @@ const MODULES: &[(&str, &str)] = &[
         include_str!("../../python/drake_kinematics.py"),
     ),
     ("mujoco_sim", include_str!("../../python/mujoco_sim.py")),
+    ("drake_nlp", include_str!("../../python/drake_nlp.py")),
+    ("dataset_hdf5", include_str!("../../python/dataset_hdf5.py")),
 ];
 
 static STARTED: OnceLock<Result<PythonEnvironment, String>> = OnceLock::new();

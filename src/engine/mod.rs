@@ -7,8 +7,10 @@
 //! sees a Python object. Calls are batched: one call handles N configurations or N environments.
 
 pub mod arrays;
+pub mod dataset;
 pub mod doctor;
 pub mod drake;
+pub mod drake_nlp;
 pub mod error;
 pub mod interpreter;
 pub mod mjcf;
@@ -16,6 +18,7 @@ pub mod mujoco;
 pub mod python_env;
 pub mod torch;
 
+pub use dataset::{Dataset, Demonstration};
 pub use drake::{DrakeArm, EndEffectorKinematics, SignedDistances};
 pub use error::EngineError;
 pub use mjcf::MjcfError;

@@ -13,6 +13,7 @@ pub mod outcome;
 pub mod plan;
 pub mod problem;
 pub mod qp;
+pub mod reference;
 pub mod settings;
 
 pub use outcome::{PlanOutcome, PlanStatus};

@@ -11,9 +11,11 @@
 //! over the free waypoints Δ = (Δ_1, …, Δ_T) (q_0 is fixed), A = KᵀK CHOMP's metric, κ a small
 //! pull toward the home posture (it fixes the redundant joints the objective leaves free; the
 //! reported legibility does not include it). A step is accepted when it lowers the merit
-//! m(ξ) = −legibility + κ-term + μ · (violations); then η halves, otherwise η quadruples and the
-//! step is retried. The run stops when an accepted step improves m by less than the relative
-//! tolerance (converged), at the iteration limit, or when the QP is infeasible.
+//! m(ξ) = −legibility + κ-term + μ · (violations); then η shrinks, otherwise it grows and the
+//! step is retried (η × 0.7 after an accepted step, × 2 after a rejected one). The run stops
+//! when m improved by less than the relative tolerance over the last
+//! [`CONVERGENCE_WINDOW`] accepted steps (converged), at the iteration limit, or when the QP is
+//! infeasible.
 //!
 //! The linearized constraints leave a second-order violation after each step, which an exact
 //! penalty merit would punish (the Maratos effect: steps along a curved constraint such as the
@@ -34,13 +36,19 @@ use crate::engine::{EngineError, Joints};
 pub const POSTURE_WEIGHT: f64 = 1e-3;
 /// η is never raised beyond this: the step would be numerically zero.
 const MAX_STEP_COST: f64 = 1e8;
+/// η after an accepted step, and after a rejected one (a factor).
+const STEP_COST_DECREASE: f64 = 0.7;
+const STEP_COST_INCREASE: f64 = 2.0;
+/// Converged when the merit improved by less than the relative tolerance over this many
+/// accepted steps.
+pub const CONVERGENCE_WINDOW: usize = 10;
 /// The plan's constraints hold to this after the final projection (m, rad, m²/s).
 pub const FEASIBILITY_TOLERANCE: f64 = 1e-9;
 const MAX_PROJECTIONS: usize = 20;
 
 /// Maximizes legibility from `initial` (T + 1 waypoints, `initial[0]` the fixed start).
 pub fn optimize(
-    problem: &LegibleReach<'_>,
+    problem: &LegibleReach,
     settings: &OracleSettings,
     home: &Joints,
     initial: Vec<Joints>,
@@ -55,6 +63,7 @@ pub fn optimize(
     let mut step_cost = settings.initial_step_cost;
     let mut records = Vec::new();
     let mut status = PlanStatus::IterationLimit;
+    let mut merit_history = Vec::new();
     for iteration in 0..settings.max_iterations {
         let iteration_started = Instant::now();
         let qp = step_problem(
@@ -91,7 +100,7 @@ pub fn optimize(
                 status = PlanStatus::Infeasible;
                 break;
             }
-            step_cost *= 4.0;
+            step_cost *= STEP_COST_INCREASE;
             if step_cost > MAX_STEP_COST {
                 status = PlanStatus::SolverFailure;
                 break;
@@ -142,13 +151,16 @@ pub fn optimize(
             trajectory = candidate;
             evaluation = candidate_evaluation;
             merit = candidate_merit;
-            step_cost = (step_cost / 2.0).max(1e-6);
-            if improvement <= settings.relative_tolerance * merit.abs().max(1e-3) {
-                status = PlanStatus::Converged;
-                break;
+            step_cost = (step_cost * STEP_COST_DECREASE).max(1e-6);
+            merit_history.push(merit);
+            if let Some(&earlier) = merit_history.iter().rev().nth(CONVERGENCE_WINDOW) {
+                if earlier - merit <= settings.relative_tolerance * merit.abs().max(1e-3) {
+                    status = PlanStatus::Converged;
+                    break;
+                }
             }
         } else {
-            step_cost *= 4.0;
+            step_cost *= STEP_COST_INCREASE;
             if step_cost > MAX_STEP_COST {
                 // No step lowers the merit: a local optimum up to the linearization.
                 status = PlanStatus::Converged;
@@ -190,7 +202,7 @@ pub fn optimize(
 /// correction is recorded as an iteration.
 #[allow(clippy::too_many_arguments)]
 fn project(
-    problem: &LegibleReach<'_>,
+    problem: &LegibleReach,
     settings: &OracleSettings,
     home: &Joints,
     mut trajectory: Vec<Joints>,
@@ -257,7 +269,7 @@ enum Correction {
 /// One Gauss–Newton projection: min ½ Δᵀ (A + κI) Δ (+ the posture gradient) under the
 /// constraints linearized at `trajectory`; the second-order correction of a step.
 fn correct(
-    problem: &LegibleReach<'_>,
+    problem: &LegibleReach,
     settings: &OracleSettings,
     home: &Joints,
     trajectory: &[Joints],
@@ -299,7 +311,7 @@ fn apply_step(trajectory: &[Joints], step: &[f64]) -> Vec<Joints> {
 
 /// m(ξ) = −legibility + ½ κ Σ_t ‖q_t − q_home‖² + μ · Σ violations.
 fn merit_of(
-    problem: &LegibleReach<'_>,
+    problem: &LegibleReach,
     settings: &OracleSettings,
     home: &Joints,
     trajectory: &[Joints],
@@ -322,7 +334,7 @@ pub fn posture_term(home: &Joints, trajectory: &[Joints]) -> f64 {
 /// The QP of one iteration at `trajectory` with step cost η = `step_cost` (see the module doc);
 /// variables are the steps of waypoints 1..T, waypoint-major.
 pub fn step_problem(
-    problem: &LegibleReach<'_>,
+    problem: &LegibleReach,
     settings: &OracleSettings,
     home: &Joints,
     trajectory: &[Joints],

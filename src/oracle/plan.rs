@@ -2,6 +2,7 @@
 //! first iterate, the optimizer, and the plan file `legible plan` writes (DESIGN.md).
 
 use std::collections::BTreeMap;
+use std::sync::Arc;
 
 use serde::Serialize;
 
@@ -35,7 +36,7 @@ pub struct Plan {
 
 /// Plans the most legible reach to `blocks[target]`'s pre-grasp pose.
 pub fn plan_reach(
-    arm: &DrakeArm,
+    arm: &Arc<DrakeArm>,
     blocks: [Vec3; 2],
     target: usize,
     settings: &OracleSettings,
@@ -75,7 +76,7 @@ pub fn plan_reach(
         legibility(&observer, &goals, target, &problem_evaluation_path, dt_secs);
     let budget = settings.budget * predictable_cost;
     let problem = LegibleReach {
-        arm,
+        arm: Arc::clone(arm),
         goals: goals.clone(),
         target,
         observer,

@@ -12,6 +12,8 @@
 //! with x(q) the end-effector position. [`Evaluation`] holds every value and gradient one
 //! iteration needs, from one batched FK call and one batched signed-distance call.
 
+use std::sync::Arc;
+
 use crate::engine::{DrakeArm, EngineError, Joints, SignedDistances, Vec3};
 use crate::legibility::{
     ObserverModel, chain_through_jacobians, legibility, legibility_gradient, predictability_cost,
@@ -19,8 +21,9 @@ use crate::legibility::{
 };
 
 /// The problem's data: the arm, the goals, the observer and the budget.
-pub struct LegibleReach<'a> {
-    pub arm: &'a DrakeArm,
+#[derive(Clone)]
+pub struct LegibleReach {
+    pub arm: Arc<DrakeArm>,
     /// Goals in end-effector space (pre-grasp poses), `goals[target]` is G*.
     pub goals: Vec<Vec3>,
     pub target: usize,
@@ -77,7 +80,7 @@ impl Violations {
     }
 }
 
-impl LegibleReach<'_> {
+impl LegibleReach {
     /// Evaluates `trajectory` (T + 1 waypoints): two batched Drake calls.
     pub fn evaluate(&self, trajectory: &[Joints]) -> Result<Evaluation, EngineError> {
         let kinematics = self.arm.fk_jacobian(trajectory)?;

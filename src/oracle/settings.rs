@@ -27,12 +27,13 @@ pub struct OracleSettings {
     pub metric: FiniteDifference,
     /// Inner QP solver.
     pub qp_solver: QpBackend,
-    /// η at the first iteration; halved after an accepted step, quadrupled after a rejected one.
+    /// η at the first iteration; it shrinks after an accepted step and grows after a rejected one.
     pub initial_step_cost: f64,
     /// Largest change of one joint in one iteration (rad): keeps the linearization honest.
     pub max_joint_step_rad: f64,
     pub max_iterations: usize,
-    /// Stop when an accepted step improves the merit by less than this, relatively.
+    /// Stop when the merit improved by less than this, relatively, over the last
+    /// `optimizer::CONVERGENCE_WINDOW` accepted steps.
     pub relative_tolerance: f64,
     /// Weight of constraint violations in the merit −legibility + μ·violation.
     pub penalty: f64,
@@ -50,10 +51,10 @@ impl Default for OracleSettings {
             collision_window_m: 0.10,
             metric: FiniteDifference::Acceleration,
             qp_solver: QpBackend::Clarabel,
-            initial_step_cost: 1.0,
+            initial_step_cost: 100.0,
             max_joint_step_rad: 0.2,
             max_iterations: 200,
-            relative_tolerance: 1e-6,
+            relative_tolerance: 1e-5,
             penalty: 100.0,
         }
     }

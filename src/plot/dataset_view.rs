@@ -29,6 +29,16 @@ fn colour_of(name: &str) -> RGBColor {
     }
 }
 
+/// An axis label in metres, two decimals, without a minus sign on zero.
+fn metres(value: &f64) -> String {
+    let label = format!("{value:.2}");
+    if label == "-0.00" {
+        "0.00".into()
+    } else {
+        label
+    }
+}
+
 impl Figure for DatasetView<'_> {
     fn size(&self) -> (u32, u32) {
         SIZE
@@ -72,6 +82,8 @@ impl Figure for DatasetView<'_> {
             .configure_mesh()
             .x_desc("x (m)")
             .y_desc("y (m)")
+            .x_label_formatter(&metres)
+            .y_label_formatter(&metres)
             .label_style((FONT, 15))
             .light_line_style(WHITE.mix(0.0))
             .draw()
@@ -99,13 +111,17 @@ impl Figure for DatasetView<'_> {
             chart
                 .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
                 .map_err(text)?
-                .label(format!("target {name} ({count} demos)"))
+                .label(format!(
+                    "target {name} ({count} {})",
+                    if count == 1 { "demo" } else { "demos" }
+                ))
                 .legend(move |(x, y)| {
                     PathElement::new([(x, y), (x + 20, y)], colour.stroke_width(3))
                 });
         }
         chart
             .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
             .label_font((FONT, 15))
             .background_style(WHITE.mix(0.8))
             .border_style(BLACK.mix(0.3))

@@ -1,0 +1,42 @@
+//! `legible demos`.
+
+use std::path::Path;
+use std::process::ExitCode;
+
+use anyhow::Context;
+use indicatif::{ProgressBar, ProgressStyle};
+
+use crate::settings::Study;
+
+pub fn run(
+    file: &Path,
+    out: &Path,
+    demos: Option<u64>,
+    seed: Option<u64>,
+    quiet: bool,
+    json: bool,
+) -> anyhow::Result<ExitCode> {
+    let mut study = Study::load(file)?;
+    if let Some(count) = demos {
+        study.demos.count = usize::try_from(count).context("--demos")?;
+    }
+    if let Some(seed) = seed {
+        study.demos.seed = seed;
+    }
+    let progress = if quiet || json {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(0).with_style(
+            ProgressStyle::with_template("demos {bar:40} {pos}/{len} {elapsed} (eta {eta}) {msg}")
+                .expect("a valid progress template"),
+        )
+    };
+    let report = crate::demos::run(&study, out, &progress)
+        .with_context(|| format!("recording the demonstrations of {}", file.display()))?;
+    if json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+    } else {
+        println!("{report}");
+    }
+    Ok(ExitCode::SUCCESS)
+}

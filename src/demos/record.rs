@@ -1,0 +1,241 @@
+//! Recording scripted demos in MuJoCo: the demos of a batch run in parallel environments,
+//! through the controller every rollout uses ([`MujocoSim::step`], one bridge call per control
+//! step for the whole batch), recorded at the control rate.
+//!
+//! Attempt i has its own generator, ChaCha8 seeded with the study's seed on stream i: its
+//! target (left for even i), mode, block jitter, via-point, duration and noise depend on the
+//! seed and i alone, not on the batch size. Attempts run in index order, skipping targets that
+//! already have their share; the first successes of each target are kept, so the dataset does
+//! not depend on the batch size either.
+
+use std::collections::BTreeMap;
+
+use indicatif::ProgressBar;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use super::DemosError;
+use super::outcome::{Criteria, Failure, judge};
+use super::script::{GRIPPER_OPEN, Start, script};
+use super::task::{Mode, Target};
+use crate::engine::{Demonstration, EngineError, MujocoSim, Observation};
+use crate::settings::Study;
+
+/// At most this many attempts per requested demo before giving up.
+pub const MAX_ATTEMPTS_PER_DEMO: usize = 3;
+
+/// The kept demos and what it took to get them.
+#[derive(Debug, Clone)]
+pub struct Recorded {
+    /// Successful demos, in attempt order.
+    pub demos: Vec<Demonstration>,
+    /// Attempts judged until every target had its share.
+    pub attempts: usize,
+    /// The attempts that failed among those.
+    pub failures: Vec<FailedAttempt>,
+}
+
+/// A dropped demo.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FailedAttempt {
+    pub index: usize,
+    pub target: Target,
+    pub mode: Mode,
+    pub failure: Failure,
+}
+
+/// Demos each target gets: half the count each, the odd one to the left block.
+pub fn shares(count: usize) -> [usize; 2] {
+    [count - count / 2, count / 2]
+}
+
+/// Records `study.demos.count` successful demos (fewer only on error), updating `progress`
+/// (length: the count; position: demos kept).
+pub fn record(study: &Study, progress: &ProgressBar) -> Result<Recorded, DemosError> {
+    let settings = &study.demos;
+    let scene = &study.scene;
+    let sim = MujocoSim::load(
+        &scene.mjcf,
+        settings.environments,
+        scene.control_hz,
+        scene.jitter_m,
+    )?;
+    let criteria = Criteria {
+        lift_m: scene.lift_m,
+        max_lift_step: scene.max_steps(),
+        other_block_shift_m: settings.other_block_shift_m,
+    };
+    let shares = shares(settings.count);
+    let limit = MAX_ATTEMPTS_PER_DEMO * settings.count;
+    let mut kept: [Vec<(usize, Demonstration)>; 2] = Default::default();
+    let mut failures: Vec<FailedAttempt> = Vec::new();
+    let mut attempts = 0;
+    let mut next = 0;
+    progress.set_length(settings.count as u64);
+    let missing = |kept: &[Vec<(usize, Demonstration)>; 2], target: Target| {
+        kept[target.index()].len() < shares[target.index()]
+    };
+    while Target::ALL.iter().any(|&target| missing(&kept, target)) {
+        let mut batch = Vec::new();
+        while batch.len() < settings.environments && next < limit {
+            if missing(&kept, target_of(next)) {
+                batch.push(Attempt::new(settings.seed, next, study));
+            }
+            next += 1;
+        }
+        if batch.is_empty() {
+            let target = Target::ALL
+                .into_iter()
+                .find(|&target| missing(&kept, target))
+                .expect("the loop runs while a target is missing demos");
+            let kept = kept[target.index()].len();
+            let failed = failures.iter().filter(|f| f.target == target).count();
+            return Err(DemosError::TooManyFailures {
+                target: target.name(),
+                kept,
+                wanted: shares[target.index()],
+                attempts: kept + failed,
+                failures: failure_counts(&failures),
+            });
+        }
+        let demos = run_batch(&sim, &mut batch, study)?;
+        for (attempt, demo) in batch.iter().zip(demos) {
+            if !missing(&kept, attempt.target) {
+                continue; // a surplus success or failure past the target's share
+            }
+            attempts += 1;
+            match judge(&demo, attempt.target, &criteria) {
+                Ok(_) => kept[attempt.target.index()].push((attempt.index, demo)),
+                Err(failure) => failures.push(FailedAttempt {
+                    index: attempt.index,
+                    target: attempt.target,
+                    mode: attempt.mode,
+                    failure,
+                }),
+            }
+        }
+        progress.set_position((kept[0].len() + kept[1].len()) as u64);
+        progress.set_message(format!("{attempts} attempts, {} failed", failures.len()));
+    }
+    let [left, right] = kept;
+    let mut demos: Vec<(usize, Demonstration)> = left.into_iter().chain(right).collect();
+    demos.sort_by_key(|(index, _)| *index);
+    Ok(Recorded {
+        demos: demos.into_iter().map(|(_, demo)| demo).collect(),
+        attempts,
+        failures,
+    })
+}
+
+/// Failures counted by kind, sorted by kind.
+pub fn failure_counts(failures: &[FailedAttempt]) -> BTreeMap<&'static str, usize> {
+    let mut counts = BTreeMap::new();
+    for failed in failures {
+        *counts.entry(failed.failure.kind()).or_default() += 1;
+    }
+    counts
+}
+
+fn target_of(index: usize) -> Target {
+    Target::ALL[index % 2]
+}
+
+/// One try at a demo, with the generator of everything random about it.
+struct Attempt {
+    index: usize,
+    target: Target,
+    mode: Mode,
+    reset_seed: u64,
+    rng: ChaCha8Rng,
+}
+
+impl Attempt {
+    fn new(seed: u64, index: usize, study: &Study) -> Self {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        rng.set_stream(index as u64);
+        let mode = Mode::draw(&study.demos.modes, &mut rng);
+        Self {
+            index,
+            target: target_of(index),
+            mode,
+            reset_seed: rng.random(),
+            rng,
+        }
+    }
+}
+
+/// Runs the attempts side by side, one per environment (the spare environments hold still),
+/// and records each until its script ends.
+fn run_batch(
+    sim: &MujocoSim,
+    batch: &mut [Attempt],
+    study: &Study,
+) -> Result<Vec<Demonstration>, EngineError> {
+    let environments = sim.environments();
+    let seeds: Vec<u64> = (0..environments)
+        .map(|env| batch.get(env).map_or(0, |attempt| attempt.reset_seed))
+        .collect();
+    let mut observation = sim.reset(&seeds)?;
+    let dt = study.scene.control_dt();
+    let scripts: Vec<Vec<[f64; 4]>> = (0..environments)
+        .map(|env| {
+            let start = Start {
+                ee_position: observation.ee_position[env],
+                blocks: observation.blocks[env],
+            };
+            match batch.get_mut(env) {
+                Some(attempt) => script(
+                    attempt.target,
+                    attempt.mode,
+                    &start,
+                    &study.demos,
+                    dt,
+                    &mut attempt.rng,
+                ),
+                None => {
+                    let [x, y, z] = start.ee_position;
+                    vec![[x, y, z, GRIPPER_OPEN]]
+                }
+            }
+        })
+        .collect();
+    let mut demos: Vec<Demonstration> = batch
+        .iter()
+        .map(|attempt| Demonstration {
+            target: attempt.target.name().to_string(),
+            mode: Some(attempt.mode.name().to_string()),
+            ee_position: Vec::new(),
+            gripper_opening: Vec::new(),
+            blocks: Vec::new(),
+            actions: Vec::new(),
+        })
+        .collect();
+    let longest = scripts[..batch.len()]
+        .iter()
+        .map(Vec::len)
+        .max()
+        .unwrap_or(0);
+    for step in 0..longest {
+        for (env, demo) in demos.iter_mut().enumerate() {
+            if let Some(&action) = scripts[env].get(step) {
+                push_row(demo, &observation, env, action);
+            }
+        }
+        let actions: Vec<[f64; 4]> = scripts
+            .iter()
+            .map(|script| script[step.min(script.len() - 1)])
+            .collect();
+        let targets: Vec<[f64; 3]> = actions.iter().map(|a| [a[0], a[1], a[2]]).collect();
+        let grippers: Vec<f64> = actions.iter().map(|a| a[3]).collect();
+        observation = sim.step(&targets, &grippers)?;
+    }
+    Ok(demos)
+}
+
+/// Appends what environment `env` observes and the action it is about to take.
+fn push_row(demo: &mut Demonstration, observation: &Observation, env: usize, action: [f64; 4]) {
+    demo.ee_position.push(observation.ee_position[env]);
+    demo.gripper_opening.push(observation.gripper_opening[env]);
+    demo.blocks.push(observation.blocks[env]);
+    demo.actions.push(action);
+}

@@ -1,0 +1,175 @@
+//! The `legible demos` stage: record the demos, write `dataset.hdf5`, draw
+//! `figures/dataset.png|svg`, and summarize.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use indicatif::ProgressBar;
+
+use super::outcome::Criteria;
+use super::record::{failure_counts, record};
+use super::summary::{DatasetSummary, Spread, summarize};
+use super::{DemosError, Mode};
+use crate::engine::{Dataset, MujocoSim, dataset};
+use crate::plot::{self, dataset_view::DatasetView};
+use crate::settings::Study;
+
+/// What the stage wrote and found.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct DemosReport {
+    pub dataset: PathBuf,
+    pub figures: [PathBuf; 2],
+    /// Attempts judged, and the failures among them by kind.
+    pub attempts: usize,
+    pub failures: BTreeMap<&'static str, usize>,
+    /// Failures by the mode of the failed attempt.
+    pub failures_by_mode: BTreeMap<&'static str, usize>,
+    /// Wall time of the recording (s).
+    pub recording_seconds: f64,
+    pub summary: DatasetSummary,
+}
+
+impl DemosReport {
+    pub fn failed(&self) -> usize {
+        self.failures.values().sum()
+    }
+
+    pub fn demos_per_second(&self) -> f64 {
+        self.summary.demos as f64 / self.recording_seconds
+    }
+}
+
+/// Records `study.demos.count` demos into `out/dataset.hdf5` and draws them into
+/// `out/figures/dataset.png|svg`.
+pub fn run(study: &Study, out: &Path, progress: &ProgressBar) -> Result<DemosReport, DemosError> {
+    let started = Instant::now();
+    let recorded = record(study, progress)?;
+    let recording_seconds = started.elapsed().as_secs_f64();
+    progress.finish_and_clear();
+
+    let dataset = Dataset {
+        demos: recorded.demos,
+        env_args: env_args(study)?,
+    };
+    let dataset_path = out.join("dataset.hdf5");
+    dataset::write(&dataset_path, &dataset)?;
+
+    let geometry = MujocoSim::load(&study.scene.mjcf, 1, study.scene.control_hz, 0.0)?
+        .scene_geometry(&[0.0; 7])?;
+    let figure = DatasetView {
+        demos: &dataset.demos,
+        geometry: &geometry,
+        title: format!("demonstrations from above: {} demos", dataset.demos.len()),
+    };
+    let figures = plot::save(&figure, &out.join("figures").join("dataset"))?;
+
+    let criteria = Criteria {
+        lift_m: study.scene.lift_m,
+        max_lift_step: study.scene.max_steps(),
+        other_block_shift_m: study.demos.other_block_shift_m,
+    };
+    let mut failures_by_mode = BTreeMap::new();
+    for failed in &recorded.failures {
+        *failures_by_mode.entry(failed.mode.name()).or_default() += 1;
+    }
+    Ok(DemosReport {
+        dataset: dataset_path,
+        figures,
+        attempts: recorded.attempts,
+        failures: failure_counts(&recorded.failures),
+        failures_by_mode,
+        recording_seconds,
+        summary: summarize(&dataset, &criteria, study.score.action_steps)?,
+    })
+}
+
+/// robomimic's `env_args`: the environment's name and type, and everything needed to
+/// recreate it (scene and controller settings), plus the demonstrator's settings.
+fn env_args(study: &Study) -> Result<serde_json::Value, DemosError> {
+    Ok(serde_json::json!({
+        "env_name": "block_reach",
+        "type": "legible.mujoco",
+        "env_kwargs": {
+            "scene": study.scene,
+            "controller": dataset::controller_settings()?,
+        },
+        "demos": study.demos,
+        "modes": Mode::ALL.map(Mode::name),
+        "legible_version": env!("CARGO_PKG_VERSION"),
+    }))
+}
+
+impl std::fmt::Display for DemosReport {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let summary = &self.summary;
+        let counts = |map: &BTreeMap<&str, usize>| {
+            map.iter()
+                .map(|(kind, count)| format!("{count} {kind}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        writeln!(
+            f,
+            "{} demos in {:.1} s ({:.2} demos/s); {} attempts, {} failed{}",
+            summary.demos,
+            self.recording_seconds,
+            self.demos_per_second(),
+            self.attempts,
+            self.failed(),
+            if self.failed() > 0 {
+                format!(
+                    " ({}; by mode: {})",
+                    counts(&self.failures),
+                    counts(&self.failures_by_mode)
+                )
+            } else {
+                String::new()
+            }
+        )?;
+        let spread = |s: &Spread, digits: usize| {
+            format!(
+                "{:.digits$} / {:.digits$} / {:.digits$}",
+                s.min, s.median, s.max
+            )
+        };
+        writeln!(
+            f,
+            "\n{:<12} {:>5}   {:<26} raw Eq. 8 legibility min / median / max",
+            "target", "demos", "steps min / median / max"
+        )?;
+        for (name, target) in &summary.targets {
+            writeln!(
+                f,
+                "{name:<12} {:>5}   {:<26} {}",
+                target.demos,
+                spread(&target.steps, 0),
+                spread(&target.legibility_raw, 3)
+            )?;
+        }
+        let names: Vec<&String> = summary.targets.keys().collect();
+        write!(f, "\n{:<9} {:>5}", "mode", "demos")?;
+        for name in &names {
+            write!(f, " {name:>12}")?;
+        }
+        writeln!(f, "   mid-way sideways swing (m) min / median / max")?;
+        for (mode, entry) in &summary.modes {
+            write!(f, "{mode:<9} {:>5}", entry.demos)?;
+            for name in &names {
+                write!(f, " {:>12}", entry.targets.get(*name).copied().unwrap_or(0))?;
+            }
+            let swing = entry
+                .midway_lateral_m
+                .as_ref()
+                .map_or("-".to_string(), |s| spread(s, 3));
+            writeln!(f, "   {swing}")?;
+        }
+        writeln!(f, "\nwrote {}", self.dataset.display())?;
+        write!(
+            f,
+            "wrote {}, {}",
+            self.figures[0].display(),
+            self.figures[1].display()
+        )
+    }
+}

@@ -1,0 +1,220 @@
+//! Demonstration datasets in robomimic's HDF5 layout (`python/dataset_hdf5.py`, h5py), with
+//! numpy arrays at the boundary:
+//!
+//! ```text
+//! data/                 attrs: total, env_args (JSON)
+//!   demo_N/             attrs: num_samples (T), target, mode
+//!     obs/robot0_eef_pos       (T, 3)  end-effector position (m)
+//!     obs/robot0_gripper_qpos  (T, 1)  gripper opening (m)
+//!     obs/object               (T, 6)  left then right block centre (m)
+//!     actions                  (T, 4)  end-effector position target (m), gripper command
+//! mask/<target>         names of the demos with that target
+//! ```
+//!
+//! Row t of `obs` is what the controller saw before action t. Files are written under a
+//! temporary name and renamed when complete. Files recorded elsewhere are read through a
+//! [`DatasetKeys`] mapping; every problem with a file is an [`EngineError`] naming the file,
+//! the demo and the key.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+use super::arrays::{self, Array};
+use super::interpreter::{import, with_python};
+use super::{EngineError, Vec3};
+use crate::files;
+use crate::settings::DatasetKeys;
+
+/// One demonstration, T control steps.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Demonstration {
+    /// Name of the target block (`block_left`, `block_right`).
+    pub target: String,
+    /// The path mode of a scripted demo (`direct`, `wide`, ...); `None` for recorded ones.
+    pub mode: Option<String>,
+    /// (T, 3) end-effector positions (m).
+    pub ee_position: Vec<Vec3>,
+    /// (T,) gripper openings (m).
+    pub gripper_opening: Vec<f64>,
+    /// (T, 2, 3) left and right block centres (m).
+    pub blocks: Vec<[Vec3; 2]>,
+    /// (T, 4) actions: end-effector position target (m), gripper command (−1 open, +1 closed).
+    pub actions: Vec<[f64; 4]>,
+}
+
+impl Demonstration {
+    /// T, the number of control steps.
+    pub fn steps(&self) -> usize {
+        self.actions.len()
+    }
+}
+
+/// A whole file: demos in order (`demo_0`, `demo_1`, ...) and the environment's description.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Dataset {
+    pub demos: Vec<Demonstration>,
+    /// `data.attrs["env_args"]`: scene and controller settings; `Null` if the file has none.
+    pub env_args: serde_json::Value,
+}
+
+/// Writes `dataset` to `path` (robomimic's key names, [`DatasetKeys::default`]), through a
+/// temporary file renamed into place; refuses non-finite values, naming demo and key.
+pub fn write(path: &Path, dataset: &Dataset) -> Result<(), EngineError> {
+    let keys = DatasetKeys::default();
+    let mut masks: BTreeMap<&str, Vec<usize>> = BTreeMap::new();
+    for (index, demo) in dataset.demos.iter().enumerate() {
+        masks.entry(&demo.target).or_default().push(index);
+    }
+    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(parent).map_err(|source| EngineError::Io {
+            path: parent.to_path_buf(),
+            source,
+        })?;
+    }
+    let temporary = files::temporary_path(path);
+    let env_args = dataset.env_args.to_string();
+    with_python("dataset_hdf5.write_dataset", |py| {
+        let demos = PyList::empty(py);
+        for demo in &dataset.demos {
+            let obs = PyDict::new(py);
+            obs.set_item(&keys.ee_position, arrays::matrix(py, &demo.ee_position)?)?;
+            let opening: Vec<[f64; 1]> = demo.gripper_opening.iter().map(|&g| [g]).collect();
+            obs.set_item(&keys.gripper_opening, arrays::matrix(py, &opening)?)?;
+            let blocks: Vec<[f64; 6]> = demo.blocks.iter().map(flatten_blocks).collect();
+            obs.set_item(&keys.blocks, arrays::matrix(py, &blocks)?)?;
+            let attrs = PyDict::new(py);
+            attrs.set_item(&keys.target_attribute, &demo.target)?;
+            if let Some(mode) = &demo.mode {
+                attrs.set_item("mode", mode)?;
+            }
+            let entry = PyDict::new(py);
+            entry.set_item("obs", obs)?;
+            entry.set_item("actions", arrays::matrix(py, &demo.actions)?)?;
+            entry.set_item("attrs", attrs)?;
+            demos.append(entry)?;
+        }
+        import(py, "dataset_hdf5")?.call_method1(
+            "write_dataset",
+            (
+                path.to_string_lossy().as_ref(),
+                demos,
+                env_args,
+                masks,
+                temporary.to_string_lossy().as_ref(),
+            ),
+        )?;
+        Ok(())
+    })
+}
+
+/// Reads every demo of a robomimic-layout file, finding each quantity where `keys` says.
+pub fn read(path: &Path, keys: &DatasetKeys) -> Result<Dataset, EngineError> {
+    let call = "dataset_hdf5.read_dataset";
+    let (raw, env_args) = with_python(call, |py| {
+        let obs_keys = PyDict::new(py);
+        obs_keys.set_item("ee_position", (&keys.ee_position, 3))?;
+        obs_keys.set_item("gripper_opening", (&keys.gripper_opening, 1))?;
+        obs_keys.set_item("blocks", (&keys.blocks, 6))?;
+        let result = import(py, "dataset_hdf5")?.call_method1(
+            "read_dataset",
+            (
+                path.to_string_lossy().as_ref(),
+                obs_keys,
+                (&keys.actions, 4),
+                &keys.target_attribute,
+                keys.target_masks.clone(),
+            ),
+        )?;
+        let mut demos = Vec::new();
+        for item in result.get_item(0)?.try_iter()? {
+            let item = item?;
+            let obs = item.get_item("obs")?;
+            demos.push(RawDemo {
+                target: item.get_item("target")?.extract()?,
+                mode: item.get_item("mode")?.extract()?,
+                ee_position: Array::extract(&obs.get_item("ee_position")?)?,
+                gripper_opening: Array::extract(&obs.get_item("gripper_opening")?)?,
+                blocks: Array::extract(&obs.get_item("blocks")?)?,
+                actions: Array::extract(&item.get_item("actions")?)?,
+            });
+        }
+        let env_args: Option<String> = result.get_item(1)?.extract()?;
+        Ok((demos, env_args))
+    })?;
+    let env_args = match env_args {
+        None => serde_json::Value::Null,
+        Some(text) => serde_json::from_str(&text).map_err(|error| EngineError::Input {
+            call: call.to_string(),
+            message: format!(
+                "{}: data.attrs[\"env_args\"] is not JSON: {error}",
+                path.display()
+            ),
+        })?,
+    };
+    let demos = raw
+        .into_iter()
+        .map(|demo| demo.convert(call))
+        .collect::<Result<_, _>>()?;
+    Ok(Dataset { demos, env_args })
+}
+
+/// A demo as numpy handed it over, before the shape checks.
+struct RawDemo {
+    target: String,
+    mode: Option<String>,
+    ee_position: Array,
+    gripper_opening: Array,
+    blocks: Array,
+    actions: Array,
+}
+
+impl RawDemo {
+    fn convert(self, call: &str) -> Result<Demonstration, EngineError> {
+        let steps = self.actions.shape.first().copied().unwrap_or(0);
+        let blocks: Vec<[f64; 6]> = self.blocks.expect_rows(call, steps)?;
+        Ok(Demonstration {
+            target: self.target,
+            mode: self.mode,
+            ee_position: self.ee_position.expect_rows(call, steps)?,
+            gripper_opening: self.gripper_opening.expect(call, &[steps, 1])?,
+            blocks: blocks.iter().map(unflatten_blocks).collect(),
+            actions: self.actions.expect_rows(call, steps)?,
+        })
+    }
+}
+
+fn flatten_blocks(blocks: &[Vec3; 2]) -> [f64; 6] {
+    let [left, right] = blocks;
+    [left[0], left[1], left[2], right[0], right[1], right[2]]
+}
+
+fn unflatten_blocks(row: &[f64; 6]) -> [Vec3; 2] {
+    [[row[0], row[1], row[2]], [row[3], row[4], row[5]]]
+}
+
+/// The constants of `mujoco_sim.BlockReachSim`'s task-space controller, for a dataset's
+/// `env_args`.
+pub fn controller_settings() -> Result<serde_json::Value, EngineError> {
+    with_python("mujoco_sim.BlockReachSim (controller constants)", |py| {
+        let class = import(py, "mujoco_sim")?.getattr("BlockReachSim")?;
+        let mut settings = serde_json::Map::new();
+        settings.insert(
+            "kind".into(),
+            "end-effector position, damped least squares, gripper held down".into(),
+        );
+        for (key, attribute) in [
+            ("max_step_m", "MAX_STEP"),
+            ("rotation_weight", "ROT_WEIGHT"),
+            ("damping", "DAMPING"),
+            ("null_space_gain", "NULL_GAIN"),
+            ("joint_limit_margin_rad", "LIMIT_MARGIN"),
+        ] {
+            let value: f64 = class.getattr(attribute)?.extract()?;
+            settings.insert(key.into(), value.into());
+        }
+        Ok(serde_json::Value::Object(settings))
+    })
+}

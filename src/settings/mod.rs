@@ -1,0 +1,130 @@
+//! The study file: one TOML per study (see `studies/README.md` for every key), read into
+//! [`Study`]. Every section has a `Default` for every field, so a study file names only what it
+//! changes; unknown keys are errors (a typo must not silently fall back to a default).
+//!
+//! Loading parses, deserializes, resolves paths relative to the file and then validates; every
+//! error names the file, the line and the dotted key (`studies/x.toml:12: demos.count: ...`).
+//!
+//! Adding a section is one field on [`Study`] (a type with `Default`, `Deserialize` and a
+//! `validate(&self, &mut Problems)` that reports keys relative to its table), plus its line in [`Study::validate`].
+
+mod dataset;
+mod demos;
+mod locate;
+mod problems;
+mod scene;
+mod score;
+
+use std::path::{Path, PathBuf};
+
+pub use dataset::DatasetKeys;
+pub use demos::{DemoModes, DemoSettings, ModeSettings};
+pub use problems::{Problem, Problems};
+pub use scene::SceneSettings;
+pub use score::ScoreSettings;
+
+/// A whole study file.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Study {
+    /// `[scene]`: the MJCF file and the simulation around it.
+    pub scene: SceneSettings,
+    /// `[demos]`: the scripted demonstrator.
+    pub demos: DemoSettings,
+    /// `[dataset]`: how to read a robomimic-layout HDF5 file.
+    pub dataset: DatasetKeys,
+    /// `[score]`: the paper's automatic legibility score.
+    pub score: ScoreSettings,
+}
+
+/// A study file that could not be used.
+#[derive(Debug, thiserror::Error)]
+pub enum SettingsError {
+    #[error("cannot read {path}: {source}")]
+    Read {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    /// Syntax errors, unknown keys, wrong types and invalid values, each located.
+    #[error("{}", .0.iter().map(ToString::to_string).collect::<Vec<_>>().join("\n"))]
+    Invalid(Vec<LocatedProblem>),
+}
+
+/// A [`Problem`] with the file and line it comes from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LocatedProblem {
+    pub path: PathBuf,
+    /// 1-based; `None` when the key is not in the file (an invalid default combination).
+    pub line: Option<usize>,
+    /// Dotted key, `demos.modes.wide.lateral_m`.
+    pub key: String,
+    pub message: String,
+}
+
+impl std::fmt::Display for LocatedProblem {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.line {
+            Some(line) => write!(
+                f,
+                "{}:{line}: {}: {}",
+                self.path.display(),
+                self.key,
+                self.message
+            ),
+            None => write!(
+                f,
+                "{}: {} (not set in the file; default): {}",
+                self.path.display(),
+                self.key,
+                self.message
+            ),
+        }
+    }
+}
+
+impl Study {
+    /// Reads, resolves and validates the study file at `path`.
+    pub fn load(path: &Path) -> Result<Self, SettingsError> {
+        let text = std::fs::read_to_string(path).map_err(|source| SettingsError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::parse(&text, path)
+    }
+
+    /// Parses `text` as the study file at `path` (relative paths inside resolve against its
+    /// folder) and validates it.
+    pub fn parse(text: &str, path: &Path) -> Result<Self, SettingsError> {
+        let locate = |problems: Vec<Problem>| {
+            SettingsError::Invalid(
+                problems
+                    .into_iter()
+                    .map(|problem| locate::locate(text, path, problem))
+                    .collect(),
+            )
+        };
+        let mut study: Study = toml::from_str(text).map_err(|error| {
+            SettingsError::Invalid(vec![locate::locate_parse_error(text, path, &error)])
+        })?;
+        let folder = path.parent().unwrap_or(Path::new(""));
+        study.scene.mjcf = folder.join(&study.scene.mjcf);
+        let problems = study.validate();
+        if problems.is_empty() {
+            Ok(study)
+        } else {
+            Err(locate(problems))
+        }
+    }
+
+    /// Every invalid value or combination, by dotted key.
+    pub fn validate(&self) -> Vec<Problem> {
+        let mut found = Vec::new();
+        let mut problems = Problems::new(&mut found);
+        self.scene.validate(&mut problems.section("scene"));
+        self.demos
+            .validate(&self.scene, &mut problems.section("demos"));
+        self.dataset.validate(&mut problems.section("dataset"));
+        self.score.validate(&mut problems.section("score"));
+        found
+    }
+}

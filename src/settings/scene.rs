@@ -1,0 +1,66 @@
+//! `[scene]`: the MJCF file both engines load, and the simulation around it.
+
+use std::path::PathBuf;
+
+use super::Problems;
+
+/// The scene and its episode settings.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SceneSettings {
+    /// The MJCF file, relative to the study file (resolved to a full path on load).
+    pub mjcf: PathBuf,
+    /// Control rate (Hz): one end-effector target per control step; the rate demos are
+    /// recorded at and policies act at.
+    pub control_hz: f64,
+    /// Block positions are jittered by up to ± this in x and y at each reset (m).
+    pub jitter_m: f64,
+    /// Episode time limit (s): a lift after it is a failure.
+    pub t_max_s: f64,
+    /// Success: the target block lifted at least this far above its start (m).
+    pub lift_m: f64,
+}
+
+impl Default for SceneSettings {
+    fn default() -> Self {
+        Self {
+            mjcf: PathBuf::from("scenes/block_reach.xml"),
+            control_hz: 20.0,
+            jitter_m: 0.02,
+            t_max_s: 10.0,
+            lift_m: 0.04,
+        }
+    }
+}
+
+/// Half the gap between the two blocks' nearest faces at their nominal poses (m): a larger
+/// jitter could make the blocks overlap.
+const MAX_JITTER_M: f64 = 0.075;
+
+impl SceneSettings {
+    /// Control step (s).
+    pub fn control_dt(&self) -> f64 {
+        1.0 / self.control_hz
+    }
+
+    /// The episode time limit in control steps.
+    pub fn max_steps(&self) -> usize {
+        (self.t_max_s * self.control_hz).floor() as usize
+    }
+
+    pub fn validate(&self, problems: &mut Problems) {
+        problems.positive("control_hz", self.control_hz);
+        problems.positive("t_max_s", self.t_max_s);
+        problems.positive("lift_m", self.lift_m);
+        problems.non_negative("jitter_m", self.jitter_m);
+        if self.jitter_m >= MAX_JITTER_M {
+            problems.invalid(
+                "jitter_m",
+                format!("must be below {MAX_JITTER_M} m, or the blocks can overlap"),
+            );
+        }
+        if self.mjcf.as_os_str().is_empty() {
+            problems.invalid("mjcf", "must name an MJCF file");
+        }
+    }
+}
