@@ -23,6 +23,7 @@ pub mod bench;
 pub mod cli;
 pub mod demos;
 pub mod engine;
+pub mod eval;
 pub mod files;
 pub mod legibility;
 pub mod oracle;

@@ -21,13 +21,18 @@ fn scene() -> PathBuf {
 
 /// The scene's blocks at rest (studies/scenes/block_reach.xml).
 const BLOCKS: [[f64; 3]; 2] = [[0.55, 0.10, 0.025], [0.55, -0.10, 0.025]];
+const PREGRASP_HEIGHT_M: f64 = 0.10;
+
+fn goals(blocks: [[f64; 3]; 2]) -> [[f64; 3]; 2] {
+    blocks.map(|b| pregrasp(b, PREGRASP_HEIGHT_M))
+}
 
 /// The left-block problem and its predictable trajectory.
 fn left_problem(arm: &Arc<DrakeArm>, settings: &OracleSettings) -> (LegibleReach, Vec<Joints>) {
     let (lower, upper) = arm.joint_limits().unwrap();
     let goals: Vec<[f64; 3]> = BLOCKS
         .iter()
-        .map(|b| pregrasp(*b, settings.pregrasp_height_m))
+        .map(|b| pregrasp(*b, PREGRASP_HEIGHT_M))
         .collect();
     let initial = predictable_trajectory(
         arm,
@@ -129,7 +134,7 @@ fn every_gradient_matches_central_differences() {
 fn the_optimized_plan_is_more_legible_and_keeps_every_constraint() {
     let arm = Arc::new(DrakeArm::load(&scene()).unwrap());
     let settings = OracleSettings::default();
-    let plan = plan_reach(&arm, BLOCKS, 0, &settings).unwrap();
+    let plan = plan_reach(&arm, goals(BLOCKS), 0, &settings).unwrap();
     let outcome = &plan.outcome;
     eprintln!(
         "EXP status {:?} L {:.5} pred {:.5} iters {} secs {:.2}",
@@ -179,7 +184,7 @@ fn a_budget_below_the_straight_path_is_infeasible() {
         budget: 0.9,
         ..OracleSettings::default()
     };
-    let plan = plan_reach(&arm, BLOCKS, 1, &settings).unwrap();
+    let plan = plan_reach(&arm, goals(BLOCKS), 1, &settings).unwrap();
     assert_eq!(plan.outcome.status, PlanStatus::Infeasible);
     assert!(plan.outcome.violations.budget > 0.0);
 }
@@ -188,7 +193,7 @@ fn a_budget_below_the_straight_path_is_infeasible() {
 fn an_unreachable_target_is_a_status() {
     let arm = Arc::new(DrakeArm::load(&scene()).unwrap());
     let far = [[3.0, 0.1, 0.025], [3.0, -0.1, 0.025]];
-    let plan = plan_reach(&arm, far, 0, &OracleSettings::default()).unwrap();
+    let plan = plan_reach(&arm, goals(far), 0, &OracleSettings::default()).unwrap();
     assert_eq!(plan.outcome.status, PlanStatus::Unreachable);
 }
 

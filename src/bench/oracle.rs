@@ -36,6 +36,7 @@ pub struct BenchRow {
 pub fn bench_oracle(
     arm: Arc<DrakeArm>,
     settings: &OracleSettings,
+    pregrasp_height_m: f64,
     target: usize,
     repeats: usize,
 ) -> Result<Vec<BenchRow>, EngineError> {
@@ -44,7 +45,7 @@ pub fn bench_oracle(
     let blocks = arm.block_positions()?;
     let goals: Vec<_> = blocks
         .iter()
-        .map(|b| pregrasp(*b, settings.pregrasp_height_m))
+        .map(|b| pregrasp(*b, pregrasp_height_m))
         .collect();
     let initial = predictable_trajectory(
         &arm,

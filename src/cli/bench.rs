@@ -25,7 +25,8 @@ pub fn oracle(
         waypoints: waypoints.unwrap_or(defaults.waypoints),
         ..defaults
     };
-    let rows = bench_oracle(arm, &settings, target, repeats.max(1))?;
+    let pregrasp_height_m = crate::settings::DemoSettings::default().pregrasp_height_m;
+    let rows = bench_oracle(arm, &settings, pregrasp_height_m, target, repeats.max(1))?;
     if json {
         println!("{}", serde_json::to_string_pretty(&rows)?);
     } else {

@@ -3,6 +3,7 @@
 mod bench;
 mod demos;
 mod doctor;
+mod plan;
 mod scene;
 
 use std::path::PathBuf;
@@ -28,6 +29,15 @@ pub struct Cli {
 pub enum Command {
     /// Python, libpython, drake / mujoco / torch versions, and whether each engine loads.
     Doctor,
+    /// Plan the most legible reach of STUDY's scene to one block: DIR/plan.json, DIR/plan.png|svg,
+    /// and the plan executed once in MuJoCo, DIR/rollouts/oracle.jsonl.
+    Plan {
+        study: PathBuf,
+        #[arg(long, value_parser = ["left", "right"])]
+        target: String,
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Run peers side by side on the same problem and print medians and ratios.
     #[command(subcommand)]
     Bench(BenchCommand),
@@ -100,6 +110,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             tolerance,
         }) => scene::check(&file, configurations, seed, tolerance, cli.json),
         Command::Scene(SceneCommand::Show { file, out }) => scene::show(&file, &out, cli.json),
+        Command::Plan { study, target, out } => plan::run(&study, &target, &out, cli.json),
         Command::Bench(BenchCommand::Oracle {
             scene,
             target,

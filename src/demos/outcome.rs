@@ -15,6 +15,18 @@ pub struct Criteria {
     pub other_block_shift_m: f64,
 }
 
+impl Criteria {
+    /// The study's success rule: `scene.lift_m` within `scene.t_max_s`, the other block within
+    /// `demos.other_block_shift_m`.
+    pub fn of(study: &crate::settings::Study) -> Self {
+        Self {
+            lift_m: study.scene.lift_m,
+            max_lift_step: study.scene.max_steps(),
+            other_block_shift_m: study.demos.other_block_shift_m,
+        }
+    }
+}
+
 /// Why a demo was dropped.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Failure {

@@ -60,11 +60,7 @@ pub fn record(study: &Study, progress: &ProgressBar) -> Result<Recorded, DemosEr
         scene.control_hz,
         scene.jitter_m,
     )?;
-    let criteria = Criteria {
-        lift_m: scene.lift_m,
-        max_lift_step: scene.max_steps(),
-        other_block_shift_m: settings.other_block_shift_m,
-    };
+    let criteria = Criteria::of(study);
     let shares = shares(settings.count);
     let limit = MAX_ATTEMPTS_PER_DEMO * settings.count;
     let mut kept: [Vec<(usize, Demonstration)>; 2] = Default::default();
@@ -233,7 +229,7 @@ fn run_batch(
 }
 
 /// Appends what environment `env` observes and the action it is about to take.
-fn push_row(demo: &mut Demonstration, observation: &Observation, env: usize, action: [f64; 4]) {
+pub fn push_row(demo: &mut Demonstration, observation: &Observation, env: usize, action: [f64; 4]) {
     demo.ee_position.push(observation.ee_position[env]);
     demo.gripper_opening.push(observation.gripper_opening[env]);
     demo.blocks.push(observation.blocks[env]);

@@ -87,10 +87,7 @@ pub fn script(
         rng,
     );
     let block = start.blocks[target.index()];
-    let above = |height: f64| [block[0], block[1], block[2] + height];
-    let pregrasp = above(settings.pregrasp_height_m);
-    let grasp = above(settings.grasp_height_m);
-    let lifted = above(settings.grasp_height_m + settings.lift_height_m);
+    let pregrasp = [block[0], block[1], block[2] + settings.pregrasp_height_m];
     let across = away_from(
         start.ee_position,
         block,
@@ -113,6 +110,21 @@ pub fn script(
         });
         act(point, GRIPPER_OPEN);
     }
+    actions.extend(grasp_and_lift(block, settings, control_dt));
+    actions
+}
+
+/// The actions `(T, 4)` that follow the reach, for demos and the oracle alike: from the
+/// pre-grasp pose above `block` descend to the grasp pose, close, lift, hold.
+pub fn grasp_and_lift(block: Vec3, settings: &DemoSettings, control_dt: f64) -> Vec<[f64; 4]> {
+    let above = |height: f64| [block[0], block[1], block[2] + height];
+    let pregrasp = above(settings.pregrasp_height_m);
+    let grasp = above(settings.grasp_height_m);
+    let lifted = above(settings.grasp_height_m + settings.lift_height_m);
+    let mut actions = Vec::new();
+    let mut act = |position: Vec3, gripper: f64| {
+        actions.push([position[0], position[1], position[2], gripper]);
+    };
     for u in minimum_jerk_steps(steps_of(settings.descend_s, control_dt)) {
         act(lerp(pregrasp, grasp, u), GRIPPER_OPEN);
     }

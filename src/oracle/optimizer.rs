@@ -29,8 +29,8 @@ use std::time::Instant;
 use super::outcome::{IterationRecord, PlanOutcome, PlanStatus};
 use super::problem::{Evaluation, LegibleReach};
 use super::qp::{CscMatrix, QpProblem, QpSettings, QpSolver, QpStatus, chomp_metric};
-use super::settings::OracleSettings;
 use crate::engine::{EngineError, Joints};
+use crate::settings::OracleSettings;
 
 /// Weight κ of the home-posture pull (1/rad²).
 pub const POSTURE_WEIGHT: f64 = 1e-3;

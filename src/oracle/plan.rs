@@ -10,9 +10,9 @@ use super::initial_guess::predictable_trajectory;
 use super::optimizer::optimize;
 use super::outcome::{PlanOutcome, PlanStatus};
 use super::problem::LegibleReach;
-use super::settings::OracleSettings;
 use crate::engine::{DrakeArm, EngineError, Vec3};
 use crate::legibility::{ObserverModel, legibility, predictability_cost};
+use crate::settings::OracleSettings;
 
 /// The two blocks' names, in the order of the goal list.
 pub const BLOCK_NAMES: [&str; 2] = ["left", "right"];
@@ -34,23 +34,30 @@ pub struct Plan {
     pub outcome: PlanOutcome,
 }
 
-/// Plans the most legible reach to `blocks[target]`'s pre-grasp pose.
+/// Plans the most legible reach to `goals[target]`, the goals being the blocks' pre-grasp
+/// poses (see [`pregrasp`]).
 pub fn plan_reach(
     arm: &Arc<DrakeArm>,
-    blocks: [Vec3; 2],
+    goals: [Vec3; 2],
     target: usize,
     settings: &OracleSettings,
 ) -> Result<Plan, EngineError> {
-    settings.validate().map_err(|error| EngineError::Input {
-        call: "plan".into(),
-        message: error.to_string(),
-    })?;
+    let mut problems = Vec::new();
+    settings.validate(&mut crate::settings::Problems::new(&mut problems));
+    if !problems.is_empty() {
+        let message = problems
+            .iter()
+            .map(|p| format!("oracle.{}: {}", p.key, p.message))
+            .collect::<Vec<_>>()
+            .join("; ");
+        return Err(EngineError::Input {
+            call: "plan".into(),
+            message,
+        });
+    }
     let home = arm.home()?;
     let (lower, upper) = arm.joint_limits()?;
-    let goals: Vec<Vec3> = blocks
-        .iter()
-        .map(|b| pregrasp(*b, settings.pregrasp_height_m))
-        .collect();
+    let goals = goals.to_vec();
     let observer = ObserverModel {
         rationality: settings.observer_rationality,
         priors: vec![1.0; goals.len()],

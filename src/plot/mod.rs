@@ -38,10 +38,11 @@ fn register_fonts() {
     });
 }
 
-/// Tick labels with one decimal, without the "-0.0" that rounding a tiny negative gives.
+/// Tick labels in metres with two decimals, without the "-0.00" that rounding a tiny
+/// negative gives.
 pub fn tick_label(value: &f64) -> String {
-    let rounded = (value * 10.0).round() / 10.0;
-    format!("{:.1}", if rounded == 0.0 { 0.0 } else { rounded })
+    let rounded = (value * 100.0).round() / 100.0;
+    format!("{:.2}", if rounded == 0.0 { 0.0 } else { rounded })
 }
 
 /// Draws a figure on any backend. Implementors draw on the given root area.

@@ -11,6 +11,7 @@
 mod dataset;
 mod demos;
 mod locate;
+mod oracle;
 mod problems;
 mod scene;
 mod score;
@@ -19,6 +20,7 @@ use std::path::{Path, PathBuf};
 
 pub use dataset::DatasetKeys;
 pub use demos::{DemoModes, DemoSettings, ModeSettings};
+pub use oracle::{FiniteDifference, OracleSettings, QpBackend};
 pub use problems::{Problem, Problems};
 pub use scene::SceneSettings;
 pub use score::ScoreSettings;
@@ -35,6 +37,8 @@ pub struct Study {
     pub dataset: DatasetKeys,
     /// `[score]`: the paper's automatic legibility score.
     pub score: ScoreSettings,
+    /// `[oracle]`: the legible-motion optimizer.
+    pub oracle: OracleSettings,
 }
 
 /// A study file that could not be used.
@@ -125,6 +129,7 @@ impl Study {
             .validate(&self.scene, &mut problems.section("demos"));
         self.dataset.validate(&mut problems.section("dataset"));
         self.score.validate(&mut problems.section("score"));
+        self.oracle.validate(&mut problems.section("oracle"));
         found
     }
 }

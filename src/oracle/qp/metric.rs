@@ -1,27 +1,13 @@
 //! CHOMP's finite-difference metric A = KᵀK, the quadratic term of every covariant step.
 
-use serde::{Deserialize, Serialize};
-
 use crate::oracle::qp::CscMatrix;
+pub use crate::settings::FiniteDifference;
 
-/// Which finite difference K takes of the trajectory.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum FiniteDifference {
-    /// ξ_{t+1} − ξ_t
-    #[default]
-    Velocity,
-    /// ξ_{t+1} − 2ξ_t + ξ_{t−1}, starting at rest (ξ_{−1} = ξ_0)
-    Acceleration,
-}
-
-impl FiniteDifference {
-    /// Stencil c with `K[r][r − i] = c[i]`: row r of K acts on free waypoints r, r−1, ….
-    fn stencil(self) -> &'static [f64] {
-        match self {
-            Self::Velocity => &[1.0, -1.0],
-            Self::Acceleration => &[1.0, -2.0, 1.0],
-        }
+/// Stencil c with K[r][r − i] = c[i]: row r of K acts on free waypoints r, r−1, ….
+fn stencil(difference: FiniteDifference) -> &'static [f64] {
+    match difference {
+        FiniteDifference::Velocity => &[1.0, -1.0],
+        FiniteDifference::Acceleration => &[1.0, -2.0, 1.0],
     }
 }
 
@@ -46,7 +32,7 @@ impl FiniteDifference {
 /// K is unit lower triangular, so A is positive definite. Divide by Δt² (velocity) or Δt⁴
 /// (acceleration) for physical units; the step size η of `½ η Δᵀ A Δ` scales it anyway.
 pub fn chomp_metric(waypoints: usize, dims: usize, difference: FiniteDifference) -> CscMatrix {
-    let c = difference.stencil();
+    let c = stencil(difference);
     let band = c.len() - 1;
     // A[a][b], a ≤ b, d = b − a: Σ_k c[k] c[k + d] over the rows r = b + k < T that K has.
     let entry = |a: usize, b: usize| -> f64 {

@@ -1,31 +1,12 @@
 //! Backend choice, settings, status and the solve entry points.
 
-use std::fmt;
 use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
 use crate::oracle::qp::stack::Buffers;
 use crate::oracle::qp::{QpError, QpProblem, clarabel_backend, osqp_backend};
-
-/// Which solver runs the QP. In TOML: `"clarabel"` (interior point, the default) or `"osqp"`
-/// (ADMM).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum QpBackend {
-    #[default]
-    Clarabel,
-    Osqp,
-}
-
-impl fmt::Display for QpBackend {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            Self::Clarabel => "clarabel",
-            Self::Osqp => "osqp",
-        })
-    }
-}
+pub use crate::settings::QpBackend;
 
 /// Solver settings; every field has a default, so a TOML table may name only some.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]

@@ -1,8 +1,10 @@
-//! The oracle's settings: one struct, a default for every field, a `validate` step.
+//! `[oracle]`: how the legible plan is posed and solved (`src/oracle/`).
+
+use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
-use super::qp::{FiniteDifference, QpBackend};
+use super::Problems;
 use crate::legibility::DEFAULT_RATIONALITY;
 
 /// How the legible plan is posed and solved. Units in the names.
@@ -17,8 +19,6 @@ pub struct OracleSettings {
     pub budget: f64,
     /// λ of the observer model (s/m²).
     pub observer_rationality: f64,
-    /// Height of the pre-grasp pose above a block's centre (m): the goals G* and G⁻.
-    pub pregrasp_height_m: f64,
     /// Clearance every collision pair must keep (m).
     pub collision_margin_m: f64,
     /// Pairs farther than this are left out of an iteration's QP (m).
@@ -46,7 +46,6 @@ impl Default for OracleSettings {
             duration_secs: 2.0,
             budget: 1.5,
             observer_rationality: DEFAULT_RATIONALITY,
-            pregrasp_height_m: 0.10,
             collision_margin_m: 0.01,
             collision_window_m: 0.10,
             metric: FiniteDifference::Acceleration,
@@ -60,61 +59,64 @@ impl Default for OracleSettings {
     }
 }
 
-/// A setting out of its range, named.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("oracle setting {key} = {value}: {requirement}")]
-pub struct SettingError {
-    pub key: &'static str,
-    pub value: String,
-    pub requirement: &'static str,
-}
-
 impl OracleSettings {
-    pub fn validate(&self) -> Result<(), SettingError> {
-        let positive = [
+    pub fn validate(&self, problems: &mut Problems) {
+        for (key, value) in [
             ("duration_secs", self.duration_secs),
+            ("budget", self.budget),
             ("observer_rationality", self.observer_rationality),
             ("collision_window_m", self.collision_window_m),
             ("initial_step_cost", self.initial_step_cost),
             ("max_joint_step_rad", self.max_joint_step_rad),
             ("relative_tolerance", self.relative_tolerance),
             ("penalty", self.penalty),
-            ("budget", self.budget),
-        ];
-        for (key, value) in positive {
-            if !(value > 0.0 && value.is_finite()) {
-                return Err(SettingError {
-                    key,
-                    value: value.to_string(),
-                    requirement: "must be positive",
-                });
-            }
+        ] {
+            problems.positive(key, value);
         }
-        let counts = [
-            ("waypoints", self.waypoints, 2),
-            ("max_iterations", self.max_iterations, 1),
-        ];
-        for (key, value, least) in counts {
-            if value < least {
-                return Err(SettingError {
-                    key,
-                    value: value.to_string(),
-                    requirement: "too small (waypoints ≥ 2, max_iterations ≥ 1)",
-                });
-            }
+        problems.non_negative("collision_margin_m", self.collision_margin_m);
+        if self.waypoints < 2 {
+            problems.invalid("waypoints", "must be at least 2");
         }
-        if !(self.collision_margin_m >= 0.0 && self.collision_margin_m < self.collision_window_m) {
-            return Err(SettingError {
-                key: "collision_margin_m",
-                value: self.collision_margin_m.to_string(),
-                requirement: "must be ≥ 0 and below collision_window_m",
-            });
+        if self.max_iterations == 0 {
+            problems.invalid("max_iterations", "must be at least 1");
         }
-        Ok(())
+        if self.collision_margin_m >= self.collision_window_m {
+            problems.invalid("collision_margin_m", "must be below collision_window_m");
+        }
     }
 
     /// Time between waypoints (s).
     pub fn dt_secs(&self) -> f64 {
         self.duration_secs / self.waypoints as f64
+    }
+}
+
+/// Which finite difference K takes of the trajectory.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FiniteDifference {
+    /// ξ_{t+1} − ξ_t
+    #[default]
+    Velocity,
+    /// ξ_{t+1} − 2ξ_t + ξ_{t−1}, starting at rest (ξ_{−1} = ξ_0)
+    Acceleration,
+}
+
+/// Which solver runs the QP. In TOML: `"clarabel"` (interior point, the default) or `"osqp"`
+/// (ADMM).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum QpBackend {
+    #[default]
+    Clarabel,
+    Osqp,
+}
+
+impl fmt::Display for QpBackend {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Self::Clarabel => "clarabel",
+            Self::Osqp => "osqp",
+        })
     }
 }
