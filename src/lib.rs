@@ -31,3 +31,4 @@ pub mod plot;
 pub mod scene;
 pub mod settings;
 pub mod stats;
+pub mod study;

@@ -5,6 +5,7 @@ mod demos;
 mod doctor;
 mod plan;
 mod scene;
+mod study;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -29,6 +30,18 @@ pub struct Cli {
 pub enum Command {
     /// Python, libpython, drake / mujoco / torch versions, and whether each engine loads.
     Doctor,
+    /// Run a whole study: demos, oracle plans, rollouts of every arm over the same seeds,
+    /// statistics, figures and tables, in one run directory (reused where still valid).
+    Study {
+        #[arg(default_value = "studies/block_reach.toml")]
+        study: PathBuf,
+        /// The run directory (default runs/<study>/full, or runs/<study>/quick).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Smoke profile: a few demos, a few seeds.
+        #[arg(long)]
+        quick: bool,
+    },
     /// Plan the most legible reach of STUDY's scene to one block: DIR/plan.json, DIR/plan.png|svg,
     /// and the plan executed once in MuJoCo, DIR/rollouts/oracle.jsonl.
     Plan {
@@ -110,6 +123,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             tolerance,
         }) => scene::check(&file, configurations, seed, tolerance, cli.json),
         Command::Scene(SceneCommand::Show { file, out }) => scene::show(&file, &out, cli.json),
+        Command::Study { study, out, quick } => study::run(&study, out, quick, cli.quiet, cli.json),
         Command::Plan { study, target, out } => plan::run(&study, &target, &out, cli.json),
         Command::Bench(BenchCommand::Oracle {
             scene,

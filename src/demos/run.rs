@@ -64,11 +64,7 @@ pub fn run(study: &Study, out: &Path, progress: &ProgressBar) -> Result<DemosRep
     };
     let figures = plot::save(&figure, &out.join("figures").join("dataset"))?;
 
-    let criteria = Criteria {
-        lift_m: study.scene.lift_m,
-        max_lift_step: study.scene.max_steps(),
-        other_block_shift_m: study.demos.other_block_shift_m,
-    };
+    let criteria = Criteria::of(study);
     let mut failures_by_mode = BTreeMap::new();
     for failed in &recorded.failures {
         *failures_by_mode.entry(failed.mode.name()).or_default() += 1;

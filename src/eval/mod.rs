@@ -2,6 +2,7 @@
 //! learned policies are all scored by the same Eq. 8 code (`legibility::block_reach_score`).
 
 pub mod episode;
-pub mod oracle;
+pub mod open_loop;
+pub mod schedule;
 
 pub use episode::Episode;

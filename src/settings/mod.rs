@@ -10,6 +10,7 @@
 
 mod dataset;
 mod demos;
+mod evaluation;
 mod locate;
 mod oracle;
 mod problems;
@@ -20,6 +21,7 @@ use std::path::{Path, PathBuf};
 
 pub use dataset::DatasetKeys;
 pub use demos::{DemoModes, DemoSettings, ModeSettings};
+pub use evaluation::EvaluationSettings;
 pub use oracle::{FiniteDifference, OracleSettings, QpBackend};
 pub use problems::{Problem, Problems};
 pub use scene::SceneSettings;
@@ -39,6 +41,8 @@ pub struct Study {
     pub score: ScoreSettings,
     /// `[oracle]`: the legible-motion optimizer.
     pub oracle: OracleSettings,
+    /// `[evaluation]`: the episodes every arm is scored on.
+    pub evaluation: EvaluationSettings,
 }
 
 /// A study file that could not be used.
@@ -130,6 +134,8 @@ impl Study {
         self.dataset.validate(&mut problems.section("dataset"));
         self.score.validate(&mut problems.section("score"));
         self.oracle.validate(&mut problems.section("oracle"));
+        self.evaluation
+            .validate(&mut problems.section("evaluation"));
         found
     }
 }

@@ -1,0 +1,124 @@
+//! Open-loop arms: a fixed reach — the oracle's joint trajectory, or a demonstration's recorded
+//! end-effector targets (`dataset-best`, the paper's oracle) — executed in MuJoCo, followed by
+//! the same descend–close–lift as every demo at the block's actual position, each recorded and
+//! scored as an [`Episode`] like any policy rollout.
+
+use crate::demos::outcome::Criteria;
+use crate::demos::record::push_row;
+use crate::demos::script::{GRIPPER_OPEN, grasp_and_lift};
+use crate::demos::task::Target;
+use crate::engine::{Demonstration, EngineError, Joints, MujocoSim};
+use crate::legibility::ScoreNormalization;
+use crate::settings::Study;
+
+use super::Episode;
+use super::episode::EpisodeContext;
+
+/// The reach before the grasp.
+#[derive(Debug, Clone, Copy)]
+pub enum Reach<'a> {
+    /// Joint targets, one per control step after the start (the oracle's plan without its
+    /// first waypoint, the home pose the environments reset to).
+    Joints(&'a [Joints]),
+    /// End-effector targets and gripper commands, one per control step (a demo's transit).
+    Actions(&'a [[f64; 4]]),
+}
+
+/// Executes `reach` in every environment of `sim`, one reset seed each (block jitter), then
+/// grasps and lifts `target` where it lies. Returns one recording per environment: rows of
+/// (observation, action), as the demos are recorded.
+pub fn execute_reach(
+    sim: &MujocoSim,
+    reach: Reach<'_>,
+    target: Target,
+    seeds: &[u64],
+    study: &Study,
+) -> Result<Vec<Demonstration>, EngineError> {
+    let n = sim.environments();
+    let mut observation = sim.reset(seeds)?;
+    let mut recordings: Vec<Demonstration> = (0..n)
+        .map(|_| Demonstration {
+            target: target.name().to_string(),
+            mode: None,
+            ee_position: Vec::new(),
+            gripper_opening: Vec::new(),
+            blocks: Vec::new(),
+            actions: Vec::new(),
+        })
+        .collect();
+    let steps = match reach {
+        Reach::Joints(path) => path.len(),
+        Reach::Actions(actions) => actions.len(),
+    };
+    for step in 0..steps {
+        let before = observation.clone();
+        let actions: Vec<[f64; 4]> = match reach {
+            Reach::Joints(path) => {
+                observation = sim.step_joints(&vec![path[step]; n], &vec![GRIPPER_OPEN; n])?;
+                // The recorded action: where the end effector was sent, read off after the step.
+                observation
+                    .ee_position
+                    .iter()
+                    .map(|&[x, y, z]| [x, y, z, GRIPPER_OPEN])
+                    .collect()
+            }
+            Reach::Actions(script) => {
+                let action = script[step];
+                observation = sim.step(
+                    &vec![[action[0], action[1], action[2]]; n],
+                    &vec![action[3]; n],
+                )?;
+                vec![action; n]
+            }
+        };
+        for (env, recording) in recordings.iter_mut().enumerate() {
+            push_row(recording, &before, env, actions[env]);
+        }
+    }
+    let dt = study.scene.control_dt();
+    let scripts: Vec<Vec<[f64; 4]>> = (0..n)
+        .map(|env| grasp_and_lift(observation.blocks[env][target.index()], &study.demos, dt))
+        .collect();
+    for step in 0..scripts[0].len() {
+        let actions: Vec<[f64; 4]> = scripts.iter().map(|script| script[step]).collect();
+        for (env, recording) in recordings.iter_mut().enumerate() {
+            push_row(recording, &observation, env, actions[env]);
+        }
+        let targets: Vec<[f64; 3]> = actions.iter().map(|a| [a[0], a[1], a[2]]).collect();
+        let grippers: Vec<f64> = actions.iter().map(|a| a[3]).collect();
+        observation = sim.step(&targets, &grippers)?;
+    }
+    Ok(recordings)
+}
+
+/// Recordings judged and scored as episodes of `arm`, one per seed.
+pub fn episodes(
+    arm: &str,
+    recordings: &[Demonstration],
+    target: Target,
+    seeds: &[u64],
+    study: &Study,
+    normalization: Option<&ScoreNormalization>,
+    settings: &serde_json::Value,
+) -> Vec<Episode> {
+    let criteria = Criteria::of(study);
+    recordings
+        .iter()
+        .zip(seeds)
+        .map(|(recording, &seed)| {
+            Episode::from_recording(
+                recording,
+                target,
+                EpisodeContext {
+                    arm,
+                    seed,
+                    control_dt: study.scene.control_dt(),
+                    criteria: &criteria,
+                    action_steps: study.score.action_steps,
+                    normalization,
+                    settings: settings.clone(),
+                },
+            )
+        })
+        .collect()
+}

@@ -1,0 +1,248 @@
+//! The arms of a study that need no training: the dataset's own demos (the reference row), the
+//! oracle's plans executed over the study's episodes, and `dataset-best` (the paper's oracle:
+//! the most legible demo per target, replayed).
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use indicatif::ProgressBar;
+
+use super::StudyError;
+use crate::demos::outcome::Criteria;
+use crate::demos::script::grasp_and_lift;
+use crate::demos::task::Target;
+use crate::engine::{Demonstration, Joints, MujocoSim};
+use crate::eval::Episode;
+use crate::eval::episode::EpisodeContext;
+use crate::eval::open_loop::{Reach, episodes, execute_reach};
+use crate::eval::schedule::{episode_specs, seeds_for};
+use crate::files::write_atomic;
+use crate::legibility::ScoreNormalization;
+use crate::oracle::run::write_plan;
+use crate::settings::Study;
+
+/// The stages in the order a study runs them (for the overall progress bar).
+pub const STAGES: [&str; 4] = [
+    "demos",
+    "oracle",
+    "rollouts-oracle",
+    "rollouts-dataset-best",
+];
+
+/// The stage that writes `rollouts/<arm>.jsonl`.
+pub fn rollout_stage(arm: &str) -> &'static str {
+    match arm {
+        "oracle" => STAGES[2],
+        _ => STAGES[3],
+    }
+}
+
+/// The demos scored as episodes of the `dataset` arm (seed = demo index), and Eq. 8's
+/// normalization per target fitted on the successful ones (the paper: min and max over the
+/// training data), with which their `legibility` is filled in.
+pub fn dataset_episodes(
+    demos: &[Demonstration],
+    study: &Study,
+) -> Result<(Vec<Episode>, BTreeMap<String, ScoreNormalization>), StudyError> {
+    let criteria = Criteria::of(study);
+    let mut scored = Vec::with_capacity(demos.len());
+    for (index, demo) in demos.iter().enumerate() {
+        let target = Target::from_name(&demo.target).ok_or_else(|| StudyError::Corrupt {
+            path: PathBuf::from("dataset.hdf5"),
+            message: format!("demo {index} has the unknown target {:?}", demo.target),
+        })?;
+        let context = EpisodeContext {
+            arm: "dataset",
+            seed: index as u64,
+            control_dt: study.scene.control_dt(),
+            criteria: &criteria,
+            action_steps: study.score.action_steps,
+            normalization: None,
+            settings: serde_json::Value::Null,
+        };
+        scored.push(Episode::from_recording(demo, target, context));
+    }
+    let mut normalization = BTreeMap::new();
+    for target in Target::ALL {
+        let raw: Vec<f64> = scored
+            .iter()
+            .filter(|e| e.success && e.target == target.name())
+            .map(|e| e.legibility_raw)
+            .collect();
+        let fitted = ScoreNormalization::fit(&raw).ok_or_else(|| StudyError::Corrupt {
+            path: PathBuf::from("dataset.hdf5"),
+            message: format!(
+                "no spread of Eq. 8 scores among the successful demos of {} to normalize by",
+                target.name()
+            ),
+        })?;
+        normalization.insert(target.name().to_string(), fitted);
+    }
+    for episode in &mut scored {
+        episode.legibility = Some(normalization[&episode.target].normalize(episode.legibility_raw));
+    }
+    Ok((scored, normalization))
+}
+
+/// `oracle/plan_left.json`, `oracle/plan_right.json`.
+pub fn plan_paths(run_dir: &Path) -> [PathBuf; 2] {
+    Target::ALL.map(|target| {
+        run_dir
+            .join("oracle")
+            .join(format!("plan_{}.json", short(target)))
+    })
+}
+
+fn short(target: Target) -> &'static str {
+    target.name().trim_start_matches("block_")
+}
+
+/// Plans both targets (files of [`plan_paths`], figures `figures/plan_<target>`).
+pub fn plan_both(study: &Study, run_dir: &Path, bar: &ProgressBar) -> Result<(), StudyError> {
+    for (target, path) in Target::ALL.into_iter().zip(plan_paths(run_dir)) {
+        bar.set_message(target.name());
+        let figure = run_dir
+            .join("figures")
+            .join(format!("plan_{}", short(target)));
+        write_plan(study, target, &path, &figure)?;
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    Ok(())
+}
+
+/// The joint path of a written plan.
+fn read_joint_path(path: &Path) -> Result<Vec<Joints>, StudyError> {
+    let corrupt = |message: String| StudyError::Corrupt {
+        path: path.to_path_buf(),
+        message,
+    };
+    let text = std::fs::read_to_string(path).map_err(|error| corrupt(error.to_string()))?;
+    let plan: serde_json::Value =
+        serde_json::from_str(&text).map_err(|error| corrupt(error.to_string()))?;
+    serde_json::from_value(plan["joint_path"].clone())
+        .map_err(|error| corrupt(format!("joint_path: {error}")))
+}
+
+/// The oracle's plans executed over the study's episodes (each target's plan in that target's
+/// episodes, block jitter per seed), in seed order.
+pub fn oracle_rollouts(
+    study: &Study,
+    plan_paths: &[PathBuf; 2],
+    normalization: &BTreeMap<String, ScoreNormalization>,
+) -> Result<Vec<Episode>, StudyError> {
+    let settings = serde_json::to_value(&study.oracle).unwrap_or_default();
+    let mut all = Vec::new();
+    for (target, path) in Target::ALL.into_iter().zip(plan_paths) {
+        let joint_path = read_joint_path(path)?;
+        if joint_path.len() < 2 {
+            // No plan (unreachable target): nothing to execute; the plan file says why.
+            continue;
+        }
+        all.extend(run_open_loop(
+            study,
+            "oracle",
+            Reach::Joints(&joint_path[1..]),
+            target,
+            normalization,
+            &settings,
+        )?);
+    }
+    all.sort_by_key(|episode| episode.seed);
+    Ok(all)
+}
+
+/// The most legible successful demo of each target (highest raw Eq. 8), its reach replayed
+/// over the study's episodes, then the grasp at each episode's block.
+pub fn dataset_best_rollouts(
+    study: &Study,
+    demos: &[Demonstration],
+    scored: &[Episode],
+    normalization: &BTreeMap<String, ScoreNormalization>,
+) -> Result<Vec<Episode>, StudyError> {
+    let tail = grasp_and_lift([0.0; 3], &study.demos, study.scene.control_dt()).len();
+    let mut all = Vec::new();
+    for target in Target::ALL {
+        let best = scored
+            .iter()
+            .enumerate()
+            .filter(|(_, e)| e.success && e.target == target.name())
+            .max_by(|a, b| a.1.legibility_raw.total_cmp(&b.1.legibility_raw))
+            .map(|(index, _)| index);
+        let Some(best) = best else { continue };
+        let actions = &demos[best].actions;
+        let reach = &actions[..actions.len().saturating_sub(tail)];
+        let settings =
+            serde_json::json!({ "demo": best, "legibility_raw": scored[best].legibility_raw });
+        all.extend(run_open_loop(
+            study,
+            "dataset-best",
+            Reach::Actions(reach),
+            target,
+            normalization,
+            &settings,
+        )?);
+    }
+    all.sort_by_key(|episode| episode.seed);
+    Ok(all)
+}
+
+/// `reach` run in one environment per episode of `target`.
+fn run_open_loop(
+    study: &Study,
+    arm: &str,
+    reach: Reach<'_>,
+    target: Target,
+    normalization: &BTreeMap<String, ScoreNormalization>,
+    settings: &serde_json::Value,
+) -> Result<Vec<Episode>, StudyError> {
+    let seeds = seeds_for(&episode_specs(&study.evaluation), target);
+    if seeds.is_empty() {
+        return Ok(Vec::new());
+    }
+    let sim = MujocoSim::load(
+        &study.scene.mjcf,
+        seeds.len(),
+        study.scene.control_hz,
+        study.scene.jitter_m,
+    )?;
+    let recordings = execute_reach(&sim, reach, target, &seeds, study)?;
+    Ok(episodes(
+        arm,
+        &recordings,
+        target,
+        &seeds,
+        study,
+        normalization.get(target.name()),
+        settings,
+    ))
+}
+
+/// `rollouts/<arm>.jsonl`: one episode a line, written atomically.
+pub fn write_episodes(path: &Path, episodes: &[Episode]) -> Result<(), StudyError> {
+    let mut text = String::new();
+    for episode in episodes {
+        text += &serde_json::to_string(episode).map_err(|error| StudyError::Corrupt {
+            path: path.to_path_buf(),
+            message: error.to_string(),
+        })?;
+        text.push('\n');
+    }
+    Ok(write_atomic(path, text.as_bytes())?)
+}
+
+/// Reads `rollouts/<arm>.jsonl` back.
+pub fn read_episodes(path: &Path) -> Result<Vec<Episode>, StudyError> {
+    let corrupt = |message: String| StudyError::Corrupt {
+        path: path.to_path_buf(),
+        message,
+    };
+    let text = std::fs::read_to_string(path).map_err(|error| corrupt(error.to_string()))?;
+    text.lines()
+        .enumerate()
+        .map(|(line, json)| {
+            serde_json::from_str(json)
+                .map_err(|error| corrupt(format!("line {}: {error}", line + 1)))
+        })
+        .collect()
+}
