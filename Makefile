@@ -17,11 +17,9 @@ LEGIBLE := target/release/legible
 build:
 	cargo build --release
 
-# Until `legible study` exists (issue 6), the main job is the foundation end to end.
 study: build
 	$(LEGIBLE) doctor
-	$(LEGIBLE) scene check studies/scenes/block_reach.xml
-	$(LEGIBLE) scene show studies/scenes/block_reach.xml --out runs/block_reach/scene
+	$(LEGIBLE) study studies/block_reach.toml
 
 test:
 	cargo test --release

@@ -111,7 +111,12 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
             path: study.scene.mjcf.clone(),
             message: format!("cannot read the scene: {error}"),
         })?;
-    let scene_key = key_of(&(&study.scene, scene_text));
+    // Keyed by content, not by path: the same scene moved elsewhere is the same scene.
+    let scene_settings = crate::settings::SceneSettings {
+        mjcf: PathBuf::new(),
+        ..study.scene.clone()
+    };
+    let scene_key = key_of(&(&scene_settings, scene_text));
 
     // Demonstrations.
     let demos_key = key_of(&(&scene_key, &study.demos));

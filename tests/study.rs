@@ -1,0 +1,153 @@
+//! `legible study --quick` end to end (slow-ish: about 10 s): every file of the run layout
+//! that exists so far, stage reuse, and the written scores recomputed from the written paths.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use legible::eval::Episode;
+use legible::legibility::block_reach_score;
+
+fn legible() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_legible"))
+}
+
+fn study_file() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/block_reach.toml")
+}
+
+fn run_quick(out: &Path, study: &Path) -> serde_json::Value {
+    let output = legible()
+        .args(["study", "--quick", "--json", "--out"])
+        .arg(out)
+        .arg(study)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    serde_json::from_slice(&output.stdout).unwrap()
+}
+
+fn episodes(path: &Path) -> Vec<Episode> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .map(|line| serde_json::from_str(line).unwrap())
+        .collect()
+}
+
+#[test]
+fn a_quick_study_writes_its_files_and_reuses_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let first = run_quick(&out, &study_file());
+    assert!(first["reused"].as_array().unwrap().is_empty());
+    for file in [
+        "config.toml",
+        "dataset.hdf5",
+        "oracle/plan_left.json",
+        "oracle/plan_right.json",
+        "rollouts/oracle.jsonl",
+        "rollouts/dataset-best.jsonl",
+        "figures/dataset.png",
+        "figures/plan_left.svg",
+    ] {
+        assert!(out.join(file).is_file(), "{file} missing");
+    }
+    // The rollout lines: DESIGN.md's fields, and Eq. 8 recomputed from the written path.
+    for arm in ["oracle", "dataset-best"] {
+        let written = episodes(&out.join("rollouts").join(format!("{arm}.jsonl")));
+        assert_eq!(written.len(), 4, "{arm}: one line per seed");
+        let line: serde_json::Value = serde_json::from_str(
+            std::fs::read_to_string(out.join("rollouts").join(format!("{arm}.jsonl")))
+                .unwrap()
+                .lines()
+                .next()
+                .unwrap(),
+        )
+        .unwrap();
+        for field in [
+            "arm",
+            "seed",
+            "target",
+            "goal",
+            "opposing_goal",
+            "ee_path",
+            "control_dt",
+            "success",
+            "success_step",
+            "legibility_raw",
+            "legibility",
+            "settings",
+        ] {
+            assert!(line.get(field).is_some(), "{arm}: no field {field}");
+        }
+        for episode in &written {
+            assert_eq!(episode.arm, arm);
+            let recomputed = block_reach_score(
+                &episode.ee_path,
+                episode.opposing_goal,
+                episode.success_step,
+                8,
+            );
+            assert!((recomputed - episode.legibility_raw).abs() < 1e-12);
+            assert!(episode.legibility.is_some());
+        }
+    }
+    // The plan file: DESIGN.md's plan fields.
+    let plan: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("oracle/plan_left.json")).unwrap())
+            .unwrap();
+    for field in [
+        "target",
+        "goals",
+        "joint_path",
+        "ee_path",
+        "duration",
+        "observer_rationality",
+        "legibility",
+        "predictable_legibility",
+        "predictability_cost",
+        "budget",
+        "status",
+        "iterations",
+        "seconds",
+        "max_violation",
+    ] {
+        assert!(plan.get(field).is_some(), "plan has no field {field}");
+    }
+
+    // A second run reuses every stage.
+    let second = run_quick(&out, &study_file());
+    assert_eq!(second["reused"].as_array().unwrap().len(), 4, "{second}");
+
+    // A changed evaluation setting reruns only the rollouts.
+    let text = std::fs::read_to_string(study_file()).unwrap();
+    let changed = text.replace("first_seed = 0", "first_seed = 100").replace(
+        "mjcf = \"scenes/block_reach.xml\"",
+        &format!(
+            "mjcf = \"{}\"",
+            Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("studies/scenes/block_reach.xml")
+                .display()
+        ),
+    );
+    let changed_file = dir.path().join("block_reach.toml");
+    std::fs::write(&changed_file, changed).unwrap();
+    let third = run_quick(&out, &changed_file);
+    let reused: Vec<&str> = third["reused"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect();
+    assert_eq!(reused, ["demos", "oracle"], "{third}");
+    let seeds: Vec<u64> = episodes(&out.join("rollouts/oracle.jsonl"))
+        .iter()
+        .map(|e| e.seed)
+        .collect();
+    assert!(seeds.iter().all(|&seed| seed >= 100), "{seeds:?}");
+}
