@@ -22,12 +22,14 @@
 pub mod bench;
 pub mod cli;
 pub mod demos;
+pub mod diffusion;
 pub mod engine;
 pub mod eval;
 pub mod files;
 pub mod legibility;
 pub mod oracle;
 pub mod plot;
+pub mod report;
 pub mod scene;
 pub mod settings;
 pub mod stats;

@@ -6,6 +6,7 @@ mod doctor;
 mod plan;
 mod scene;
 mod study;
+mod train;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -42,6 +43,13 @@ pub enum Command {
         #[arg(long)]
         quick: bool,
     },
+    /// Redo a run's statistics, figures and tables from its files; --publish copies the figures
+    /// to figures/ and regenerates paper/README.md.
+    Report {
+        run: PathBuf,
+        #[arg(long)]
+        publish: bool,
+    },
     /// Plan the most legible reach of STUDY's scene to one block: DIR/plan.json, DIR/plan.png|svg,
     /// and the plan executed once in MuJoCo, DIR/rollouts/oracle.jsonl.
     Plan {
@@ -50,6 +58,18 @@ pub enum Command {
         target: String,
         #[arg(long)]
         out: PathBuf,
+    },
+    /// Train the goal-conditioned diffusion policy of STUDY on a robomimic-layout dataset:
+    /// DIR/checkpoint.safetensors (weights, EMA, normalizer, settings, training state).
+    Train {
+        study: PathBuf,
+        #[arg(long)]
+        dataset: PathBuf,
+        #[arg(long)]
+        out: PathBuf,
+        /// Continue the run in DIR from its last checkpoint (after an interruption).
+        #[arg(long)]
+        resume: bool,
     },
     /// Run peers side by side on the same problem and print medians and ratios.
     #[command(subcommand)]
@@ -124,6 +144,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         }) => scene::check(&file, configurations, seed, tolerance, cli.json),
         Command::Scene(SceneCommand::Show { file, out }) => scene::show(&file, &out, cli.json),
         Command::Study { study, out, quick } => study::run(&study, out, quick, cli.quiet, cli.json),
+        Command::Report { run, publish } => study::report(&run, publish, cli.json),
         Command::Plan { study, target, out } => plan::run(&study, &target, &out, cli.json),
         Command::Bench(BenchCommand::Oracle {
             scene,
@@ -137,5 +158,11 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             demos,
             seed,
         } => demos::run(&study, &out, demos, seed, cli.quiet, cli.json),
+        Command::Train {
+            study,
+            dataset,
+            out,
+            resume,
+        } => train::run(&study, &dataset, &out, resume, cli.quiet, cli.json),
     }
 }

@@ -3,7 +3,9 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use crate::study::{StudyOptions, run_study};
+use crate::report::publish::publish;
+use crate::settings::Study;
+use crate::study::{StudyOptions, report_run, run_study};
 
 pub fn run(
     file: &Path,
@@ -27,6 +29,32 @@ pub fn run(
     } else {
         println!("{summary}");
         println!("run directory: {}", run.run_dir.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+pub fn report(run_dir: &Path, publish_it: bool, json: bool) -> anyhow::Result<ExitCode> {
+    let results = report_run(run_dir)?;
+    let mut written = vec![run_dir.join("results.json")];
+    if publish_it {
+        let study = Study::load(&run_dir.join("config.toml"))?;
+        written.extend(publish(
+            run_dir,
+            Path::new(env!("CARGO_MANIFEST_DIR")),
+            &study,
+            &results,
+        )?);
+    }
+    if json {
+        println!(
+            "{}",
+            serde_json::json!({ "results": results, "written": written })
+        );
+    } else {
+        println!("{}", serde_json::to_string_pretty(&results.arms)?);
+        for path in written {
+            println!("wrote {}", path.display());
+        }
     }
     Ok(ExitCode::SUCCESS)
 }

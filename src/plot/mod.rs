@@ -2,9 +2,13 @@
 //! and written both as PNG (bitmap backend, text with the embedded DejaVu Sans, no system
 //! fonts) and as SVG (for the paper), each written atomically.
 
+pub mod band_view;
+pub mod bars_view;
 pub mod dataset_view;
 pub mod geometry;
+pub mod histogram_view;
 pub mod plan_view;
+pub mod rollouts_view;
 pub mod scene_view;
 
 use std::path::{Path, PathBuf};

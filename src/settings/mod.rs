@@ -16,6 +16,7 @@ mod oracle;
 mod problems;
 mod scene;
 mod score;
+mod training;
 
 use std::path::{Path, PathBuf};
 
@@ -26,6 +27,7 @@ pub use oracle::{FiniteDifference, OracleSettings, QpBackend};
 pub use problems::{Problem, Problems};
 pub use scene::SceneSettings;
 pub use score::ScoreSettings;
+pub use training::TrainingSettings;
 
 /// A whole study file.
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -43,6 +45,8 @@ pub struct Study {
     pub oracle: OracleSettings,
     /// `[evaluation]`: the episodes every arm is scored on.
     pub evaluation: EvaluationSettings,
+    /// `[training]`: the learned arms' network, schedule and optimizer.
+    pub training: TrainingSettings,
 }
 
 /// A study file that could not be used.
@@ -133,6 +137,8 @@ impl Study {
             .validate(&self.scene, &mut problems.section("demos"));
         self.dataset.validate(&mut problems.section("dataset"));
         self.score.validate(&mut problems.section("score"));
+        self.training
+            .validate(&self.score, &mut problems.section("training"));
         self.oracle.validate(&mut problems.section("oracle"));
         self.evaluation
             .validate(&mut problems.section("evaluation"));

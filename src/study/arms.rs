@@ -111,8 +111,11 @@ pub fn plan_both(study: &Study, run_dir: &Path, bar: &ProgressBar) -> Result<(),
     Ok(())
 }
 
-/// The joint path of a written plan.
-fn read_joint_path(path: &Path) -> Result<Vec<Joints>, StudyError> {
+/// One field of a written plan file (`joint_path`, `ee_path`, ...).
+pub fn read_plan_field<T: serde::de::DeserializeOwned>(
+    path: &Path,
+    field: &str,
+) -> Result<T, StudyError> {
     let corrupt = |message: String| StudyError::Corrupt {
         path: path.to_path_buf(),
         message,
@@ -120,8 +123,8 @@ fn read_joint_path(path: &Path) -> Result<Vec<Joints>, StudyError> {
     let text = std::fs::read_to_string(path).map_err(|error| corrupt(error.to_string()))?;
     let plan: serde_json::Value =
         serde_json::from_str(&text).map_err(|error| corrupt(error.to_string()))?;
-    serde_json::from_value(plan["joint_path"].clone())
-        .map_err(|error| corrupt(format!("joint_path: {error}")))
+    serde_json::from_value(plan[field].clone())
+        .map_err(|error| corrupt(format!("{field}: {error}")))
 }
 
 /// The oracle's plans executed over the study's episodes (each target's plan in that target's
@@ -134,7 +137,7 @@ pub fn oracle_rollouts(
     let settings = serde_json::to_value(&study.oracle).unwrap_or_default();
     let mut all = Vec::new();
     for (target, path) in Target::ALL.into_iter().zip(plan_paths) {
-        let joint_path = read_joint_path(path)?;
+        let joint_path: Vec<Joints> = read_plan_field(path, "joint_path")?;
         if joint_path.len() < 2 {
             // No plan (unreachable target): nothing to execute; the plan file says why.
             continue;

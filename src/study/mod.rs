@@ -15,9 +15,13 @@ use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 
 use self::stage::{Stage, key_of};
 use crate::demos::DemosError;
+use crate::demos::task::Target;
+use crate::engine::Vec3;
 use crate::engine::{EngineError, dataset};
 use crate::eval::Episode;
 use crate::files::{WriteError, write_atomic};
+use crate::legibility::{ObserverModel, ScoreNormalization};
+use crate::report::{FigureInputs, compute_results, write_figures, write_results, write_tables};
 use crate::settings::{SettingsError, Study};
 
 /// A study that could not run to the end.
@@ -72,6 +76,13 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
     if options.quick {
         quick_profile(&mut study);
     }
+    // config.toml records the scene by absolute path, so `legible report RUN` finds it from
+    // the run directory.
+    study.scene.mjcf =
+        std::fs::canonicalize(&study.scene.mjcf).map_err(|error| StudyError::Corrupt {
+            path: study.scene.mjcf.clone(),
+            message: format!("cannot find the scene: {error}"),
+        })?;
     let name = path
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
@@ -190,11 +201,74 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
             .insert(arm.to_string(), arms::read_episodes(&file)?);
     }
     run.episodes.insert("dataset".into(), dataset_episodes);
+
+    // Metrics, statistics, figures, tables: always redone (seconds), from the files above.
+    overall.set_message("report");
+    let started = Instant::now();
+    report(
+        &run_dir,
+        &study,
+        &run.episodes,
+        &normalization,
+        &dataset.demos,
+        run.seconds_per_stage.clone(),
+    )?;
+    run.seconds_per_stage
+        .insert("report".into(), started.elapsed().as_secs_f64());
     overall.finish_and_clear();
     Ok(run)
 }
 
-/// Runs `body` unless `stage` is done; records its wall time and marks it done.
+/// `results.json`, `figures/` and `tables/` of a run from its episodes (DESIGN.md). The
+/// bootstrap's generator is seeded with `evaluation.first_seed`, so the same run gives the same
+/// `results.json` byte for byte.
+pub fn report(
+    run_dir: &Path,
+    study: &Study,
+    episodes: &BTreeMap<String, Vec<Episode>>,
+    normalization: &BTreeMap<String, ScoreNormalization>,
+    demos: &[crate::engine::Demonstration],
+    seconds_per_stage: BTreeMap<String, f64>,
+) -> Result<crate::report::Results, StudyError> {
+    use rand::SeedableRng;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(study.evaluation.first_seed);
+    let results = compute_results(
+        episodes,
+        normalization,
+        seconds_per_stage,
+        study.evaluation.bootstrap_resamples,
+        &mut rng,
+    );
+    write_results(&run_dir.join("results.json"), &results)?;
+    let mut oracle_paths = BTreeMap::new();
+    for (target, path) in Target::ALL.into_iter().zip(arms::plan_paths(run_dir)) {
+        oracle_paths.insert(
+            target.name().to_string(),
+            arms::read_plan_field::<Vec<Vec3>>(&path, "ee_path")?,
+        );
+    }
+    let blocks = crate::engine::DrakeArm::load(&study.scene.mjcf)?.block_positions()?;
+    let observer = ObserverModel {
+        rationality: study.oracle.observer_rationality,
+        priors: vec![1.0, 1.0],
+    };
+    let inputs = FigureInputs {
+        episodes,
+        results: &results,
+        demos,
+        oracle_paths: &oracle_paths,
+        blocks,
+        control_dt: study.scene.control_dt(),
+        observer: &observer,
+        pregrasp_height_m: study.demos.pregrasp_height_m,
+    };
+    write_figures(run_dir, &inputs)?;
+    write_tables(run_dir, &results)?;
+    Ok(results)
+}
+
+/// Runs `body` unless `stage` is done and marks it done; records its wall time (for a reused
+/// stage, the time it took when it ran).
 fn timed(
     run: &mut StudyRun,
     overall: &ProgressBar,
@@ -202,15 +276,21 @@ fn timed(
     body: impl FnOnce() -> Result<(), StudyError>,
 ) -> Result<(), StudyError> {
     overall.set_message(stage.name);
-    if stage.is_done() {
-        run.reused.push(stage.name);
-    } else {
-        let started = Instant::now();
-        body()?;
-        stage.mark_done()?;
-        run.seconds_per_stage
-            .insert(stage.name.to_string(), started.elapsed().as_secs_f64());
-    }
+    let seconds = match stage.done_in() {
+        Some(seconds) => {
+            run.reused.push(stage.name);
+            seconds
+        }
+        None => {
+            let started = Instant::now();
+            body()?;
+            let seconds = started.elapsed().as_secs_f64();
+            stage.mark_done(seconds)?;
+            seconds
+        }
+    };
+    run.seconds_per_stage
+        .insert(stage.name.to_string(), seconds);
     overall.inc(1);
     Ok(())
 }
@@ -257,10 +337,55 @@ pub fn summary_table(run: &StudyRun) -> String {
         );
     }
     for (stage, seconds) in &run.seconds_per_stage {
-        text += &format!("stage {stage}: {seconds:.1} s\n");
+        let reused = if run.reused.contains(&stage.as_str()) {
+            " (reused)"
+        } else {
+            ""
+        };
+        text += &format!("stage {stage}: {seconds:.1} s{reused}\n");
     }
     if !run.reused.is_empty() {
         text += &format!("reused: {}\n", run.reused.join(", "));
     }
     text
+}
+
+/// `legible report RUN`: the report stage again from a run directory's files (its
+/// `config.toml`, `dataset.hdf5`, `oracle/` and every `rollouts/*.jsonl`); the time per stage is
+/// kept from the run's `results.json`.
+pub fn report_run(run_dir: &Path) -> Result<crate::report::Results, StudyError> {
+    let study = Study::load(&run_dir.join("config.toml"))?;
+    let dataset = dataset::read(&run_dir.join("dataset.hdf5"), &study.dataset)?;
+    let (dataset_episodes, normalization) = arms::dataset_episodes(&dataset.demos, &study)?;
+    let mut episodes = BTreeMap::from([("dataset".to_string(), dataset_episodes)]);
+    let rollouts = run_dir.join("rollouts");
+    let entries = std::fs::read_dir(&rollouts).map_err(|error| StudyError::Corrupt {
+        path: rollouts.clone(),
+        message: error.to_string(),
+    })?;
+    let mut files: Vec<PathBuf> = entries
+        .filter_map(|entry| entry.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "jsonl"))
+        .collect();
+    files.sort();
+    for file in files {
+        let arm = file
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        episodes.insert(arm, arms::read_episodes(&file)?);
+    }
+    let seconds_per_stage = std::fs::read_to_string(run_dir.join("results.json"))
+        .ok()
+        .and_then(|text| serde_json::from_str::<crate::report::Results>(&text).ok())
+        .map(|results| results.seconds_per_stage)
+        .unwrap_or_default();
+    report(
+        run_dir,
+        &study,
+        &episodes,
+        &normalization,
+        &dataset.demos,
+        seconds_per_stage,
+    )
 }

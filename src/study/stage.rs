@@ -39,15 +39,18 @@ impl Stage {
         }
     }
 
-    /// Whether the stage's outputs are complete and were made with these settings.
-    pub fn is_done(&self) -> bool {
-        std::fs::read_to_string(&self.stamp).is_ok_and(|stamp| stamp == self.key)
-            && self.outputs.iter().all(|path| path.exists())
+    /// If the stage's outputs are complete and were made with these settings: the seconds the
+    /// stage took when it made them.
+    pub fn done_in(&self) -> Option<f64> {
+        let stamp = std::fs::read_to_string(&self.stamp).ok()?;
+        let (key, seconds) = stamp.split_once('\n')?;
+        let complete = key == self.key && self.outputs.iter().all(|path| path.exists());
+        complete.then(|| seconds.trim().parse().ok()).flatten()
     }
 
-    /// Records that the outputs are complete.
-    pub fn mark_done(&self) -> Result<(), WriteError> {
-        write_atomic(&self.stamp, self.key.as_bytes())
+    /// Records that the outputs are complete, made in `seconds`.
+    pub fn mark_done(&self, seconds: f64) -> Result<(), WriteError> {
+        write_atomic(&self.stamp, format!("{}\n{seconds}\n", self.key).as_bytes())
     }
 }
 
@@ -60,15 +63,15 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let output = dir.path().join("out.txt");
         let stage = Stage::new(dir.path(), "demo", key_of(&("a", 1)), vec![output.clone()]);
-        assert!(!stage.is_done());
+        assert_eq!(stage.done_in(), None);
         std::fs::write(&output, "x").unwrap();
-        assert!(!stage.is_done(), "no stamp yet");
-        stage.mark_done().unwrap();
-        assert!(stage.is_done());
+        assert_eq!(stage.done_in(), None, "no stamp yet");
+        stage.mark_done(1.5).unwrap();
+        assert_eq!(stage.done_in(), Some(1.5));
         let changed = Stage::new(dir.path(), "demo", key_of(&("a", 2)), vec![output.clone()]);
-        assert!(!changed.is_done(), "another key");
+        assert_eq!(changed.done_in(), None, "another key");
         std::fs::remove_file(&output).unwrap();
-        assert!(!stage.is_done(), "an output is missing");
+        assert_eq!(stage.done_in(), None, "an output is missing");
         assert_eq!(key_of(&("a", 1)).len(), 64);
     }
 }

@@ -1,0 +1,232 @@
+"""Tests of diffusion_reference, and the golden files the Rust tests (tests/diffusion.rs) compare
+against:
+
+- tests/data/unet_golden.safetensors: a tiny ConditionalUnet1D in float64 with seeded, perturbed
+  weights (`param.<state_dict name>`), inputs, its output and the gradient of a scalar loss
+  with respect to every parameter (`grad.<name>`) and to the input sample;
+- tests/data/scheduler_golden.safetensors: the squaredcos_cap_v2 schedule, the fixed_small
+  posterior variance, DDPM and DDIM reverse steps, from the formulas written out here
+  (independently of diffusion_reference and of the Rust code).
+
+Each file is written when missing or when LEGIBLE_REGENERATE_GOLDEN=1; otherwise the test checks
+that the committed file is what this code produces.
+"""
+
+import json
+import math
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+
+import diffusion_reference as ref
+
+DATA = Path(__file__).resolve().parent.parent / "tests" / "data"
+REGENERATE = os.environ.get("LEGIBLE_REGENERATE_GOLDEN") == "1"
+
+# The tiny network of the golden file: three levels, n_groups 4 (the final block keeps 8).
+GOLDEN_CONFIG = {"input_dim": 4, "global_cond_dim": 6, "diffusion_step_embed_dim": 8,
+                 "down_dims": [8, 8, 16], "kernel_size": 3, "n_groups": 4,
+                 "batch": 3, "horizon": 16}
+
+
+def check_or_write(path: Path, tensors: dict) -> None:
+    """Writes `tensors` to `path` when missing or regenerating, else compares to the file."""
+    if REGENERATE or not path.exists():
+        path.parent.mkdir(parents=True, exist_ok=True)
+        ref.save_safetensors(str(path), tensors)
+        return
+    stored = ref.load_safetensors(str(path))
+    assert sorted(stored) == sorted(tensors)
+    for name, value in tensors.items():
+        value = value.detach().numpy() if isinstance(value, torch.Tensor) else value
+        np.testing.assert_allclose(stored[name], value, rtol=1e-12, atol=1e-14, err_msg=name)
+
+
+def small_network(**overrides):
+    arguments = dict(input_dim=4, global_cond_dim=40, diffusion_step_embed_dim=64,
+                     down_dims=(64, 128, 256), kernel_size=5, n_groups=8)
+    arguments.update(overrides)
+    return ref.ConditionalUnet1D(**arguments)
+
+
+def test_parameter_names_are_diffusion_policys_state_dict_names():
+    names = set(small_network().state_dict())
+    for name in ["diffusion_step_encoder.1.weight", "diffusion_step_encoder.3.bias",
+                 "down_modules.0.0.blocks.0.block.0.weight",
+                 "down_modules.0.0.blocks.0.block.1.weight",
+                 "down_modules.0.0.blocks.1.block.1.bias",
+                 "down_modules.0.0.cond_encoder.1.weight",
+                 "down_modules.0.0.residual_conv.weight", "down_modules.1.2.conv.weight",
+                 "mid_modules.1.cond_encoder.1.bias", "up_modules.0.0.residual_conv.weight",
+                 "up_modules.1.2.conv.weight", "final_conv.0.block.0.weight",
+                 "final_conv.0.block.1.weight", "final_conv.1.weight"]:
+        assert name in names, name
+    # The deepest down level has no Downsample; blocks of equal widths no residual conv.
+    assert not any(n.startswith("down_modules.2.2.") for n in names)
+    assert "down_modules.0.1.residual_conv.weight" not in names
+    # FiLM: the condition predicts a scale and a bias per channel.
+    shapes = {k: tuple(v.shape) for k, v in small_network().state_dict().items()}
+    assert shapes["down_modules.0.0.cond_encoder.1.weight"] == (128, 64 + 40)
+    assert shapes["up_modules.0.0.blocks.0.block.0.weight"] == (128, 512, 5)
+    assert shapes["up_modules.0.2.conv.weight"] == (128, 128, 4)
+
+
+def test_the_network_maps_chunks_to_chunks_of_the_same_shape():
+    torch.manual_seed(0)
+    network = small_network()
+    sample = torch.randn(5, 16, 4)
+    out = network(sample, torch.tensor([0, 1, 50, 98, 99]), torch.randn(5, 40))
+    assert out.shape == (5, 16, 4)
+    assert torch.isfinite(out).all()
+
+
+@pytest.fixture
+def float64():
+    """torch's default dtype float64 for one test (the step embedding follows it, as upstream)."""
+    previous = torch.get_default_dtype()
+    torch.set_default_dtype(torch.float64)
+    yield
+    torch.set_default_dtype(previous)
+
+
+def test_sinusoidal_embedding_matches_its_formula(float64):
+    steps = torch.tensor([0, 3, 77])
+    embedding = ref.SinusoidalPosEmb(8)(steps)
+    frequencies = [10000 ** (-i / 3) for i in range(4)]
+    expected = [[math.sin(k * f) for f in frequencies] + [math.cos(k * f) for f in frequencies]
+                for k in steps.tolist()]
+    np.testing.assert_allclose(embedding.numpy(), expected, rtol=1e-12, atol=1e-12)
+
+
+def test_safetensors_round_trip(tmp_path):
+    arrays = {"b": np.arange(6, dtype=np.float64).reshape(2, 3), "a": np.array([1, 2], np.int64),
+              "c": np.frombuffer(b"{}", np.uint8), "d": np.ones((1, 2, 2), np.float32)}
+    ref.save_safetensors(str(tmp_path / "x.safetensors"), arrays)
+    back = ref.load_safetensors(str(tmp_path / "x.safetensors"))
+    for name, array in arrays.items():
+        assert back[name].dtype == array.dtype
+        np.testing.assert_array_equal(back[name], array)
+
+
+def golden_network_tensors() -> dict:
+    """Call with torch's default dtype float64."""
+    config = GOLDEN_CONFIG
+    torch.manual_seed(0)
+    network = ref.ConditionalUnet1D(
+        config["input_dim"], config["global_cond_dim"], config["diffusion_step_embed_dim"],
+        config["down_dims"], config["kernel_size"], config["n_groups"]).double()
+    # Perturb every parameter, GroupNorm's ones and zeros included, so each one matters.
+    with torch.no_grad():
+        for parameter in network.parameters():
+            parameter.add_(0.1 * torch.randn_like(parameter))
+    batch, horizon = config["batch"], config["horizon"]
+    sample = torch.randn(batch, horizon, config["input_dim"], dtype=torch.float64,
+                         requires_grad=True)
+    timestep = torch.tensor([0, 17, 99], dtype=torch.int64)
+    global_cond = torch.randn(batch, config["global_cond_dim"], dtype=torch.float64)
+    loss_weights = torch.randn(batch, horizon, config["input_dim"], dtype=torch.float64)
+    output = network(sample, timestep, global_cond)
+    (output * loss_weights).sum().backward()
+
+    tensors = {"config.json": np.frombuffer(json.dumps(config).encode(), np.uint8),
+               "input.sample": sample.detach(), "input.timestep": timestep,
+               "input.global_cond": global_cond, "input.loss_weights": loss_weights,
+               "output": output.detach(), "grad_input.sample": sample.grad}
+    for name, parameter in network.named_parameters():
+        tensors[f"param.{name}"] = parameter.detach()
+        tensors[f"grad.{name}"] = parameter.grad
+    return tensors
+
+
+def test_unet_golden_file(float64):
+    tensors = golden_network_tensors()
+    assert len([n for n in tensors if n.startswith("grad.")]) == \
+        len([n for n in tensors if n.startswith("param.")])
+    check_or_write(DATA / "unet_golden.safetensors", tensors)
+
+
+# --- The schedule, written out from Ho et al. (2020) and Nichol & Dhariwal (2021) ---------------
+
+K = 100
+
+
+def independent_schedule():
+    def alpha_bar(s):
+        return np.cos((s + 0.008) / 1.008 * np.pi / 2) ** 2
+    k = np.arange(K)
+    betas = np.minimum(1 - alpha_bar((k + 1) / K) / alpha_bar(k / K), 0.999)
+    alphas_cumprod = np.cumprod(1 - betas)
+    before = np.concatenate([[1.0], alphas_cumprod[:-1]])
+    posterior_variance = np.maximum((1 - before) / (1 - alphas_cumprod) * betas, 1e-20)
+    return betas, alphas_cumprod, before, posterior_variance
+
+
+def independent_ddpm_step(x, eps, k, noise):
+    betas, ac, before, variance = independent_schedule()
+    x0 = np.clip((x - np.sqrt(1 - ac[k]) * eps) / np.sqrt(ac[k]), -1, 1)
+    # Posterior mean μ̃(x_k, x̂_0) (Ho et al., Eq. 7).
+    mean = (np.sqrt(before[k]) * betas[k] / (1 - ac[k])) * x0 \
+        + (np.sqrt(1 - betas[k]) * (1 - before[k]) / (1 - ac[k])) * x
+    return mean + (np.sqrt(variance[k]) * noise if k > 0 else 0)
+
+
+def independent_ddim_step(x, eps, k, previous):
+    _, ac, _, _ = independent_schedule()
+    a_prev = ac[previous] if previous is not None else 1.0
+    x0 = np.clip((x - np.sqrt(1 - ac[k]) * eps) / np.sqrt(ac[k]), -1, 1)
+    return np.sqrt(a_prev) * x0 + np.sqrt(1 - a_prev) * eps
+
+
+def scheduler_golden_tensors() -> dict:
+    betas, alphas_cumprod, _, posterior_variance = independent_schedule()
+    rng = np.random.default_rng(0)
+    # Large enough that some x̂_0 are clipped.
+    x = 1.5 * rng.standard_normal((2, 16, 4))
+    eps = rng.standard_normal((2, 16, 4))
+    noise = rng.standard_normal((2, 16, 4))
+    tensors = {"betas": betas, "alphas_cumprod": alphas_cumprod,
+               "posterior_variance": posterior_variance, "x": x, "epsilon": eps, "noise": noise}
+    for k in (99, 50, 1, 0):
+        tensors[f"ddpm.{k}"] = independent_ddpm_step(x, eps, k, noise)
+    # DDIM with 10 steps visits 90, 80, ..., 0.
+    tensors["ddim10.90"] = independent_ddim_step(x, eps, 90, 80)
+    tensors["ddim10.0"] = independent_ddim_step(x, eps, 0, None)
+    return tensors
+
+
+def test_the_reference_schedule_agrees_with_the_independent_formulas():
+    betas, alphas_cumprod, _, _ = independent_schedule()
+    np.testing.assert_allclose(ref.squaredcos_cap_v2_betas(K), betas, rtol=1e-14)
+    # Without the cap, ᾱ_k telescopes to ᾱ((k+1)/K)/ᾱ(0).
+    s = np.arange(1, K + 1) / K
+    telescoped = np.cos((s + 0.008) / 1.008 * np.pi / 2) ** 2 / np.cos(0.008 / 1.008 * np.pi / 2) ** 2
+    np.testing.assert_allclose(alphas_cumprod[:-1], telescoped[:-1], rtol=1e-12)
+    assert betas[-1] == 0.999
+    tensors = scheduler_golden_tensors()
+    x, eps, noise = (torch.from_numpy(tensors[n]) for n in ("x", "epsilon", "noise"))
+    for k in (99, 50, 1, 0):
+        np.testing.assert_allclose(ref.ddpm_step(x, eps, k, betas, noise).numpy(),
+                                   tensors[f"ddpm.{k}"], rtol=1e-12, atol=1e-14)
+
+
+def test_scheduler_golden_file():
+    check_or_write(DATA / "scheduler_golden.safetensors", scheduler_golden_tensors())
+
+
+@pytest.mark.parametrize("clip", [True, False])
+def test_a_ddpm_step_with_the_true_noise_recovers_the_posterior_mean(clip):
+    # With ε̂ the true noise, x̂_0 = x_0 (inside [−1, 1]): the step's mean is μ̃(x_k, x_0).
+    betas = ref.squaredcos_cap_v2_betas(K)
+    ac = np.cumprod(1 - betas)
+    torch.manual_seed(1)
+    x0 = torch.rand(2, 16, 4, dtype=torch.float64) * 1.6 - 0.8
+    eps = torch.randn_like(x0)
+    k = 40
+    xk = math.sqrt(ac[k]) * x0 + math.sqrt(1 - ac[k]) * eps
+    stepped = ref.ddpm_step(xk, eps, k, betas, torch.zeros_like(x0), clip=clip)
+    mean = (math.sqrt(ac[k - 1]) * betas[k] / (1 - ac[k])) * x0 \
+        + (math.sqrt(1 - betas[k]) * (1 - ac[k - 1]) / (1 - ac[k])) * xk
+    np.testing.assert_allclose(stepped.numpy(), mean.numpy(), rtol=1e-12, atol=1e-13)

@@ -1,0 +1,172 @@
+//! Guided sampling of an action chunk: Legibility Diffuser's "g* and not g⁻" composition (the
+//! paper's Eq. 6, whose second term prints ε(g*) where ε(g⁻) is meant), at every denoising step k:
+//!
+//! ```text
+//! ε̄ = (1 + w) ε(g*) − α w ε(g⁻) − (1 − α) w ε(∅)
+//! ```
+//!
+//! The conditionings whose coefficient is not zero go through the network as one batch
+//! ([g* rows; g⁻ rows; ∅ rows], 3B when w ≠ 0 and 0 < α < 1); with w = 0 only ε(g*) is computed
+//! (B rows): that is Diffusion Policy. w is constant over the denoising steps of a chunk; its
+//! decay w ← γ w after each executed chunk (Eq. 7) belongs to the caller.
+
+use rand_chacha::ChaCha8Rng;
+use tch::{Kind, Tensor};
+
+use super::data::global_condition;
+use super::error::DiffusionError;
+use super::network::Network;
+use super::random::gaussian;
+use super::schedule::{NoiseSchedule, Sampler};
+
+/// Anything that predicts the noise of a noisy chunk: the network, or a test's stub.
+pub trait NoisePredictor {
+    /// D_a, the width of a chunk's rows.
+    fn action_dim(&self) -> i64;
+    /// sample (N, τ_p, D_a), diffusion steps (N,) int64, global condition (N, C) → ε̂ (N, τ_p, D_a).
+    fn predict_noise(&self, sample: &Tensor, steps: &Tensor, global_cond: &Tensor) -> Tensor;
+}
+
+impl NoisePredictor for Network {
+    fn action_dim(&self) -> i64 {
+        self.config().input_dim
+    }
+
+    fn predict_noise(&self, sample: &Tensor, steps: &Tensor, global_cond: &Tensor) -> Tensor {
+        self.forward(sample, steps, global_cond)
+    }
+}
+
+/// w and α of Eq. 6 for one chunk.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Guidance {
+    /// w_t, the guidance weight of this chunk.
+    pub weight: f64,
+    /// α, the share of the negative guidance that goes to g⁻ rather than ∅.
+    pub alpha: f64,
+}
+
+impl Guidance {
+    /// w = 0: Diffusion Policy, ε(g*) alone.
+    pub const NONE: Guidance = Guidance {
+        weight: 0.0,
+        alpha: 1.0,
+    };
+
+    /// The coefficients of ε(g*), ε(g⁻), ε(∅).
+    pub fn coefficients(&self) -> [f64; 3] {
+        let (w, alpha) = (self.weight, self.alpha);
+        [1.0 + w, -(alpha * w), -((1.0 - alpha) * w)]
+    }
+}
+
+/// The normalized conditioning of B chunks.
+#[derive(Debug)]
+pub struct Conditioning<'a> {
+    /// (B, τ_s, D_o) normalized observations.
+    pub observations: &'a Tensor,
+    /// (B, D_o) normalized target goals g*.
+    pub target: &'a Tensor,
+    /// (B, D_o) normalized opposing goals g⁻; needed when α w ≠ 0.
+    pub opposing: Option<&'a Tensor>,
+}
+
+impl Conditioning<'_> {
+    fn batch(&self) -> i64 {
+        self.observations.size()[0]
+    }
+
+    /// The global conditions of the terms with a non-zero coefficient, stacked, and those
+    /// coefficients.
+    fn stacked(&self, guidance: Guidance) -> Result<(Tensor, Vec<f64>), DiffusionError> {
+        let [target, opposing, null] = guidance.coefficients();
+        let mut conditions = vec![global_condition(self.observations, Some(self.target))];
+        let mut coefficients = vec![target];
+        if guidance.weight != 0.0 {
+            if opposing != 0.0 {
+                let goals = self.opposing.ok_or_else(|| {
+                    DiffusionError::Input(format!(
+                        "guidance w = {}, α = {} needs the opposing goals g⁻",
+                        guidance.weight, guidance.alpha
+                    ))
+                })?;
+                conditions.push(global_condition(self.observations, Some(goals)));
+                coefficients.push(opposing);
+            }
+            if null != 0.0 {
+                conditions.push(global_condition(self.observations, None));
+                coefficients.push(null);
+            }
+        }
+        Ok((Tensor::cat(&conditions, 0), coefficients))
+    }
+}
+
+/// ε̄ for the noisy chunks `sample` (B, τ_p, D_a) at diffusion step `k`: one network call of
+/// B rows per conditioning with a non-zero coefficient, all in one batch.
+pub fn guided_noise(
+    model: &impl NoisePredictor,
+    sample: &Tensor,
+    k: usize,
+    conditioning: &Conditioning<'_>,
+    guidance: Guidance,
+) -> Result<Tensor, DiffusionError> {
+    let (conditions, coefficients) = conditioning.stacked(guidance)?;
+    Ok(combine(model, sample, k, &conditions, &coefficients))
+}
+
+fn combine(
+    model: &impl NoisePredictor,
+    sample: &Tensor,
+    k: usize,
+    conditions: &Tensor,
+    coefficients: &[f64],
+) -> Tensor {
+    let terms = coefficients.len() as i64;
+    let rows = conditions.size()[0];
+    let samples = if terms == 1 {
+        sample.shallow_clone()
+    } else {
+        sample.repeat([terms, 1, 1])
+    };
+    let steps = Tensor::full([rows], k as i64, (Kind::Int64, sample.device()));
+    let noise = model.predict_noise(&samples, &steps, conditions);
+    if terms == 1 && coefficients[0] == 1.0 {
+        return noise;
+    }
+    let parts = noise.chunk(terms, 0);
+    let mut total = &parts[0] * coefficients[0];
+    for (part, &coefficient) in parts.iter().zip(coefficients).skip(1) {
+        total += part * coefficient;
+    }
+    total
+}
+
+/// Samples B normalized chunks (B, τ_p, D_a) by the reverse process of `sampler`, guided by
+/// `guidance` at every step; the initial and per-step noise comes from `rng`.
+pub fn sample_chunk(
+    model: &impl NoisePredictor,
+    schedule: &NoiseSchedule,
+    sampler: Sampler,
+    horizon: i64,
+    conditioning: &Conditioning<'_>,
+    guidance: Guidance,
+    rng: &mut ChaCha8Rng,
+) -> Result<Tensor, DiffusionError> {
+    let (conditions, coefficients) = conditioning.stacked(guidance)?;
+    let shape = [conditioning.batch(), horizon, model.action_dim()];
+    let (kind, device) = (
+        conditioning.observations.kind(),
+        conditioning.observations.device(),
+    );
+    tch::no_grad(|| {
+        let mut x = gaussian(rng, &shape, kind, device);
+        for (k, previous) in sampler.timesteps(schedule) {
+            let epsilon = combine(model, &x, k, &conditions, &coefficients);
+            x = sampler.step(schedule, &x, &epsilon, (k, previous), || {
+                gaussian(rng, &shape, kind, device)
+            });
+        }
+        Ok(x)
+    })
+}

@@ -1,0 +1,552 @@
+//! `legible train`: fits the goal-conditioned noise predictor on a dataset, as Diffusion Policy
+//! trains its low-dimensional U-Net, with the goal dropped for classifier-free guidance:
+//!
+//! ```text
+//! window (s_{i..i+τ_s}, a_{i..i+τ_p}, g) ~ uniform,  k ~ U{0..K−1},  ε ~ N(0, I)
+//! g ← ∅ (zeros) with probability p_uncond
+//! loss = ‖ε − ε_θ(√ᾱ_k a + √(1 − ᾱ_k) ε, k, [s, g…g])‖² (mean)
+//! ```
+//!
+//! AdamW with a cosine learning rate after a linear warm-up, an EMA of the weights
+//! (sampling uses it), a validation loss on held-out demos (EMA weights, fixed noise), and
+//! checkpoints written atomically every `checkpoint_every` steps. Every random draw comes from
+//! ChaCha8 generators of `training.seed` (weights, split, batches, validation: separate
+//! streams), so the same seed gives the same weights on the CPU, and `--resume` from a
+//! checkpoint continues exactly the run that wrote it.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use indicatif::ProgressBar;
+use rand::Rng;
+use rand::seq::SliceRandom;
+use rand_chacha::ChaCha8Rng;
+use sha2::{Digest, Sha256};
+use tch::{Device, Kind, Reduction, Tensor};
+
+use super::checkpoint::{
+    self, CheckpointMeta, DatasetRecord, FILE_NAME, FORMAT, TensorFile, meta_tensor,
+    normalizer_tensors,
+};
+use super::data::{
+    ACTION_DIM, OBSERVATION_DIM, WindowShape, Windows, fit_normalizer, global_condition,
+    global_condition_dim,
+};
+use super::error::DiffusionError;
+use super::network::{Network, for_file};
+use super::normalizer::Normalizer;
+use super::optim::{AdamW, cosine_with_warmup, ema_decay, ema_update};
+use super::random::{self, Stream, gaussian};
+use super::schedule::NoiseSchedule;
+use super::unet::UnetConfig;
+use crate::engine::{Demonstration, dataset};
+use crate::settings::{Study, TrainingSettings};
+
+/// How to run the stage.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct TrainOptions {
+    /// Continue from `out/checkpoint.safetensors` if it exists (otherwise start).
+    pub resume: bool,
+    /// Stop after this optimizer step (with a checkpoint), as an interruption would; a later
+    /// `resume` continues the same run.
+    pub stop_after: Option<usize>,
+}
+
+/// What a training session did.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct TrainingReport {
+    pub checkpoint: PathBuf,
+    /// Optimizer steps done, of `steps`.
+    pub step: usize,
+    pub steps: usize,
+    /// The step this session resumed from, if it did.
+    pub resumed_from: Option<usize>,
+    pub parameters: usize,
+    pub training_demos: usize,
+    pub validation_demos: usize,
+    pub training_windows: usize,
+    pub validation_windows: usize,
+    /// Mean loss of the first 10 steps of the run and of its last 100.
+    pub first_loss: f64,
+    pub final_loss: f64,
+    /// The latest validation loss (EMA weights), if any demos are held out.
+    pub validation_loss: Option<f64>,
+    /// Wall time of this session's steps and their rate.
+    pub seconds: f64,
+    pub steps_per_second: f64,
+    pub device: String,
+}
+
+/// Everything that changes from step to step, as a checkpoint stores it.
+struct TrainingState {
+    model: Network,
+    ema: Network,
+    optimizer: AdamW,
+    rng: ChaCha8Rng,
+    step: usize,
+    losses: Vec<f32>,
+    validation: Vec<(usize, f64)>,
+}
+
+/// One batch of training inputs.
+struct Batch {
+    observations: Tensor,
+    goals: Tensor,
+    actions: Tensor,
+    steps: Vec<i64>,
+    noise: Tensor,
+}
+
+/// Trains on `dataset_path` into `out/checkpoint.safetensors`, reporting progress on `progress`.
+pub fn train(
+    study: &Study,
+    dataset_path: &Path,
+    out: &Path,
+    options: TrainOptions,
+    progress: &ProgressBar,
+) -> Result<TrainingReport, DiffusionError> {
+    let settings = &study.training;
+    let action_steps = study.score.action_steps;
+    let device = device(&settings.device)?;
+    let dataset = dataset::read(dataset_path, &study.dataset)?;
+    let sha256 = file_sha256(dataset_path)?;
+    let checkpoint_path = out.join(FILE_NAME);
+    let config = network_config(settings);
+
+    let (mut state, normalizer, record, resumed_from) = if checkpoint_path.exists() {
+        if !options.resume {
+            return Err(DiffusionError::Input(format!(
+                "{} exists: pass --resume to continue that run, or choose another --out",
+                checkpoint_path.display()
+            )));
+        }
+        let file = TensorFile::open(&checkpoint_path)?;
+        let meta = file.meta()?;
+        check_same_run(&file, &meta, settings, action_steps, &sha256, dataset_path)?;
+        let normalizer = file.normalizer(OBSERVATION_DIM, ACTION_DIM)?;
+        let state = restore(&file, &meta, &config, device)?;
+        let step = state.step;
+        (state, normalizer, meta.dataset, Some(step))
+    } else {
+        let (training_demos, validation_demos) = split(dataset.demos.len(), settings);
+        let all: Vec<&Demonstration> = dataset.demos.iter().collect();
+        let normalizer = fit_normalizer(&all).ok_or_else(|| DiffusionError::Dataset {
+            path: dataset_path.to_path_buf(),
+            message: "holds no demonstrations".into(),
+        })?;
+        let record = DatasetRecord {
+            path: dataset_path.to_path_buf(),
+            sha256,
+            training_demos,
+            validation_demos,
+        };
+        (fresh(&config, settings, device), normalizer, record, None)
+    };
+
+    let shape = WindowShape {
+        horizon: settings.horizon,
+        observation_steps: settings.observation_steps,
+        action_steps,
+    };
+    let pick = |indices: &[usize]| -> Vec<&Demonstration> {
+        indices.iter().map(|&i| &dataset.demos[i]).collect()
+    };
+    let training = Windows::build(
+        &pick(&record.training_demos),
+        shape,
+        &normalizer,
+        Kind::Float,
+        device,
+    );
+    let validation = Windows::build(
+        &pick(&record.validation_demos),
+        shape,
+        &normalizer,
+        Kind::Float,
+        device,
+    );
+    if training.is_empty() {
+        return Err(DiffusionError::Dataset {
+            path: dataset_path.to_path_buf(),
+            message: format!(
+                "no training window: every demo is shorter than τ_p − τ_a + 1 = {} steps",
+                settings.horizon + 1 - action_steps
+            ),
+        });
+    }
+
+    let schedule = NoiseSchedule::squaredcos_cap_v2(settings.diffusion_steps);
+    let parameters = state.model.tensors();
+    let ema_parameters = state.ema.tensors();
+    let stop = options
+        .stop_after
+        .map_or(settings.steps, |stop| stop.min(settings.steps));
+    let save = |state: &TrainingState| -> Result<(), DiffusionError> {
+        let meta = CheckpointMeta {
+            format: FORMAT,
+            legible_version: env!("CARGO_PKG_VERSION").into(),
+            training: settings.clone(),
+            action_steps,
+            network: config.clone(),
+            observation_dim: OBSERVATION_DIM,
+            action_dim: ACTION_DIM,
+            step: state.step,
+            dataset: record.clone(),
+        };
+        checkpoint::write(&checkpoint_path, &state_tensors(state, &meta, &normalizer))
+    };
+
+    progress.set_length(settings.steps as u64);
+    progress.set_position(state.step as u64);
+    let started = Instant::now();
+    let first_step = state.step;
+    while state.step < stop {
+        let batch = draw_batch(&mut state.rng, &training, settings, Some(settings.p_uncond));
+        let loss = batch_loss(&state.model, &schedule, &batch);
+        loss.backward();
+        let lr = settings.learning_rate
+            * cosine_with_warmup(state.step, settings.warmup_steps, settings.steps);
+        state.optimizer.step(&parameters, lr);
+        for parameter in &parameters {
+            parameter.shallow_clone().zero_grad();
+        }
+        let decay = ema_decay(state.step, settings.ema_power, settings.ema_max_decay);
+        ema_update(&ema_parameters, &parameters, decay);
+        state.losses.push(loss.double_value(&[]) as f32);
+        state.step += 1;
+
+        // An early stop checkpoints but does not validate, so that a stopped and resumed run
+        // records what the uninterrupted one does.
+        let end = state.step == settings.steps;
+        if !validation.is_empty() && (state.step % settings.validation_every == 0 || end) {
+            let loss = validation_loss(&state.ema, &schedule, &validation, settings);
+            state.validation.push((state.step, loss));
+        }
+        if state.step % settings.checkpoint_every == 0 || state.step == stop {
+            save(&state)?;
+        }
+        let elapsed = started.elapsed().as_secs_f64();
+        progress.set_position(state.step as u64);
+        progress.set_message(format!(
+            "loss {:.4}{} · {:.2} steps/s",
+            state.losses.last().copied().unwrap_or(f32::NAN),
+            state
+                .validation
+                .last()
+                .map_or(String::new(), |(_, loss)| format!(
+                    " · validation {loss:.4}"
+                )),
+            (state.step - first_step) as f64 / elapsed.max(1e-9),
+        ));
+    }
+    if state.step == first_step && resumed_from.is_none() {
+        save(&state)?;
+    }
+    let seconds = started.elapsed().as_secs_f64();
+    let mean =
+        |values: &[f32]| values.iter().map(|&v| v as f64).sum::<f64>() / values.len().max(1) as f64;
+    let losses = &state.losses;
+    Ok(TrainingReport {
+        checkpoint: checkpoint_path,
+        step: state.step,
+        steps: settings.steps,
+        resumed_from,
+        parameters: state.model.parameter_count(),
+        training_demos: record.training_demos.len(),
+        validation_demos: record.validation_demos.len(),
+        training_windows: training.len(),
+        validation_windows: validation.len(),
+        first_loss: mean(&losses[..losses.len().min(10)]),
+        final_loss: mean(&losses[losses.len().saturating_sub(100)..]),
+        validation_loss: state.validation.last().map(|&(_, loss)| loss),
+        seconds,
+        steps_per_second: (state.step - first_step) as f64 / seconds.max(1e-9),
+        device: format!("{device:?}"),
+    })
+}
+
+/// The U-Net of `settings` for D_a-wide chunks conditioned on τ_s observations and the goal.
+pub fn network_config(settings: &TrainingSettings) -> UnetConfig {
+    UnetConfig {
+        input_dim: ACTION_DIM as i64,
+        global_cond_dim: global_condition_dim(settings.observation_steps, OBSERVATION_DIM) as i64,
+        diffusion_step_embed_dim: settings.diffusion_step_embed_dim as i64,
+        down_dims: settings.down_dims.iter().map(|&d| d as i64).collect(),
+        kernel_size: settings.kernel_size as i64,
+        n_groups: settings.n_groups as i64,
+    }
+}
+
+/// `"auto"`, `"cpu"` or `"cuda"` → a device.
+pub fn device(name: &str) -> Result<Device, DiffusionError> {
+    match name {
+        "cpu" => Ok(Device::Cpu),
+        "auto" => Ok(Device::cuda_if_available()),
+        "cuda" if tch::Cuda::is_available() => Ok(Device::Cuda(0)),
+        "cuda" => Err(DiffusionError::Input(
+            "training.device = \"cuda\", but libtorch sees no CUDA device".into(),
+        )),
+        other => Err(DiffusionError::Input(format!(
+            "training.device = {other:?}: expected \"auto\", \"cpu\" or \"cuda\""
+        ))),
+    }
+}
+
+/// Held-out demos: ⌊fraction · n⌉ of them (at least one when the fraction is positive and
+/// two demos or more exist), drawn from the `Split` stream; both lists sorted.
+fn split(demos: usize, settings: &TrainingSettings) -> (Vec<usize>, Vec<usize>) {
+    let mut held_out = (settings.validation_fraction * demos as f64).round() as usize;
+    if settings.validation_fraction > 0.0 && demos >= 2 {
+        held_out = held_out.max(1);
+    }
+    held_out = held_out.min(demos.saturating_sub(1));
+    let mut order: Vec<usize> = (0..demos).collect();
+    order.shuffle(&mut random::generator(settings.seed, Stream::Split));
+    let mut validation = order[..held_out].to_vec();
+    let mut training = order[held_out..].to_vec();
+    validation.sort_unstable();
+    training.sort_unstable();
+    (training, validation)
+}
+
+fn fresh(config: &UnetConfig, settings: &TrainingSettings, device: Device) -> TrainingState {
+    let mut weights = random::generator(settings.seed, Stream::Weights);
+    let model = Network::new(config, device, Kind::Float, &mut weights);
+    let mut ema = Network::new(config, device, Kind::Float, &mut weights);
+    ema.copy_from(&model);
+    ema.freeze();
+    let optimizer = AdamW::new(&model.tensors(), settings.adam_betas, settings.weight_decay);
+    TrainingState {
+        model,
+        ema,
+        optimizer,
+        rng: random::generator(settings.seed, Stream::Batches),
+        step: 0,
+        losses: Vec::new(),
+        validation: Vec::new(),
+    }
+}
+
+/// The training state a checkpoint holds.
+fn restore(
+    file: &TensorFile,
+    meta: &CheckpointMeta,
+    config: &UnetConfig,
+    device: Device,
+) -> Result<TrainingState, DiffusionError> {
+    let mut state = fresh(config, &meta.training, device);
+    state.model.load(file, "model.")?;
+    state.ema.load(file, "ema.")?;
+    let moments = |kind: &str| -> Result<Vec<Tensor>, DiffusionError> {
+        state
+            .model
+            .parameters()
+            .iter()
+            .map(|(name, parameter)| {
+                let key = format!("optimizer.{kind}.{name}");
+                let stored = file.tensor(&key)?;
+                if stored.size() != parameter.size() {
+                    return Err(file.error(format!(
+                        "tensor `{key}` has shape {:?}, its parameter {:?}",
+                        stored.size(),
+                        parameter.size()
+                    )));
+                }
+                Ok(stored.to_kind(parameter.kind()).to_device(device).copy())
+            })
+            .collect()
+    };
+    state.optimizer.exp_avg = moments("exp_avg")?;
+    state.optimizer.exp_avg_sq = moments("exp_avg_sq")?;
+    state.optimizer.steps = meta.step as i64;
+    state.rng = random::from_state_bytes(&file.bytes("state.rng")?)
+        .ok_or_else(|| file.error("tensor `state.rng` is not a ChaCha8 state (56 bytes)".into()))?;
+    state.step = meta.step;
+    state.losses = file
+        .values("history.loss", &[meta.step as i64])?
+        .into_iter()
+        .map(|v| v as f32)
+        .collect();
+    let validation = file.tensor("history.validation")?;
+    let rows = validation.size().first().copied().unwrap_or(0);
+    state.validation = file
+        .values("history.validation", &[rows, 2])?
+        .chunks_exact(2)
+        .map(|pair| (pair[0] as usize, pair[1]))
+        .collect();
+    Ok(state)
+}
+
+/// Refuses to resume a checkpoint of other settings or another dataset, naming what differs.
+fn check_same_run(
+    file: &TensorFile,
+    meta: &CheckpointMeta,
+    settings: &TrainingSettings,
+    action_steps: usize,
+    sha256: &str,
+    dataset_path: &Path,
+) -> Result<(), DiffusionError> {
+    // Keys that change neither the weights nor the sequence of draws.
+    let comparable = |s: &TrainingSettings| TrainingSettings {
+        device: String::new(),
+        checkpoint_every: 0,
+        validation_every: 0,
+        ..s.clone()
+    };
+    let theirs = serde_json::to_value(comparable(&meta.training)).expect("settings serialize");
+    let ours = serde_json::to_value(comparable(settings)).expect("settings serialize");
+    let mut differences: Vec<String> = Vec::new();
+    if let (Some(theirs), Some(ours)) = (theirs.as_object(), ours.as_object()) {
+        for (key, value) in theirs {
+            if ours.get(key) != Some(value) {
+                let now = ours.get(key).map_or("nothing".into(), ToString::to_string);
+                differences.push(format!("training.{key}: checkpoint {value}, study {now}"));
+            }
+        }
+    }
+    if meta.action_steps != action_steps {
+        differences.push(format!(
+            "score.action_steps: checkpoint {}, study {action_steps}",
+            meta.action_steps
+        ));
+    }
+    if !differences.is_empty() {
+        return Err(file.error(format!(
+            "cannot resume: the checkpoint was trained with other settings ({}); use another --out",
+            differences.join("; ")
+        )));
+    }
+    if meta.dataset.sha256 != sha256 {
+        return Err(file.error(format!(
+            "cannot resume: the checkpoint was trained on {} (SHA-256 {}), and {} differs",
+            meta.dataset.path.display(),
+            meta.dataset.sha256,
+            dataset_path.display()
+        )));
+    }
+    Ok(())
+}
+
+fn state_tensors(
+    state: &TrainingState,
+    meta: &CheckpointMeta,
+    normalizer: &Normalizer,
+) -> Vec<(String, Tensor)> {
+    let mut tensors = vec![("meta.json".to_string(), meta_tensor(meta))];
+    tensors.extend(state.ema.named_for_file("ema."));
+    tensors.extend(state.model.named_for_file("model."));
+    for (kind, moments) in [
+        ("exp_avg", &state.optimizer.exp_avg),
+        ("exp_avg_sq", &state.optimizer.exp_avg_sq),
+    ] {
+        for ((name, _), moment) in state.model.parameters().iter().zip(moments) {
+            tensors.push((format!("optimizer.{kind}.{name}"), for_file(moment)));
+        }
+    }
+    tensors.extend(normalizer_tensors(normalizer));
+    tensors.push((
+        "state.rng".into(),
+        Tensor::from_slice(&random::state_bytes(&state.rng)),
+    ));
+    tensors.push(("history.loss".into(), Tensor::from_slice(&state.losses)));
+    let validation: Vec<f64> = state
+        .validation
+        .iter()
+        .flat_map(|&(step, loss)| [step as f64, loss])
+        .collect();
+    tensors.push((
+        "history.validation".into(),
+        Tensor::from_slice(&validation).reshape([state.validation.len() as i64, 2]),
+    ));
+    tensors
+}
+
+/// B windows drawn uniformly with replacement, their diffusion steps and noise, and (with
+/// `p_uncond`) each goal replaced by the null token with that probability. Draw order: window
+/// indices, steps, masks, noise.
+fn draw_batch(
+    rng: &mut ChaCha8Rng,
+    windows: &Windows,
+    settings: &TrainingSettings,
+    p_uncond: Option<f64>,
+) -> Batch {
+    let size = settings.batch_size;
+    let indices: Vec<i64> = (0..size)
+        .map(|_| rng.random_range(0..windows.len()) as i64)
+        .collect();
+    let steps: Vec<i64> = (0..size)
+        .map(|_| rng.random_range(0..settings.diffusion_steps) as i64)
+        .collect();
+    let device = windows.goals.device();
+    let index = Tensor::from_slice(&indices).to_device(device);
+    let mut goals = windows.goals.index_select(0, &index);
+    if let Some(p) = p_uncond {
+        let keep: Vec<f32> = (0..size)
+            .map(|_| if rng.random::<f64>() < p { 0.0 } else { 1.0 })
+            .collect();
+        goals *= Tensor::from_slice(&keep).to_device(device).unsqueeze(1);
+    }
+    let actions = windows.actions.index_select(0, &index);
+    let noise = gaussian(rng, &actions.size(), actions.kind(), device);
+    Batch {
+        observations: windows.observations.index_select(0, &index),
+        goals,
+        actions,
+        steps,
+        noise,
+    }
+}
+
+/// The mean squared error of the predicted noise.
+fn batch_loss(network: &Network, schedule: &NoiseSchedule, batch: &Batch) -> Tensor {
+    let noisy = schedule.add_noise(&batch.actions, &batch.noise, &batch.steps);
+    let steps = Tensor::from_slice(&batch.steps).to_device(noisy.device());
+    let condition = global_condition(&batch.observations, Some(&batch.goals));
+    network
+        .forward(&noisy, &steps, &condition)
+        .mse_loss(&batch.noise, Reduction::Mean)
+}
+
+/// The loss over every held-out window, conditioned on its goal, with steps and noise from a
+/// fresh `Validation` stream (the same draws at every validation).
+fn validation_loss(
+    network: &Network,
+    schedule: &NoiseSchedule,
+    windows: &Windows,
+    settings: &TrainingSettings,
+) -> f64 {
+    let mut rng = random::generator(settings.seed, Stream::Validation);
+    let device = windows.goals.device();
+    let mut total = 0.0;
+    tch::no_grad(|| {
+        let count = windows.len();
+        for start in (0..count).step_by(settings.batch_size) {
+            let end = (start + settings.batch_size).min(count);
+            let index = Tensor::arange_start(start as i64, end as i64, (Kind::Int64, device));
+            let actions = windows.actions.index_select(0, &index);
+            let batch = Batch {
+                observations: windows.observations.index_select(0, &index),
+                goals: windows.goals.index_select(0, &index),
+                steps: (start..end)
+                    .map(|_| rng.random_range(0..settings.diffusion_steps) as i64)
+                    .collect(),
+                noise: gaussian(&mut rng, &actions.size(), actions.kind(), device),
+                actions,
+            };
+            total += batch_loss(network, schedule, &batch).double_value(&[]) * (end - start) as f64;
+        }
+        total / count as f64
+    })
+}
+
+/// SHA-256 of a file's bytes, hex.
+fn file_sha256(path: &Path) -> Result<String, DiffusionError> {
+    let bytes = std::fs::read(path).map_err(|source| DiffusionError::Dataset {
+        path: path.to_path_buf(),
+        message: format!("cannot read: {source}"),
+    })?;
+    Ok(Sha256::digest(&bytes)
+        .iter()
+        .map(|byte| format!("{byte:02x}"))
+        .collect())
+}

@@ -1,0 +1,182 @@
+//! Diffusion Policy's `ConditionalUnet1D` (Chi et al. 2023,
+//! `diffusion_policy/model/diffusion/conditional_unet1d.py`) with a global condition and FiLM.
+//!
+//! ```text
+//! k ─► SinusoidalPosEmb ─► Linear(d, 4d) ─► Mish ─► Linear(4d, d) ─┐
+//!                                                global condition ─┴► c = [emb(k), cond]
+//! x (B, T, D_a) ─► (B, D_a, T) ─► down levels: 2 residual blocks(c), Downsample (not the last)
+//!                               ─► 2 mid residual blocks(c)
+//!                               ─► up levels: concat skip, 2 residual blocks(c), Upsample
+//!                               ─► Conv1dBlock ─► 1×1 Conv1d ─► (B, T, D_a)
+//! ```
+//!
+//! Parameter names are the upstream `state_dict`'s (`diffusion_step_encoder.1.weight`,
+//! `down_modules.0.0.blocks.0.block.0.weight`, `mid_modules.1.cond_encoder.1.bias`,
+//! `up_modules.0.2.conv.weight`, `final_conv.1.weight`, ...), so PyTorch weights load by name.
+//! Two upstream details kept on purpose: every up level upsamples, and the final block's
+//! GroupNorm has 8 groups whatever `n_groups` is.
+
+use rand_chacha::ChaCha8Rng;
+use tch::{Tensor, nn};
+
+use super::layers::{
+    ConditionalResidualBlock1D, Conv1d, Conv1dBlock, Downsample1d, Linear, Upsample1d,
+    sinusoidal_embedding,
+};
+
+/// The network's shape.
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct UnetConfig {
+    /// D_a, channels of the denoised sequence.
+    pub input_dim: i64,
+    /// Width of the global condition.
+    pub global_cond_dim: i64,
+    pub diffusion_step_embed_dim: i64,
+    pub down_dims: Vec<i64>,
+    pub kernel_size: i64,
+    pub n_groups: i64,
+}
+
+/// The final Conv1dBlock's GroupNorm groups, fixed upstream.
+const FINAL_GROUPS: i64 = 8;
+
+#[derive(Debug)]
+struct Level {
+    first: ConditionalResidualBlock1D,
+    second: ConditionalResidualBlock1D,
+    /// Downsample on the way down, Upsample on the way up; `None` for the deepest down level.
+    resample: Option<Resample>,
+}
+
+#[derive(Debug)]
+enum Resample {
+    Down(Downsample1d),
+    Up(Upsample1d),
+}
+
+/// ConditionalUnet1D. Forward: sample (B, T, D_a), diffusion steps (B,) int64, global
+/// condition (B, C) → predicted noise (B, T, D_a).
+#[derive(Debug)]
+pub struct ConditionalUnet1D {
+    config: UnetConfig,
+    step_linear_in: Linear,
+    step_linear_out: Linear,
+    down: Vec<Level>,
+    mid: [ConditionalResidualBlock1D; 2],
+    up: Vec<Level>,
+    final_block: Conv1dBlock,
+    final_conv: Conv1d,
+}
+
+impl ConditionalUnet1D {
+    /// Creates the parameters under `path` (the root for upstream names), drawing their
+    /// initial values from `rng`.
+    pub fn new(path: &nn::Path, config: &UnetConfig, rng: &mut ChaCha8Rng) -> Self {
+        let dsed = config.diffusion_step_embed_dim;
+        let cond_dim = dsed + config.global_cond_dim;
+        let (kernel, groups) = (config.kernel_size, config.n_groups);
+        let block = |path: nn::Path, inputs: i64, outputs: i64, rng: &mut ChaCha8Rng| {
+            ConditionalResidualBlock1D::new(&path, [inputs, outputs], cond_dim, kernel, groups, rng)
+        };
+        let step = path / "diffusion_step_encoder";
+        let step_linear_in = Linear::new(&(&step / "1"), dsed, 4 * dsed, rng);
+        let step_linear_out = Linear::new(&(&step / "3"), 4 * dsed, dsed, rng);
+
+        let mut all_dims = vec![config.input_dim];
+        all_dims.extend(&config.down_dims);
+        let in_out: Vec<(i64, i64)> = all_dims.windows(2).map(|w| (w[0], w[1])).collect();
+        let mid_dim = *all_dims.last().expect("at least the input width");
+
+        // Upstream's construction order (step encoder, mid, down, up, final).
+        let mid = [
+            block(path / "mid_modules" / "0", mid_dim, mid_dim, rng),
+            block(path / "mid_modules" / "1", mid_dim, mid_dim, rng),
+        ];
+        let mut down = Vec::new();
+        for (index, &(dim_in, dim_out)) in in_out.iter().enumerate() {
+            let level = path / "down_modules" / index;
+            let last = index + 1 == in_out.len();
+            down.push(Level {
+                first: block(&level / "0", dim_in, dim_out, rng),
+                second: block(&level / "1", dim_out, dim_out, rng),
+                resample: (!last)
+                    .then(|| Resample::Down(Downsample1d::new(&(&level / "2"), dim_out, rng))),
+            });
+        }
+        let mut up = Vec::new();
+        for (index, &(dim_in, dim_out)) in in_out[1..].iter().rev().enumerate() {
+            let level = path / "up_modules" / index;
+            up.push(Level {
+                first: block(&level / "0", 2 * dim_out, dim_in, rng),
+                second: block(&level / "1", dim_in, dim_in, rng),
+                resample: Some(Resample::Up(Upsample1d::new(&(&level / "2"), dim_in, rng))),
+            });
+        }
+        let start_dim = config.down_dims[0];
+        let final_block = Conv1dBlock::new(
+            &(path / "final_conv" / "0"),
+            [start_dim, start_dim, kernel],
+            FINAL_GROUPS,
+            rng,
+        );
+        let final_conv = Conv1d::new(
+            &(path / "final_conv" / "1"),
+            [start_dim, config.input_dim, 1],
+            1,
+            0,
+            rng,
+        );
+        Self {
+            config: config.clone(),
+            step_linear_in,
+            step_linear_out,
+            down,
+            mid,
+            up,
+            final_block,
+            final_conv,
+        }
+    }
+
+    pub fn config(&self) -> &UnetConfig {
+        &self.config
+    }
+
+    /// sample (B, T, D_a), steps (B,) int64, global_cond (B, C) → (B, T, D_a).
+    pub fn forward(&self, sample: &Tensor, steps: &Tensor, global_cond: &Tensor) -> Tensor {
+        let kind = sample.kind();
+        let embedding = sinusoidal_embedding(steps, self.config.diffusion_step_embed_dim, kind);
+        let embedding = self
+            .step_linear_out
+            .forward(&self.step_linear_in.forward(&embedding).mish());
+        let feature = Tensor::cat(&[embedding, global_cond.shallow_clone()], -1);
+
+        let mut x = sample.transpose(1, 2);
+        let mut skips = Vec::with_capacity(self.down.len());
+        for level in &self.down {
+            x = level
+                .second
+                .forward(&level.first.forward(&x, &feature), &feature);
+            skips.push(x.shallow_clone());
+            if let Some(Resample::Down(downsample)) = &level.resample {
+                x = downsample.forward(&x);
+            }
+        }
+        for block in &self.mid {
+            x = block.forward(&x, &feature);
+        }
+        for level in &self.up {
+            let skip = skips.pop().expect("one skip per up level");
+            x = Tensor::cat(&[x, skip], 1);
+            x = level
+                .second
+                .forward(&level.first.forward(&x, &feature), &feature);
+            if let Some(Resample::Up(upsample)) = &level.resample {
+                x = upsample.forward(&x);
+            }
+        }
+        self.final_conv
+            .forward(&self.final_block.forward(&x))
+            .transpose(1, 2)
+    }
+}

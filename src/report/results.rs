@@ -1,0 +1,147 @@
+//! `results.json`: what a run found, per arm (DESIGN.md, "Files a run writes"; the field names
+//! are the interface).
+//!
+//! Legibility statistics are over each arm's normalized Eq. 8 scores (`Episode::legibility`),
+//! one per episode; episodes without one (no dataset to normalize by) are left out of them.
+//! **Failed rollouts count**: as in the paper, which scores all 50 seeds, a rollout that never
+//! lifted its target keeps its Eq. 8 score, computed over its whole recorded path (see
+//! `legibility::block_reach_score`); it also counts as a failure in the success rate.
+//!
+//! Welch's two-sided t-tests compare the reference arm, Legibility Diffuser
+//! ([`super::LEGIBILITY_DIFFUSER`]), with every other arm; without it the oracle
+//! ([`super::ORACLE`]) is the reference; without either there are no tests. A pair whose test
+//! is undefined (fewer than 2 scores on a side, or both constant) is left out.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use rand::Rng;
+use serde::{Deserialize, Serialize};
+
+use super::{LEGIBILITY_DIFFUSER, ORACLE};
+use crate::eval::Episode;
+use crate::files::{self, WriteError};
+use crate::legibility::ScoreNormalization;
+use crate::stats::{bootstrap_mean_ci95, mean, sample_std, success_rate, welch_t_test};
+
+/// The whole `results.json`; maps are sorted by key, so the same numbers give the same bytes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Results {
+    /// Arm name → its statistics.
+    pub arms: BTreeMap<String, ArmResult>,
+    /// Target name → min and max of the raw Eq. 8 over the successful demos with that target.
+    pub normalization: BTreeMap<String, ScoreNormalization>,
+    /// The reference arm against every other (see the module doc).
+    pub ttests: Vec<TTestRow>,
+    /// Stage name → wall-clock seconds.
+    pub seconds_per_stage: BTreeMap<String, f64>,
+}
+
+/// One arm's numbers. `null` in JSON where a statistic is undefined.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ArmResult {
+    /// Episodes (seeds).
+    pub n: usize,
+    /// Mean of the normalized Eq. 8 scores; `None` without scores.
+    pub legibility_mean: Option<f64>,
+    /// Their sample standard deviation; `None` for fewer than 2 scores.
+    pub legibility_std: Option<f64>,
+    /// 95% percentile bootstrap interval [lo, hi] of the mean; `None` without scores or
+    /// resamples.
+    pub legibility_ci95: Option<[f64; 2]>,
+    /// Fraction of successful episodes; `None` for no episodes.
+    pub success_rate: Option<f64>,
+}
+
+/// Welch's two-sided test of mean legibility(a) = mean legibility(b).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TTestRow {
+    pub a: String,
+    pub b: String,
+    pub t: f64,
+    pub df: f64,
+    pub p: f64,
+}
+
+/// Statistics of every arm in `arms` (arm name → its episodes), Welch's tests of the reference
+/// arm against the others (module doc), with `normalization` and `seconds_per_stage` copied.
+/// Bootstrap intervals use `bootstrap_resamples` resamples drawn from `rng`, arm after arm in
+/// name order, so the same generator state gives the same results.
+pub fn compute_results(
+    arms: &BTreeMap<String, Vec<Episode>>,
+    normalization: &BTreeMap<String, ScoreNormalization>,
+    seconds_per_stage: BTreeMap<String, f64>,
+    bootstrap_resamples: usize,
+    rng: &mut impl Rng,
+) -> Results {
+    let scores: BTreeMap<&str, Vec<f64>> = arms
+        .iter()
+        .map(|(arm, episodes)| (arm.as_str(), normalized_scores(episodes)))
+        .collect();
+    let arm_results = arms
+        .iter()
+        .map(|(arm, episodes)| {
+            let values = &scores[arm.as_str()];
+            let outcomes: Vec<bool> = episodes.iter().map(|episode| episode.success).collect();
+            let result = ArmResult {
+                n: episodes.len(),
+                legibility_mean: mean(values),
+                legibility_std: sample_std(values),
+                legibility_ci95: bootstrap_mean_ci95(values, bootstrap_resamples, rng),
+                success_rate: success_rate(&outcomes),
+            };
+            (arm.clone(), result)
+        })
+        .collect();
+    Results {
+        arms: arm_results,
+        normalization: normalization.clone(),
+        ttests: reference_ttests(&scores),
+        seconds_per_stage,
+    }
+}
+
+/// The arm the t-tests compare the others with: Legibility Diffuser, else the oracle.
+pub fn reference_arm<'a>(arms: impl IntoIterator<Item = &'a str>) -> Option<&'static str> {
+    let arms: Vec<&str> = arms.into_iter().collect();
+    [LEGIBILITY_DIFFUSER, ORACLE]
+        .into_iter()
+        .find(|reference| arms.contains(reference))
+}
+
+/// Writes `results` as pretty-printed JSON (and a final newline) to `path`, atomically.
+pub fn write_results(path: &Path, results: &Results) -> Result<(), WriteError> {
+    let mut text = serde_json::to_string_pretty(results)
+        .expect("results have string keys and numbers: they always serialize");
+    text.push('\n');
+    files::write_atomic(path, text.as_bytes())
+}
+
+/// The normalized Eq. 8 scores of the episodes that have one, in episode order.
+fn normalized_scores(episodes: &[Episode]) -> Vec<f64> {
+    episodes
+        .iter()
+        .filter_map(|episode| episode.legibility)
+        .collect()
+}
+
+/// Welch's test of the reference arm against every other arm, in name order.
+fn reference_ttests(scores: &BTreeMap<&str, Vec<f64>>) -> Vec<TTestRow> {
+    let Some(reference) = reference_arm(scores.keys().copied()) else {
+        return Vec::new();
+    };
+    scores
+        .iter()
+        .filter(|(arm, _)| **arm != reference)
+        .filter_map(|(arm, values)| {
+            let test = welch_t_test(&scores[reference], values)?;
+            Some(TTestRow {
+                a: reference.to_string(),
+                b: arm.to_string(),
+                t: test.t,
+                df: test.df,
+                p: test.p,
+            })
+        })
+        .collect()
+}

@@ -1,0 +1,737 @@
+//! The learned arms' core (`legible::diffusion`): the network and the schedule against the
+//! PyTorch reference (`python/test_diffusion_reference.py` writes the golden files), guided
+//! sampling against Eq. 6 with a stub network, training (overfitting, determinism, resume) and
+//! bad input as clear errors.
+
+use std::cell::RefCell;
+use std::path::{Path, PathBuf};
+
+use indicatif::ProgressBar;
+use legible::diffusion::schedule::{NoiseSchedule, Sampler};
+use legible::diffusion::{
+    Conditioning, DiffusionError, Guidance, Network, NoisePredictor, TensorFile, TrainOptions,
+    TrainedModel, UnetConfig, guided_noise, sample_chunk, train,
+};
+use legible::engine::dataset::{self, Dataset, Demonstration};
+use legible::settings::Study;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use tch::{Device, Kind, Tensor};
+
+fn data(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data")
+        .join(name)
+}
+
+fn values(tensor: &Tensor) -> Vec<f64> {
+    Vec::try_from(tensor.to_kind(Kind::Double).flatten(0, -1)).unwrap()
+}
+
+/// max |a − b| / max |b|.
+fn relative_error(a: &Tensor, b: &Tensor) -> f64 {
+    let (a, b) = (values(a), values(b));
+    assert_eq!(a.len(), b.len());
+    let scale = b.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-300);
+    let difference = a
+        .iter()
+        .zip(&b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+    difference / scale
+}
+
+// --- The network and the schedule against PyTorch -----------------------------------------
+
+#[test]
+fn the_network_matches_pytorch_forward_and_every_gradient() {
+    let file = TensorFile::open(&data("unet_golden.safetensors")).unwrap();
+    let config: serde_json::Value =
+        serde_json::from_slice(&file.bytes("config.json").unwrap()).unwrap();
+    let dims = |key: &str| config[key].as_i64().unwrap();
+    let unet = UnetConfig {
+        input_dim: dims("input_dim"),
+        global_cond_dim: dims("global_cond_dim"),
+        diffusion_step_embed_dim: dims("diffusion_step_embed_dim"),
+        down_dims: config["down_dims"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|d| d.as_i64().unwrap())
+            .collect(),
+        kernel_size: dims("kernel_size"),
+        n_groups: dims("n_groups"),
+    };
+    let network = Network::new(
+        &unet,
+        Device::Cpu,
+        Kind::Double,
+        &mut ChaCha8Rng::seed_from_u64(9),
+    );
+    // Every parameter is named as in diffusion_policy's state_dict and found in the file.
+    network.load(&file, "param.").unwrap();
+
+    let sample = file
+        .tensor("input.sample")
+        .unwrap()
+        .copy()
+        .set_requires_grad(true);
+    let steps = file.tensor("input.timestep").unwrap();
+    let condition = file.tensor("input.global_cond").unwrap();
+    let output = network.forward(&sample, steps, condition);
+    let forward_error = relative_error(&output, file.tensor("output").unwrap());
+    (&output * file.tensor("input.loss_weights").unwrap())
+        .sum(Kind::Double)
+        .backward();
+
+    let mut worst = (
+        String::from("input.sample"),
+        relative_error(&sample.grad(), file.tensor("grad_input.sample").unwrap()),
+    );
+    for (name, parameter) in network.parameters() {
+        let error = relative_error(
+            &parameter.grad(),
+            file.tensor(&format!("grad.{name}")).unwrap(),
+        );
+        assert!(
+            error <= 1e-5,
+            "gradient of {name}: relative error {error:e}"
+        );
+        if error > worst.1 {
+            worst = (name.clone(), error);
+        }
+    }
+    println!(
+        "golden network: {} parameters; forward relative error {forward_error:e}, worst gradient {} {:e}",
+        network.parameters().len(),
+        worst.0,
+        worst.1
+    );
+    assert!(
+        forward_error <= 1e-5,
+        "forward relative error {forward_error:e}"
+    );
+    assert!(worst.1 <= 1e-5, "{worst:?}");
+}
+
+#[test]
+fn the_schedule_and_the_reverse_steps_match_the_formulas() {
+    let file = TensorFile::open(&data("scheduler_golden.safetensors")).unwrap();
+    let schedule = NoiseSchedule::squaredcos_cap_v2(100);
+    let close = |ours: &[f64], name: &str| {
+        let theirs = values(file.tensor(name).unwrap());
+        assert_eq!(ours.len(), theirs.len(), "{name}");
+        for (k, (a, b)) in ours.iter().zip(&theirs).enumerate() {
+            assert!(
+                (a - b).abs() <= 1e-12 * b.abs().max(1e-12),
+                "{name}[{k}]: {a} vs {b}"
+            );
+        }
+    };
+    close(schedule.betas(), "betas");
+    close(schedule.alphas_cumprod(), "alphas_cumprod");
+    let variance: Vec<f64> = (0..100).map(|k| schedule.posterior_variance(k)).collect();
+    close(&variance, "posterior_variance");
+
+    let x = file.tensor("x").unwrap();
+    let epsilon = file.tensor("epsilon").unwrap();
+    let noise = file.tensor("noise").unwrap();
+    for k in [99, 50, 1, 0] {
+        let stepped = schedule.ddpm_step(x, epsilon, k, noise);
+        let error = relative_error(&stepped, file.tensor(&format!("ddpm.{k}")).unwrap());
+        assert!(error <= 1e-12, "DDPM step at k = {k}: {error:e}");
+    }
+    let ddim = Sampler::Ddim { steps: 10 };
+    let timesteps = ddim.timesteps(&schedule);
+    assert_eq!(timesteps.first(), Some(&(90, Some(80))));
+    assert_eq!(timesteps.last(), Some(&(0, None)));
+    assert_eq!(timesteps.len(), 10);
+    for (k, previous, name) in [(90, Some(80), "ddim10.90"), (0, None, "ddim10.0")] {
+        let stepped = schedule.ddim_step(x, epsilon, k, previous);
+        let error = relative_error(&stepped, file.tensor(name).unwrap());
+        assert!(error <= 1e-12, "{name}: {error:e}");
+    }
+    assert_eq!(Sampler::Ddpm.timesteps(&schedule).len(), 100);
+    assert_eq!(Sampler::Ddpm.timesteps(&schedule)[0], (99, Some(98)));
+}
+
+// --- Guidance (Eq. 6) with a stub network ---------------------------------------------------
+
+/// Returns, for every row, a constant ε that depends only on which goal the row's condition
+/// carries: `values[0]` for g*, `values[1]` for g⁻, `values[2]` for ∅; records each call's rows.
+struct Stub {
+    values: [f64; 3],
+    calls: RefCell<Vec<i64>>,
+}
+
+const GOAL_DIM: i64 = 2;
+const STEPS: i64 = 2;
+
+impl NoisePredictor for Stub {
+    fn action_dim(&self) -> i64 {
+        3
+    }
+
+    fn predict_noise(&self, sample: &Tensor, _steps: &Tensor, global_cond: &Tensor) -> Tensor {
+        let rows = sample.size()[0];
+        self.calls.borrow_mut().push(rows);
+        // The goal part of the condition: g* rows hold +1, g⁻ rows −1, ∅ rows 0.
+        let marker = values(&global_cond.select(1, STEPS * GOAL_DIM));
+        let per_row: Vec<f64> = marker
+            .iter()
+            .map(|&m| match m {
+                m if m > 0.5 => self.values[0],
+                m if m < -0.5 => self.values[1],
+                _ => self.values[2],
+            })
+            .collect();
+        Tensor::from_slice(&per_row)
+            .reshape([rows, 1, 1])
+            .expand_as(sample)
+            .copy()
+    }
+}
+
+fn stub_conditioning(batch: i64) -> (Tensor, Tensor, Tensor) {
+    let observations = Tensor::zeros([batch, STEPS, GOAL_DIM], (Kind::Double, Device::Cpu));
+    let target = Tensor::ones([batch, GOAL_DIM], (Kind::Double, Device::Cpu));
+    (observations, target.shallow_clone(), -target)
+}
+
+#[test]
+fn guidance_combines_the_three_predictions_as_eq_6_in_one_batched_pass() {
+    let stub = Stub {
+        values: [0.3, -1.7, 2.9],
+        calls: RefCell::new(Vec::new()),
+    };
+    let (observations, target, opposing) = stub_conditioning(5);
+    let conditioning = Conditioning {
+        observations: &observations,
+        target: &target,
+        opposing: Some(&opposing),
+    };
+    let sample = Tensor::zeros([5, 4, 3], (Kind::Double, Device::Cpu));
+    let [a, b, c] = stub.values;
+    for (weight, alpha) in [(2.5, 0.8), (1.0, 0.0), (0.7, 1.0), (-0.5, 0.25)] {
+        stub.calls.borrow_mut().clear();
+        let guidance = Guidance { weight, alpha };
+        let epsilon = guided_noise(&stub, &sample, 42, &conditioning, guidance).unwrap();
+        let expected = (1.0 + weight) * a - alpha * weight * b - (1.0 - alpha) * weight * c;
+        for value in values(&epsilon) {
+            assert!(
+                (value - expected).abs() <= 1e-15,
+                "w {weight}, α {alpha}: {value} vs {expected}"
+            );
+        }
+        // One call; a term whose coefficient is zero is not computed.
+        let terms = 1 + (alpha != 0.0) as i64 + (alpha != 1.0) as i64;
+        assert_eq!(*stub.calls.borrow(), [5 * terms], "w {weight}, α {alpha}");
+    }
+}
+
+#[test]
+fn without_guidance_one_pass_of_b_rows_gives_the_target_prediction() {
+    let stub = Stub {
+        values: [0.3, -1.7, 2.9],
+        calls: RefCell::new(Vec::new()),
+    };
+    let (observations, target, _) = stub_conditioning(4);
+    // No opposing goal is needed with w = 0.
+    let conditioning = Conditioning {
+        observations: &observations,
+        target: &target,
+        opposing: None,
+    };
+    let sample = Tensor::zeros([4, 4, 3], (Kind::Double, Device::Cpu));
+    let epsilon = guided_noise(&stub, &sample, 7, &conditioning, Guidance::NONE).unwrap();
+    assert!(values(&epsilon).iter().all(|&v| v == 0.3));
+    assert_eq!(*stub.calls.borrow(), [4]);
+
+    // A whole DDIM chunk of 10 steps: 10 calls of B rows.
+    stub.calls.borrow_mut().clear();
+    let schedule = NoiseSchedule::squaredcos_cap_v2(100);
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    let chunk = sample_chunk(
+        &stub,
+        &schedule,
+        Sampler::Ddim { steps: 10 },
+        4,
+        &conditioning,
+        Guidance::NONE,
+        &mut rng,
+    )
+    .unwrap();
+    assert_eq!(chunk.size(), [4, 4, 3]);
+    assert_eq!(*stub.calls.borrow(), [4; 10]);
+    // And w ≠ 0 without g⁻ is refused.
+    let guidance = Guidance {
+        weight: 1.0,
+        alpha: 0.5,
+    };
+    let error = guided_noise(&stub, &sample, 7, &conditioning, guidance).unwrap_err();
+    assert!(
+        error.to_string().contains("needs the opposing goals"),
+        "{error}"
+    );
+}
+
+// --- Training ---------------------------------------------------------------------------------
+
+/// A smooth reach from a start towards the target block and a short lift: `steps` rows.
+fn reach(index: usize, steps: usize) -> Demonstration {
+    let side = if index % 2 == 0 { 1.0 } else { -1.0 };
+    let blocks = [[0.6, 0.15, 0.02], [0.6, -0.15, 0.02]];
+    let target = if side > 0.0 { blocks[0] } else { blocks[1] };
+    let start = [0.3, 0.02 * index as f64, 0.3];
+    let ee: Vec<[f64; 3]> = (0..steps)
+        .map(|t| {
+            let s = (t as f64 / (steps - 1) as f64).min(1.0);
+            let eased = s * s * (3.0 - 2.0 * s);
+            std::array::from_fn(|d| {
+                start[d] + eased * (target[d] + if d == 2 { 0.05 } else { 0.0 } - start[d])
+            })
+        })
+        .collect();
+    let actions = (0..steps)
+        .map(|t| {
+            let next = ee[(t + 1).min(steps - 1)];
+            [
+                next[0],
+                next[1],
+                next[2],
+                if t > steps * 3 / 4 { 1.0 } else { -1.0 },
+            ]
+        })
+        .collect();
+    Demonstration {
+        target: if side > 0.0 {
+            "block_left"
+        } else {
+            "block_right"
+        }
+        .into(),
+        mode: Some("direct".into()),
+        ee_position: ee,
+        gripper_opening: (0..steps)
+            .map(|t| if t > steps * 3 / 4 { 0.02 } else { 0.08 })
+            .collect(),
+        blocks: vec![blocks; steps],
+        actions,
+    }
+}
+
+/// A dataset of `demos` reaches in a fresh folder.
+fn dataset_file(demos: usize) -> (PathBuf, PathBuf) {
+    let folder = tempfile::tempdir().unwrap().keep();
+    let path = folder.join("dataset.hdf5");
+    let dataset = Dataset {
+        demos: (0..demos).map(|i| reach(i, 30 + 3 * i)).collect(),
+        env_args: serde_json::json!({ "env_name": "block_reach" }),
+    };
+    dataset::write(&path, &dataset).unwrap();
+    (folder, path)
+}
+
+/// A study with a tiny network and a short run. One libtorch thread: for networks this small
+/// on a shared 2-core machine, several threads are slower.
+fn tiny_study(steps: usize) -> Study {
+    tch::set_num_threads(1);
+    let mut study = Study::default();
+    let training = &mut study.training;
+    training.down_dims = vec![16, 32];
+    training.kernel_size = 3;
+    training.diffusion_step_embed_dim = 16;
+    training.batch_size = 32;
+    training.steps = steps;
+    training.warmup_steps = 10;
+    training.learning_rate = 1e-3;
+    training.validation_fraction = 0.25;
+    training.validation_every = 5;
+    training.checkpoint_every = 4;
+    training.device = "cpu".into();
+    training.seed = 3;
+    assert!(study.validate().is_empty(), "{:?}", study.validate());
+    study
+}
+
+fn run(
+    study: &Study,
+    dataset: &Path,
+    out: &Path,
+    options: TrainOptions,
+) -> Result<legible::diffusion::TrainingReport, DiffusionError> {
+    train(study, dataset, out, options, &ProgressBar::hidden())
+}
+
+/// Every tensor of a checkpoint but its meta (which records the data path and the step), as
+/// bytes.
+fn checkpoint_tensors(path: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut tensors: Vec<(String, Tensor)> = Tensor::read_safetensors(path).unwrap();
+    tensors.sort_by(|a, b| a.0.cmp(&b.0));
+    tensors
+        .into_iter()
+        .filter(|(name, _)| name != "meta.json")
+        .map(|(name, tensor)| {
+            let mut bytes = vec![0u8; tensor.numel() * tensor.kind().elt_size_in_bytes()];
+            tensor.copy_data_u8(&mut bytes, tensor.numel());
+            (name, bytes)
+        })
+        .collect()
+}
+
+#[test]
+fn a_tiny_run_overfits_four_demos() {
+    let (folder, dataset) = dataset_file(4);
+    let mut study = tiny_study(400);
+    let training = &mut study.training;
+    training.down_dims = vec![32, 64];
+    training.learning_rate = 3e-3;
+    training.validation_fraction = 0.0;
+    training.checkpoint_every = 1000;
+    let report = run(
+        &study,
+        &dataset,
+        &folder.join("run"),
+        TrainOptions::default(),
+    )
+    .unwrap();
+    println!(
+        "overfit: {} parameters, loss {:.4} → {:.4}, {:.1} steps/s",
+        report.parameters, report.first_loss, report.final_loss, report.steps_per_second
+    );
+    assert_eq!(
+        (report.step, report.training_demos, report.validation_demos),
+        (400, 4, 0)
+    );
+    assert!(report.final_loss * 10.0 < report.first_loss, "{report:?}");
+
+    // The checkpoint samples chunks of the dataset's units, near the demonstrated actions.
+    let model = TrainedModel::load(&report.checkpoint, Device::Cpu).unwrap();
+    assert_eq!(
+        (
+            model.horizon(),
+            model.observation_steps(),
+            model.action_dim()
+        ),
+        (16, 2, 4)
+    );
+    let demo = reach(0, 30);
+    let observation = legible::diffusion::data::observations(&demo);
+    let goal = legible::diffusion::data::goal(&demo);
+    let window: Vec<f64> = [observation[0], observation[0]].concat();
+    let mut rng = ChaCha8Rng::seed_from_u64(0);
+    let chunk = model
+        .sample(
+            &window,
+            &goal,
+            None,
+            Guidance::NONE,
+            Sampler::Ddim { steps: 10 },
+            &mut rng,
+        )
+        .unwrap();
+    assert_eq!((chunk.batch, chunk.horizon, chunk.action_dim), (1, 16, 4));
+    let first = chunk.executed(0, 2, 8)[0];
+    assert!(
+        (first[0] - demo.actions[0][0]).abs() < 0.05,
+        "{first:?} vs {:?}",
+        demo.actions[0]
+    );
+}
+
+#[test]
+fn an_interrupted_run_resumed_equals_the_uninterrupted_run_bitwise() {
+    let (folder, dataset) = dataset_file(4);
+    let study = tiny_study(12);
+    let whole = run(
+        &study,
+        &dataset,
+        &folder.join("whole"),
+        TrainOptions::default(),
+    )
+    .unwrap();
+    // Stopped after step 6 (not a multiple of checkpoint_every = 4: the stop writes its own).
+    let out = folder.join("pieces");
+    let first = run(
+        &study,
+        &dataset,
+        &out,
+        TrainOptions {
+            resume: false,
+            stop_after: Some(6),
+        },
+    )
+    .unwrap();
+    assert_eq!(first.step, 6);
+    // Without --resume an existing run is not overwritten.
+    let error = run(&study, &dataset, &out, TrainOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(error.contains("pass --resume"), "{error}");
+    let second = run(
+        &study,
+        &dataset,
+        &out,
+        TrainOptions {
+            resume: true,
+            stop_after: None,
+        },
+    )
+    .unwrap();
+    assert_eq!((second.resumed_from, second.step), (Some(6), 12));
+    assert_eq!(second.validation_loss, whole.validation_loss);
+    assert!(checkpoint_tensors(&whole.checkpoint) == checkpoint_tensors(&second.checkpoint));
+}
+
+#[test]
+fn the_same_seed_gives_the_same_weights() {
+    let (folder, dataset) = dataset_file(3);
+    let study = tiny_study(3);
+    let a = run(&study, &dataset, &folder.join("a"), TrainOptions::default()).unwrap();
+    let b = run(&study, &dataset, &folder.join("b"), TrainOptions::default()).unwrap();
+    assert!(checkpoint_tensors(&a.checkpoint) == checkpoint_tensors(&b.checkpoint));
+    let mut other = study.clone();
+    other.training.seed = 4;
+    let c = run(&other, &dataset, &folder.join("c"), TrainOptions::default()).unwrap();
+    assert!(checkpoint_tensors(&a.checkpoint) != checkpoint_tensors(&c.checkpoint));
+}
+
+// --- Bad input ----------------------------------------------------------------------------------
+
+#[test]
+fn weights_of_another_network_shape_are_refused_naming_the_tensor() {
+    let other = UnetConfig {
+        input_dim: 4,
+        global_cond_dim: 6,
+        diffusion_step_embed_dim: 8,
+        down_dims: vec![8, 16, 16],
+        kernel_size: 3,
+        n_groups: 4,
+    };
+    let network = Network::new(
+        &other,
+        Device::Cpu,
+        Kind::Double,
+        &mut ChaCha8Rng::seed_from_u64(0),
+    );
+    let path = data("unet_golden.safetensors");
+    let error = network
+        .load(&TensorFile::open(&path).unwrap(), "param.")
+        .unwrap_err()
+        .to_string();
+    assert!(error.starts_with(&path.display().to_string()), "{error}");
+    assert!(
+        error.contains("has shape") && error.contains("another network shape"),
+        "{error}"
+    );
+    assert!(error.contains("`param.down_modules.1."), "{error}");
+}
+
+#[test]
+fn resuming_with_other_settings_or_from_a_truncated_checkpoint_fails_clearly() {
+    let (folder, dataset) = dataset_file(3);
+    let study = tiny_study(2);
+    let out = folder.join("run");
+    let report = run(&study, &dataset, &out, TrainOptions::default()).unwrap();
+
+    let mut wider = study.clone();
+    wider.training.down_dims = vec![32, 64];
+    let error = run(
+        &wider,
+        &dataset,
+        &out,
+        TrainOptions {
+            resume: true,
+            stop_after: None,
+        },
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        error.contains("training.down_dims: checkpoint [16,32], study [32,64]"),
+        "{error}"
+    );
+    assert!(
+        error.starts_with(&report.checkpoint.display().to_string()),
+        "{error}"
+    );
+
+    let bytes = std::fs::read(&report.checkpoint).unwrap();
+    std::fs::write(&report.checkpoint, &bytes[..bytes.len() / 2]).unwrap();
+    let error = run(
+        &study,
+        &dataset,
+        &out,
+        TrainOptions {
+            resume: true,
+            stop_after: None,
+        },
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(error.contains("truncated"), "{error}");
+    assert!(
+        error.starts_with(&report.checkpoint.display().to_string()),
+        "{error}"
+    );
+    let error = TrainedModel::load(&report.checkpoint, Device::Cpu)
+        .unwrap_err()
+        .to_string();
+    assert!(error.contains("truncated"), "{error}");
+    let error = TrainedModel::load(&folder.join("missing.safetensors"), Device::Cpu)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        error.contains("missing.safetensors: cannot read"),
+        "{error}"
+    );
+    // A weights file is not a checkpoint.
+    let error = TrainedModel::load(&data("unet_golden.safetensors"), Device::Cpu)
+        .unwrap_err()
+        .to_string();
+    assert!(error.contains("no `meta.json`"), "{error}");
+}
+
+#[test]
+fn a_dataset_with_the_wrong_observation_size_fails_naming_file_and_key() {
+    let folder = tempfile::tempdir().unwrap().keep();
+    let path = folder.join("dataset.hdf5");
+    legible::engine::interpreter::with_python("writing a bad dataset", |py| {
+        let locals = pyo3::types::PyDict::new(py);
+        pyo3::types::PyDictMethods::set_item(&locals, "path", path.to_string_lossy().as_ref())?;
+        py.run(
+            cr#"
+import h5py, numpy as np
+with h5py.File(path, "w") as f:
+    g = f.create_group("data/demo_0")
+    g.attrs["num_samples"] = 20
+    g.attrs["target"] = "block_left"
+    g["obs/robot0_eef_pos"] = np.zeros((20, 3))
+    g["obs/robot0_gripper_qpos"] = np.zeros((20, 1))
+    g["obs/object"] = np.zeros((20, 5))
+    g["actions"] = np.zeros((20, 4))
+"#,
+            None,
+            Some(&locals),
+        )
+    })
+    .unwrap();
+    let error = run(
+        &tiny_study(2),
+        &path,
+        &folder.join("run"),
+        TrainOptions::default(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(error.contains(&path.display().to_string()), "{error}");
+    assert!(error.contains("obs/object"), "{error}");
+}
+
+#[test]
+fn sampling_refuses_arrays_of_the_wrong_size() {
+    let (folder, dataset) = dataset_file(2);
+    let report = run(
+        &tiny_study(1),
+        &dataset,
+        &folder.join("run"),
+        TrainOptions::default(),
+    )
+    .unwrap();
+    let model = TrainedModel::load(&report.checkpoint, Device::Cpu).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(0);
+    let observations = vec![0.0; 3 * 2 * 10];
+    let goals = vec![0.0; 3 * 10];
+    let ddim = Sampler::Ddim { steps: 2 };
+    let error = model
+        .sample(
+            &observations[..25],
+            &goals,
+            None,
+            Guidance::NONE,
+            ddim,
+            &mut rng,
+        )
+        .unwrap_err()
+        .to_string();
+    assert!(error.contains("B × τ_s × D_o = B × 2 × 10"), "{error}");
+    let error = model
+        .sample(
+            &observations,
+            &goals[..20],
+            None,
+            Guidance::NONE,
+            ddim,
+            &mut rng,
+        )
+        .unwrap_err()
+        .to_string();
+    assert!(
+        error.contains("target goals hold 20 values: expected B × D_o = 3 × 10"),
+        "{error}"
+    );
+    let guided = Guidance {
+        weight: 2.0,
+        alpha: 1.0,
+    };
+    let chunk = model
+        .sample(&observations, &goals, Some(&goals), guided, ddim, &mut rng)
+        .unwrap();
+    assert_eq!(chunk.values.len(), 3 * 16 * 4);
+    assert!(chunk.values.iter().all(|v| v.is_finite()));
+}
+
+#[test]
+fn legible_train_killed_and_resumed_equals_the_uninterrupted_run() {
+    let (folder, dataset) = dataset_file(4);
+    let study = folder.join("study.toml");
+    std::fs::write(
+        &study,
+        "[training]\ndown_dims = [16, 32]\nkernel_size = 3\ndiffusion_step_embed_dim = 16\n\
+         batch_size = 32\nsteps = 150\nwarmup_steps = 10\nlearning_rate = 1e-3\n\
+         validation_fraction = 0.25\nvalidation_every = 10\ncheckpoint_every = 10\n\
+         device = \"cpu\"\n",
+    )
+    .unwrap();
+    let legible = |out: &Path, resume: bool| {
+        let mut command = std::process::Command::new(env!("CARGO_BIN_EXE_legible"));
+        command
+            .arg("--quiet")
+            .arg("train")
+            .arg(&study)
+            .arg("--dataset")
+            .arg(&dataset)
+            .arg("--out")
+            .arg(out)
+            // The same thread count in every run: libtorch's CPU reductions depend on it.
+            .env("OMP_NUM_THREADS", "1");
+        if resume {
+            command.arg("--resume");
+        }
+        command
+    };
+    let whole = folder.join("whole");
+    assert!(legible(&whole, false).status().unwrap().success());
+
+    let killed = folder.join("killed");
+    let mut child = legible(&killed, false)
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let checkpoint = killed.join("checkpoint.safetensors");
+    let started = std::time::Instant::now();
+    while !checkpoint.exists() && started.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    child.kill().unwrap(); // SIGKILL
+    child.wait().unwrap();
+    let step = TensorFile::open(&checkpoint).unwrap().meta().unwrap().step;
+    assert!(step < 150, "the run finished before it was killed");
+
+    let output = legible(&killed, true).output().unwrap();
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let text = String::from_utf8_lossy(&output.stdout);
+    assert!(text.contains(&format!("step 150/150, resumed from step {step}")), "{text}");
+    assert!(
+        checkpoint_tensors(&checkpoint) == checkpoint_tensors(&whole.join("checkpoint.safetensors"))
+    );
+}
