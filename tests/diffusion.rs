@@ -728,10 +728,18 @@ fn legible_train_killed_and_resumed_equals_the_uninterrupted_run() {
     assert!(step < 150, "the run finished before it was killed");
 
     let output = legible(&killed, true).output().unwrap();
-    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
-    let text = String::from_utf8_lossy(&output.stdout);
-    assert!(text.contains(&format!("step 150/150, resumed from step {step}")), "{text}");
     assert!(
-        checkpoint_tensors(&checkpoint) == checkpoint_tensors(&whole.join("checkpoint.safetensors"))
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let text = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        text.contains(&format!("step 150/150, resumed from step {step}")),
+        "{text}"
+    );
+    assert!(
+        checkpoint_tensors(&checkpoint)
+            == checkpoint_tensors(&whole.join("checkpoint.safetensors"))
     );
 }

@@ -152,3 +152,38 @@ fn a_missing_file_is_a_read_error_naming_it() {
         "{error}"
     );
 }
+
+#[test]
+fn a_negative_seed_count_and_an_empty_evaluation_are_errors_at_their_lines() {
+    let negative = error_of("[evaluation]\nseeds = -3\n");
+    assert!(
+        negative.starts_with("/studies/x.toml:2: evaluation.seeds:"),
+        "{negative}"
+    );
+    let zero = error_of("[evaluation]\nseeds = 0\n");
+    assert!(
+        zero.contains("evaluation.seeds") && zero.contains("at least 1"),
+        "{zero}"
+    );
+    let budget = error_of("[oracle]\nbudget = -1.0\n");
+    assert!(
+        budget.starts_with("/studies/x.toml:2: oracle.budget:"),
+        "{budget}"
+    );
+}
+
+#[test]
+fn a_missing_scene_is_an_error_naming_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = dir.path().join("x.toml");
+    std::fs::write(&study, "[scene]\nmjcf = \"no_such_scene.xml\"\n").unwrap();
+    let output = std::process::Command::new(env!("CARGO_BIN_EXE_legible"))
+        .args(["study", "--quick", "--quiet", "--out"])
+        .arg(dir.path().join("run"))
+        .arg(&study)
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("no_such_scene.xml"), "{stderr}");
+}

@@ -120,9 +120,21 @@ fn a_quick_study_writes_its_files_and_reuses_them() {
         assert!(plan.get(field).is_some(), "plan has no field {field}");
     }
 
-    // A second run reuses every stage.
+    // A second run reuses every stage and writes the same results.json, byte for byte.
+    let results = std::fs::read(out.join("results.json")).unwrap();
     let second = run_quick(&out, &study_file());
     assert_eq!(second["reused"].as_array().unwrap().len(), 4, "{second}");
+    assert_eq!(std::fs::read(out.join("results.json")).unwrap(), results);
+    for file in [
+        "results.json",
+        "tables/table1_legibility.md",
+        "tables/table2_success.tex",
+        "figures/rollouts.png",
+        "figures/observer.svg",
+        "figures/legibility_success.png",
+    ] {
+        assert!(out.join(file).is_file(), "{file} missing");
+    }
 
     // A changed evaluation setting reruns only the rollouts.
     let text = std::fs::read_to_string(study_file()).unwrap();
@@ -150,4 +162,58 @@ fn a_quick_study_writes_its_files_and_reuses_them() {
         .map(|e| e.seed)
         .collect();
     assert!(seeds.iter().all(|&seed| seed >= 100), "{seeds:?}");
+}
+
+/// Without the time per stage, which differs between runs.
+fn results_without_times(path: &Path) -> serde_json::Value {
+    let mut results: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    results.as_object_mut().unwrap().remove("seconds_per_stage");
+    results
+}
+
+#[test]
+fn a_study_killed_mid_run_resumes_to_the_same_results() {
+    let dir = tempfile::tempdir().unwrap();
+    let clean = dir.path().join("clean");
+    run_quick(&clean, &study_file());
+    let killed = dir.path().join("killed");
+    for delay_ms in [1500, 4000] {
+        let mut child = legible()
+            .args(["study", "--quick", "--quiet", "--out"])
+            .arg(&killed)
+            .arg(study_file())
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .spawn()
+            .unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(delay_ms));
+        child.kill().unwrap(); // SIGKILL
+        child.wait().unwrap();
+    }
+    run_quick(&killed, &study_file());
+    assert_eq!(
+        results_without_times(&killed.join("results.json")),
+        results_without_times(&clean.join("results.json"))
+    );
+    let leftovers: Vec<_> = walk(&killed)
+        .into_iter()
+        .filter(|p| p.to_string_lossy().contains(".partial"))
+        .collect();
+    assert!(
+        leftovers.is_empty(),
+        "half-written files left: {leftovers:?}"
+    );
+}
+
+fn walk(dir: &Path) -> Vec<PathBuf> {
+    let mut found = Vec::new();
+    for entry in std::fs::read_dir(dir).unwrap().flatten() {
+        let path = entry.path();
+        if path.is_dir() {
+            found.extend(walk(&path));
+        } else {
+            found.push(path);
+        }
+    }
+    found
 }
