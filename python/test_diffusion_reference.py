@@ -230,3 +230,14 @@ def test_a_ddpm_step_with_the_true_noise_recovers_the_posterior_mean(clip):
     mean = (math.sqrt(ac[k - 1]) * betas[k] / (1 - ac[k])) * x0 \
         + (math.sqrt(1 - betas[k]) * (1 - ac[k - 1]) / (1 - ac[k])) * xk
     np.testing.assert_allclose(stepped.numpy(), mean.numpy(), rtol=1e-12, atol=1e-13)
+
+
+def test_the_training_benchmark_times_each_step():
+    import bench_diffusion
+    config = {"input_dim": 4, "global_cond_dim": 6, "diffusion_step_embed_dim": 8,
+              "down_dims": [8, 16], "kernel_size": 3, "n_groups": 4}
+    seconds = bench_diffusion.training_step_seconds(config, batch=4, horizon=8, repeats=3,
+                                                    warmup=1)
+    assert len(seconds) == 3 and all(s > 0 for s in seconds)
+    assert bench_diffusion.parameter_count(config) == sum(
+        p.numel() for p in ref.ConditionalUnet1D(4, 6, 8, [8, 16], 3, 4).parameters())

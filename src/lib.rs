@@ -29,6 +29,7 @@ pub mod files;
 pub mod legibility;
 pub mod oracle;
 pub mod plot;
+pub mod policy;
 pub mod report;
 pub mod scene;
 pub mod settings;

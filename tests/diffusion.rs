@@ -9,8 +9,8 @@ use std::path::{Path, PathBuf};
 use indicatif::ProgressBar;
 use legible::diffusion::schedule::{NoiseSchedule, Sampler};
 use legible::diffusion::{
-    Conditioning, DiffusionError, Guidance, Network, NoisePredictor, TensorFile, TrainOptions,
-    TrainedModel, UnetConfig, guided_noise, sample_chunk, train,
+    Conditioning, DiffusionError, Guidance, Network, Noise, NoisePredictor, TensorFile,
+    TrainOptions, TrainedModel, UnetConfig, guided_noise, sample_chunk, train,
 };
 use legible::engine::dataset::{self, Dataset, Demonstration};
 use legible::settings::Study;
@@ -257,7 +257,7 @@ fn without_guidance_one_pass_of_b_rows_gives_the_target_prediction() {
         4,
         &conditioning,
         Guidance::NONE,
-        &mut rng,
+        Noise::Shared(&mut rng),
     )
     .unwrap();
     assert_eq!(chunk.size(), [4, 4, 3]);
@@ -278,7 +278,7 @@ fn without_guidance_one_pass_of_b_rows_gives_the_target_prediction() {
 
 /// A smooth reach from a start towards the target block and a short lift: `steps` rows.
 fn reach(index: usize, steps: usize) -> Demonstration {
-    let side = if index % 2 == 0 { 1.0 } else { -1.0 };
+    let side = if index.is_multiple_of(2) { 1.0 } else { -1.0 };
     let blocks = [[0.6, 0.15, 0.02], [0.6, -0.15, 0.02]];
     let target = if side > 0.0 { blocks[0] } else { blocks[1] };
     let start = [0.3, 0.02 * index as f64, 0.3];
@@ -426,7 +426,7 @@ fn a_tiny_run_overfits_four_demos() {
             None,
             Guidance::NONE,
             Sampler::Ddim { steps: 10 },
-            &mut rng,
+            Noise::Shared(&mut rng),
         )
         .unwrap();
     assert_eq!((chunk.batch, chunk.horizon, chunk.action_dim), (1, 16, 4));
@@ -649,7 +649,7 @@ fn sampling_refuses_arrays_of_the_wrong_size() {
             None,
             Guidance::NONE,
             ddim,
-            &mut rng,
+            Noise::Shared(&mut rng),
         )
         .unwrap_err()
         .to_string();
@@ -661,7 +661,7 @@ fn sampling_refuses_arrays_of_the_wrong_size() {
             None,
             Guidance::NONE,
             ddim,
-            &mut rng,
+            Noise::Shared(&mut rng),
         )
         .unwrap_err()
         .to_string();
@@ -674,10 +674,60 @@ fn sampling_refuses_arrays_of_the_wrong_size() {
         alpha: 1.0,
     };
     let chunk = model
-        .sample(&observations, &goals, Some(&goals), guided, ddim, &mut rng)
+        .sample(
+            &observations,
+            &goals,
+            Some(&goals),
+            guided,
+            ddim,
+            Noise::Shared(&mut rng),
+        )
         .unwrap();
     assert_eq!(chunk.values.len(), 3 * 16 * 4);
     assert!(chunk.values.iter().all(|v| v.is_finite()));
+
+    // With one generator per environment, an environment's chunk is the one it gets alone.
+    let generators = || (0..3).map(ChaCha8Rng::seed_from_u64).collect::<Vec<_>>();
+    let observations: Vec<f64> = (0..60).map(|i| (i as f64 * 0.37).sin()).collect();
+    let goals: Vec<f64> = (0..30).map(|i| (i as f64 * 0.11).cos()).collect();
+    let together = model
+        .sample(
+            &observations,
+            &goals,
+            Some(&goals),
+            guided,
+            ddim,
+            Noise::PerRow(&mut generators()),
+        )
+        .unwrap();
+    let alone = model
+        .sample(
+            &observations[40..],
+            &goals[20..],
+            Some(&goals[20..]),
+            guided,
+            ddim,
+            Noise::PerRow(&mut generators()[2..]),
+        )
+        .unwrap();
+    for (a, b) in together.values[2 * 64..].iter().zip(&alone.values) {
+        assert!((a - b).abs() < 1e-5, "{a} vs {b}");
+    }
+    let error = model
+        .sample(
+            &observations,
+            &goals,
+            None,
+            Guidance::NONE,
+            ddim,
+            Noise::PerRow(&mut generators()[1..]),
+        )
+        .unwrap_err()
+        .to_string();
+    assert!(
+        error.contains("2 noise generators for a batch of 3"),
+        "{error}"
+    );
 }
 
 #[test]

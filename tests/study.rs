@@ -15,6 +15,10 @@ fn study_file() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/block_reach.toml")
 }
 
+/// One study at a time: two libtorch processes spinning their OpenMP threads on 2 cores slow
+/// each other down by orders of magnitude.
+static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 fn run_quick(out: &Path, study: &Path) -> serde_json::Value {
     let output = legible()
         .args(["study", "--quick", "--json", "--out"])
@@ -41,6 +45,9 @@ fn episodes(path: &Path) -> Vec<Episode> {
 
 #[test]
 fn a_quick_study_writes_its_files_and_reuses_them() {
+    let _serial = ONE_AT_A_TIME
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner());
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
     let first = run_quick(&out, &study_file());
@@ -48,6 +55,7 @@ fn a_quick_study_writes_its_files_and_reuses_them() {
     for file in [
         "config.toml",
         "dataset.hdf5",
+        "checkpoint.safetensors",
         "oracle/plan_left.json",
         "oracle/plan_right.json",
         "rollouts/oracle.jsonl",
@@ -58,7 +66,12 @@ fn a_quick_study_writes_its_files_and_reuses_them() {
         assert!(out.join(file).is_file(), "{file} missing");
     }
     // The rollout lines: DESIGN.md's fields, and Eq. 8 recomputed from the written path.
-    for arm in ["oracle", "dataset-best"] {
+    for arm in [
+        "oracle",
+        "dataset-best",
+        "diffusion-policy",
+        "legibility-diffuser",
+    ] {
         let written = episodes(&out.join("rollouts").join(format!("{arm}.jsonl")));
         assert_eq!(written.len(), 4, "{arm}: one line per seed");
         let line: serde_json::Value = serde_json::from_str(
@@ -123,7 +136,7 @@ fn a_quick_study_writes_its_files_and_reuses_them() {
     // A second run reuses every stage and writes the same results.json, byte for byte.
     let results = std::fs::read(out.join("results.json")).unwrap();
     let second = run_quick(&out, &study_file());
-    assert_eq!(second["reused"].as_array().unwrap().len(), 4, "{second}");
+    assert_eq!(second["reused"].as_array().unwrap().len(), 7, "{second}");
     assert_eq!(std::fs::read(out.join("results.json")).unwrap(), results);
     for file in [
         "results.json",
@@ -156,7 +169,7 @@ fn a_quick_study_writes_its_files_and_reuses_them() {
         .iter()
         .map(|v| v.as_str().unwrap())
         .collect();
-    assert_eq!(reused, ["demos", "oracle"], "{third}");
+    assert_eq!(reused, ["demos", "train", "oracle"], "{third}");
     let seeds: Vec<u64> = episodes(&out.join("rollouts/oracle.jsonl"))
         .iter()
         .map(|e| e.seed)
@@ -174,6 +187,9 @@ fn results_without_times(path: &Path) -> serde_json::Value {
 
 #[test]
 fn a_study_killed_mid_run_resumes_to_the_same_results() {
+    let _serial = ONE_AT_A_TIME
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner());
     let dir = tempfile::tempdir().unwrap();
     let clean = dir.path().join("clean");
     run_quick(&clean, &study_file());

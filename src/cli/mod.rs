@@ -94,6 +94,20 @@ pub enum Command {
 
 #[derive(Debug, Subcommand)]
 pub enum BenchCommand {
+    /// A training step of STUDY's network in tch against PyTorch, and a guided chunk with the
+    /// three conditionings in one batched call against three separate calls.
+    Diffusion {
+        #[arg(long, default_value = "studies/block_reach.toml")]
+        study: PathBuf,
+        #[arg(long, default_value_t = 256)]
+        batch: usize,
+        /// Environments of the guided chunk.
+        #[arg(long, default_value_t = 50)]
+        envs: usize,
+        /// Timed runs of each; the median is reported.
+        #[arg(long, default_value_t = 5)]
+        repeats: usize,
+    },
     /// The oracle's problem solved by Drake's NLP solver (SNOPT or IPOPT), by the oracle with
     /// OSQP and by the oracle with Clarabel.
     Oracle {
@@ -158,6 +172,12 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             demos,
             seed,
         } => demos::run(&study, &out, demos, seed, cli.quiet, cli.json),
+        Command::Bench(BenchCommand::Diffusion {
+            study,
+            batch,
+            envs,
+            repeats,
+        }) => train::bench(&study, batch, envs, repeats, cli.json),
         Command::Train {
             study,
             dataset,

@@ -68,3 +68,26 @@ fn print(report: &TrainingReport) {
         report.first_loss, report.final_loss, report.seconds, report.steps_per_second
     );
 }
+
+/// `legible bench diffusion`.
+pub fn bench(
+    file: &Path,
+    batch: usize,
+    environments: usize,
+    repeats: usize,
+    json: bool,
+) -> anyhow::Result<ExitCode> {
+    let study = Study::load(file)?;
+    let bench = crate::bench::diffusion::bench_diffusion(
+        &study.training,
+        batch.max(1),
+        environments.max(1),
+        repeats.max(1),
+    )?;
+    if json {
+        println!("{}", serde_json::to_string_pretty(&bench)?);
+    } else {
+        print!("{}", crate::bench::diffusion::format_table(&bench));
+    }
+    Ok(ExitCode::SUCCESS)
+}

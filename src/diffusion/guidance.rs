@@ -142,8 +142,33 @@ fn combine(
     total
 }
 
+/// Where a chunk's initial and per-step noise comes from.
+#[derive(Debug)]
+pub enum Noise<'a> {
+    /// One generator for the whole batch, drawn row-major.
+    Shared(&'a mut ChaCha8Rng),
+    /// One generator per row (environment): each row's noise, and so its chunk, does not
+    /// depend on which other rows share the batch.
+    PerRow(&'a mut [ChaCha8Rng]),
+}
+
+impl Noise<'_> {
+    fn draw(&mut self, shape: &[i64; 3], kind: Kind, device: tch::Device) -> Tensor {
+        match self {
+            Noise::Shared(rng) => gaussian(rng, shape, kind, device),
+            Noise::PerRow(rngs) => {
+                let rows: Vec<Tensor> = rngs
+                    .iter_mut()
+                    .map(|rng| gaussian(rng, &shape[1..], kind, device))
+                    .collect();
+                Tensor::stack(&rows, 0)
+            }
+        }
+    }
+}
+
 /// Samples B normalized chunks (B, τ_p, D_a) by the reverse process of `sampler`, guided by
-/// `guidance` at every step; the initial and per-step noise comes from `rng`.
+/// `guidance` at every step, with the initial and per-step noise from `noise`.
 pub fn sample_chunk(
     model: &impl NoisePredictor,
     schedule: &NoiseSchedule,
@@ -151,20 +176,29 @@ pub fn sample_chunk(
     horizon: i64,
     conditioning: &Conditioning<'_>,
     guidance: Guidance,
-    rng: &mut ChaCha8Rng,
+    mut noise: Noise<'_>,
 ) -> Result<Tensor, DiffusionError> {
+    let batch = conditioning.batch();
+    if let Noise::PerRow(rngs) = &noise
+        && rngs.len() as i64 != batch
+    {
+        return Err(DiffusionError::Input(format!(
+            "{} noise generators for a batch of {batch}",
+            rngs.len()
+        )));
+    }
     let (conditions, coefficients) = conditioning.stacked(guidance)?;
-    let shape = [conditioning.batch(), horizon, model.action_dim()];
+    let shape = [batch, horizon, model.action_dim()];
     let (kind, device) = (
         conditioning.observations.kind(),
         conditioning.observations.device(),
     );
     tch::no_grad(|| {
-        let mut x = gaussian(rng, &shape, kind, device);
+        let mut x = noise.draw(&shape, kind, device);
         for (k, previous) in sampler.timesteps(schedule) {
             let epsilon = combine(model, &x, k, &conditions, &coefficients);
             x = sampler.step(schedule, &x, &epsilon, (k, previous), || {
-                gaussian(rng, &shape, kind, device)
+                noise.draw(&shape, kind, device)
             });
         }
         Ok(x)

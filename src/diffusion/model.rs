@@ -9,7 +9,7 @@ use tch::{Device, Kind, Tensor};
 
 use super::checkpoint::{CheckpointMeta, TensorFile};
 use super::error::DiffusionError;
-use super::guidance::{Conditioning, Guidance, sample_chunk};
+use super::guidance::{Conditioning, Guidance, Noise, sample_chunk};
 use super::network::Network;
 use super::normalizer::Normalizer;
 use super::schedule::{NoiseSchedule, Sampler};
@@ -111,7 +111,9 @@ impl TrainedModel {
     /// - `observations`: (B, τ_s, D_o) row-major, raw units, oldest first;
     /// - `target_goals`: (B, D_o) g*, raw; `opposing_goals`: (B, D_o) g⁻, needed when α w ≠ 0;
     /// - `guidance`: w and α of this chunk (w = 0: Diffusion Policy);
-    /// - `rng`: the initial and per-step noise (one generator for the whole batch).
+    /// - `noise`: the generator(s) of the initial and per-step noise: one for the batch
+    ///   (`Noise::Shared`), or one per environment (`Noise::PerRow`, B generators), so that an
+    ///   environment's chunk does not depend on which others share the batch.
     pub fn sample(
         &self,
         observations: &[f64],
@@ -119,7 +121,7 @@ impl TrainedModel {
         opposing_goals: Option<&[f64]>,
         guidance: Guidance,
         sampler: Sampler,
-        rng: &mut ChaCha8Rng,
+        noise: Noise<'_>,
     ) -> Result<ActionChunk, DiffusionError> {
         let (steps, dim) = (self.observation_steps(), self.observation_dim());
         let batch = observations.len() / (steps * dim).max(1);
@@ -159,7 +161,7 @@ impl TrainedModel {
             self.horizon() as i64,
             &conditioning,
             guidance,
-            rng,
+            noise,
         )?;
         let raw = self
             .normalizer

@@ -20,6 +20,14 @@ const MODULES: &[(&str, &str)] = &[
     ("mujoco_sim", include_str!("../../python/mujoco_sim.py")),
     ("drake_nlp", include_str!("../../python/drake_nlp.py")),
     ("dataset_hdf5", include_str!("../../python/dataset_hdf5.py")),
+    (
+        "diffusion_reference",
+        include_str!("../../python/diffusion_reference.py"),
+    ),
+    (
+        "bench_diffusion",
+        include_str!("../../python/bench_diffusion.py"),
+    ),
 ];
 
 static STARTED: OnceLock<Result<PythonEnvironment, String>> = OnceLock::new();

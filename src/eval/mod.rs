@@ -3,6 +3,7 @@
 
 pub mod episode;
 pub mod open_loop;
+pub mod policy_rollout;
 pub mod schedule;
 
 pub use episode::Episode;

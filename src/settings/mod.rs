@@ -11,6 +11,7 @@
 mod dataset;
 mod demos;
 mod evaluation;
+mod guidance;
 mod locate;
 mod oracle;
 mod problems;
@@ -23,6 +24,7 @@ use std::path::{Path, PathBuf};
 pub use dataset::DatasetKeys;
 pub use demos::{DemoModes, DemoSettings, ModeSettings};
 pub use evaluation::EvaluationSettings;
+pub use guidance::GuidanceSettings;
 pub use oracle::{FiniteDifference, OracleSettings, QpBackend};
 pub use problems::{Problem, Problems};
 pub use scene::SceneSettings;
@@ -45,6 +47,8 @@ pub struct Study {
     pub oracle: OracleSettings,
     /// `[evaluation]`: the episodes every arm is scored on.
     pub evaluation: EvaluationSettings,
+    /// `[guidance]`: Legibility Diffuser's w, α, γ.
+    pub guidance: GuidanceSettings,
     /// `[training]`: the learned arms' network, schedule and optimizer.
     pub training: TrainingSettings,
 }
@@ -142,6 +146,7 @@ impl Study {
         self.oracle.validate(&mut problems.section("oracle"));
         self.evaluation
             .validate(&mut problems.section("evaluation"));
+        self.guidance.validate(&mut problems.section("guidance"));
         found
     }
 }

@@ -89,7 +89,7 @@ impl TrainingSettings {
             if self
                 .down_dims
                 .iter()
-                .any(|width| width % self.n_groups.max(1) != 0)
+                .any(|width| !width.is_multiple_of(self.n_groups.max(1)))
             {
                 problems.invalid(
                     "down_dims",
@@ -99,14 +99,14 @@ impl TrainingSettings {
                     ),
                 );
             }
-            if self.down_dims[0] % 8 != 0 {
+            if !self.down_dims[0].is_multiple_of(8) {
                 problems.invalid(
                     "down_dims",
                     "the first width must be a multiple of 8 (the final block's GroupNorm)",
                 );
             }
             let factor = 1usize << (self.down_dims.len() - 1);
-            if self.horizon % factor != 0 {
+            if !self.horizon.is_multiple_of(factor) {
                 problems.invalid(
                     "horizon",
                     format!(
@@ -116,13 +116,13 @@ impl TrainingSettings {
                 );
             }
         }
-        if self.kernel_size % 2 == 0 {
+        if self.kernel_size.is_multiple_of(2) {
             problems.invalid("kernel_size", "must be odd (same padding)");
         }
         if self.n_groups == 0 {
             problems.invalid("n_groups", "must be at least 1");
         }
-        if self.diffusion_step_embed_dim < 4 || self.diffusion_step_embed_dim % 2 != 0 {
+        if self.diffusion_step_embed_dim < 4 || !self.diffusion_step_embed_dim.is_multiple_of(2) {
             problems.invalid("diffusion_step_embed_dim", "must be even and at least 4");
         }
         if self.observation_steps == 0 {

@@ -22,19 +22,98 @@ use crate::oracle::run::write_plan;
 use crate::settings::Study;
 
 /// The stages in the order a study runs them (for the overall progress bar).
-pub const STAGES: [&str; 4] = [
+pub const STAGES: [&str; 7] = [
     "demos",
+    "train",
     "oracle",
     "rollouts-oracle",
     "rollouts-dataset-best",
+    "rollouts-diffusion-policy",
+    "rollouts-legibility-diffuser",
 ];
 
 /// The stage that writes `rollouts/<arm>.jsonl`.
 pub fn rollout_stage(arm: &str) -> &'static str {
     match arm {
-        "oracle" => STAGES[2],
-        _ => STAGES[3],
+        "oracle" => STAGES[3],
+        "dataset-best" => STAGES[4],
+        "diffusion-policy" => STAGES[5],
+        _ => STAGES[6],
     }
+}
+
+/// The learned arms over the study's episodes, all in one batch of environments:
+/// `diffusion-policy` (w = 0) or `legibility-diffuser` (the study's `[guidance]`).
+pub fn learned_rollouts(
+    study: &Study,
+    arm: &str,
+    model: &crate::diffusion::TrainedModel,
+    demos: &[Demonstration],
+    normalization: &BTreeMap<String, ScoreNormalization>,
+    progress: &ProgressBar,
+) -> Result<Vec<Episode>, StudyError> {
+    use crate::diffusion::Sampler;
+    use crate::policy::{GuidanceSchedule, GuidedDiffusion, Policy};
+    use rand::SeedableRng;
+    let guidance = &study.guidance;
+    let schedule = match arm {
+        "diffusion-policy" => GuidanceSchedule {
+            w: 0.0,
+            alpha: guidance.alpha,
+            gamma: 1.0,
+        },
+        _ => GuidanceSchedule {
+            w: guidance.w,
+            alpha: guidance.alpha,
+            gamma: guidance.gamma,
+        },
+    };
+    let sampler = match guidance.ddim_steps {
+        0 => Sampler::Ddpm,
+        steps => Sampler::Ddim { steps },
+    };
+    let specs = episode_specs(&study.evaluation);
+    // One generator per episode, the same for both arms: they differ only by the guidance.
+    let rngs = specs
+        .iter()
+        .map(|spec| rand_chacha::ChaCha8Rng::seed_from_u64(spec.seed))
+        .collect();
+    let mut policy = GuidedDiffusion::new(arm, model, schedule, sampler, rngs);
+    // The closed gripper's opening in a goal: the demos' mean final opening.
+    let closed = demos
+        .iter()
+        .filter_map(|demo| demo.gripper_opening.last())
+        .sum::<f64>()
+        / demos.len().max(1) as f64;
+    let sim = MujocoSim::load(
+        &study.scene.mjcf,
+        specs.len(),
+        study.scene.control_hz,
+        study.scene.jitter_m,
+    )?;
+    let recordings = crate::eval::policy_rollout::rollout_policy(
+        &sim,
+        &mut policy,
+        &specs,
+        study,
+        closed,
+        progress,
+    )?;
+    let settings = policy.settings();
+    let mut all = Vec::new();
+    for (spec, recording) in specs.iter().zip(&recordings) {
+        let normalization = normalization.get(spec.target.name());
+        all.extend(episodes(
+            arm,
+            std::slice::from_ref(recording),
+            spec.target,
+            &[spec.seed],
+            study,
+            normalization,
+            &settings,
+        ));
+    }
+    Ok(all)
 }
 
 /// The demos scored as episodes of the `dataset` arm (seed = demo index), and Eq. 8's

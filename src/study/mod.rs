@@ -62,12 +62,22 @@ pub struct StudyRun {
     pub reused: Vec<&'static str>,
 }
 
-/// The `--quick` smoke profile: the same pipeline on 8 demos, 4 seeds and a shorter optimizer.
+/// The `--quick` smoke profile: the same pipeline on 8 demos, 4 seeds, a shorter optimizer, a
+/// tiny network trained for 20 steps and sampled with 10 DDIM steps. It checks the plumbing, not
+/// the learned arms' skill.
 pub fn quick_profile(study: &mut Study) {
     study.demos.count = 8;
     study.evaluation.seeds = 4;
     study.evaluation.bootstrap_resamples = 1000;
     study.oracle.max_iterations = 60;
+    study.training.steps = 20;
+    study.training.batch_size = 16;
+    study.training.down_dims = vec![16, 32, 64];
+    study.training.diffusion_step_embed_dim = 16;
+    study.training.warmup_steps = 2;
+    study.training.validation_every = 10;
+    study.training.checkpoint_every = 10;
+    study.guidance.ddim_steps = 10;
 }
 
 /// Runs the study at `path`.
@@ -148,6 +158,34 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
     let dataset = dataset::read(&dataset_path, &study.dataset)?;
     let (dataset_episodes, normalization) = arms::dataset_episodes(&dataset.demos, &study)?;
 
+    // Training: the network both learned arms share. An interrupted run resumes from its last
+    // checkpoint.
+    let train_key = key_of(&(&demos_key, &study.training, study.score.action_steps));
+    let checkpoint = run_dir.join("checkpoint.safetensors");
+    let train_stage = Stage::new(
+        &run_dir,
+        "train",
+        train_key.clone(),
+        vec![checkpoint.clone()],
+    );
+    timed(&mut run, &overall, &train_stage, || {
+        let bar = bars.add(ProgressBar::new(0).with_style(style(
+            "  train {bar:30} {pos}/{len} {elapsed} (eta {eta}) {msg}",
+        )));
+        let resume = crate::diffusion::TrainOptions {
+            resume: true,
+            stop_after: None,
+        };
+        crate::diffusion::train(&study, &dataset_path, &run_dir, resume, &bar).map_err(
+            |error| StudyError::Corrupt {
+                path: checkpoint.clone(),
+                message: error.to_string(),
+            },
+        )?;
+        bar.finish_and_clear();
+        Ok(())
+    })?;
+
     // Oracle plans, one per target.
     let oracle_key = key_of(&(&scene_key, study.demos.pregrasp_height_m, &study.oracle));
     let plan_paths = arms::plan_paths(&run_dir);
@@ -194,6 +232,36 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
                     &normalization,
                 )?,
             };
+            bar.finish_and_clear();
+            arms::write_episodes(&file, &episodes)
+        })?;
+        run.episodes
+            .insert(arm.to_string(), arms::read_episodes(&file)?);
+    }
+    let model = crate::diffusion::TrainedModel::load(
+        &checkpoint,
+        crate::diffusion::train::device(&study.training.device).map_err(|error| {
+            StudyError::Corrupt {
+                path: checkpoint.clone(),
+                message: error.to_string(),
+            }
+        })?,
+    )
+    .map_err(|error| StudyError::Corrupt {
+        path: checkpoint.clone(),
+        message: error.to_string(),
+    })?;
+    for arm in ["diffusion-policy", "legibility-diffuser"] {
+        let file = run_dir.join("rollouts").join(format!("{arm}.jsonl"));
+        let key = key_of(&(rollout_key(&train_key), &study.guidance, arm));
+        let stage = Stage::new(&run_dir, arms::rollout_stage(arm), key, vec![file.clone()]);
+        timed(&mut run, &overall, &stage, || {
+            let bar = bars.add(ProgressBar::new(0).with_style(style(
+                "  rollouts {prefix} {bar:30} {pos}/{len} control steps {elapsed} (eta {eta})",
+            )));
+            bar.set_prefix(arm);
+            let episodes =
+                arms::learned_rollouts(&study, arm, &model, &dataset.demos, &normalization, &bar)?;
             bar.finish_and_clear();
             arms::write_episodes(&file, &episodes)
         })?;

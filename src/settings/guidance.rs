@@ -1,0 +1,41 @@
+//! `[guidance]`: how Legibility Diffuser samples (the paper's Eq. 6 and 7).
+
+use super::Problems;
+
+/// w, α, γ and the sampler of the `legibility-diffuser` arm; `diffusion-policy` is the same
+/// network with w = 0.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GuidanceSettings {
+    /// w_0, the guidance weight of the first chunk (the paper's sim setting: 7.5).
+    pub w: f64,
+    /// α: the share of the negative guidance that goes to g⁻ rather than ∅ (1.0).
+    pub alpha: f64,
+    /// γ: w decays by this factor after each executed chunk of τ_a actions (0.5).
+    pub gamma: f64,
+    /// 0: DDPM over all the training steps; otherwise DDIM with this many steps.
+    pub ddim_steps: usize,
+}
+
+impl Default for GuidanceSettings {
+    fn default() -> Self {
+        Self {
+            w: 7.5,
+            alpha: 1.0,
+            gamma: 0.5,
+            ddim_steps: 0,
+        }
+    }
+}
+
+impl GuidanceSettings {
+    pub fn validate(&self, problems: &mut Problems) {
+        problems.non_negative("w", self.w);
+        if !(0.0..=1.0).contains(&self.alpha) {
+            problems.invalid("alpha", format!("must lie in [0, 1], got {}", self.alpha));
+        }
+        if !(self.gamma > 0.0 && self.gamma <= 1.0) {
+            problems.invalid("gamma", format!("must lie in (0, 1], got {}", self.gamma));
+        }
+    }
+}
