@@ -138,14 +138,7 @@ impl Figure for BarsView {
                     .legend(|(x, y)| {
                         PathElement::new([(x, y), (x + 20, y)], BLACK.mix(0.7).stroke_width(2))
                     });
-                chart
-                    .configure_series_labels()
-                    .position(SeriesLabelPosition::UpperLeft)
-                    .label_font((FONT, 15))
-                    .background_style(WHITE.mix(0.8))
-                    .border_style(BLACK.mix(0.3))
-                    .draw()
-                    .map_err(text)?;
+                super::draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
             }
         }
         Ok(())

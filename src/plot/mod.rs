@@ -49,6 +49,21 @@ pub fn tick_label(value: &f64) -> String {
     format!("{:.2}", if rounded == 0.0 { 0.0 } else { rounded })
 }
 
+/// The legend every figure uses: the series labels at `position`, on a translucent white box.
+pub fn draw_legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+) -> Result<(), String> {
+    chart
+        .configure_series_labels()
+        .position(position)
+        .label_font((FONT, 15))
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK.mix(0.3))
+        .draw()
+        .map_err(|error| error.to_string())
+}
+
 /// Draws a figure on any backend. Implementors draw on the given root area.
 pub trait Figure {
     /// Pixel size (width, height).

@@ -112,13 +112,7 @@ impl Figure for PlanView<'_> {
                         .map(|p| Circle::new(p, 3, target_colour.filled())),
                 )
                 .map_err(text)?;
-            chart
-                .configure_series_labels()
-                .label_font((FONT, 15))
-                .background_style(WHITE.mix(0.8))
-                .border_style(BLACK.mix(0.3))
-                .draw()
-                .map_err(text)?;
+            super::draw_legend(&mut chart, SeriesLabelPosition::MiddleRight)?;
         }
         Ok(())
     }
