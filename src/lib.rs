@@ -35,3 +35,4 @@ pub mod scene;
 pub mod settings;
 pub mod stats;
 pub mod study;
+pub mod sweep;

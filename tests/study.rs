@@ -163,18 +163,35 @@ fn a_quick_study_writes_its_files_and_reuses_them() {
     let changed_file = dir.path().join("block_reach.toml");
     std::fs::write(&changed_file, changed).unwrap();
     let third = run_quick(&out, &changed_file);
-    let reused: Vec<&str> = third["reused"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|v| v.as_str().unwrap())
-        .collect();
-    assert_eq!(reused, ["demos", "train", "oracle"], "{third}");
+    assert_eq!(reused(&third), ["demos", "train", "oracle"], "{third}");
     let seeds: Vec<u64> = episodes(&out.join("rollouts/oracle.jsonl"))
         .iter()
         .map(|e| e.seed)
         .collect();
     assert!(seeds.iter().all(|&seed| seed >= 100), "{seeds:?}");
+
+    // A changed training setting trains again from scratch (the old checkpoint is not
+    // resumed) and reruns only the learned arms.
+    let retrained = std::fs::read_to_string(&changed_file)
+        .unwrap()
+        .replace("checkpoint_every = 1000\nseed = 0", "checkpoint_every = 1000\nseed = 1");
+    std::fs::write(&changed_file, retrained).unwrap();
+    let fourth = run_quick(&out, &changed_file);
+    assert_eq!(
+        reused(&fourth),
+        ["demos", "oracle", "rollouts-oracle", "rollouts-dataset-best"],
+        "{fourth}"
+    );
+}
+
+/// The stages a study's `--json` summary says it reused.
+fn reused(summary: &serde_json::Value) -> Vec<&str> {
+    summary["reused"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect()
 }
 
 /// Without the time per stage, which differs between runs.

@@ -3,9 +3,11 @@
 mod bench;
 mod demos;
 mod doctor;
+mod evaluate;
 mod plan;
 mod scene;
 mod study;
+mod sweep;
 mod train;
 
 use std::path::PathBuf;
@@ -44,11 +46,65 @@ pub enum Command {
         quick: bool,
     },
     /// Redo a run's statistics, figures and tables from its files; --publish copies the figures
-    /// to figures/ and regenerates paper/README.md.
+    /// to figures/ and regenerates paper/README.md. Given sweep shard directories instead, merge
+    /// them (they must cover the grid exactly once): sweep.json, Fig. 5-8, Table III; --publish
+    /// regenerates paper/ablations.md.
     Report {
-        run: PathBuf,
+        #[arg(required = true, num_args = 1..)]
+        runs: Vec<PathBuf>,
         #[arg(long)]
         publish: bool,
+        /// Where merged shards go (default: the folder holding the first shard directory).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Evaluate a learned arm from a checkpoint over the study's episodes:
+    /// DIR/rollouts/<arm>.jsonl, one episode a line.
+    Evaluate {
+        study: PathBuf,
+        #[arg(long)]
+        checkpoint: PathBuf,
+        #[arg(long, value_parser = ["legibility-diffuser", "diffusion-policy"])]
+        arm: String,
+        /// w_0 (default: the study's guidance.w).
+        #[arg(long)]
+        w: Option<f64>,
+        /// α (default: the study's guidance.alpha).
+        #[arg(long)]
+        alpha: Option<f64>,
+        /// γ (default: the study's guidance.gamma).
+        #[arg(long)]
+        gamma: Option<f64>,
+        /// DDIM steps, 0 for DDPM (default: the study's guidance.ddim_steps).
+        #[arg(long)]
+        ddim_steps: Option<usize>,
+        /// Episodes (default: the study's evaluation.seeds).
+        #[arg(long)]
+        seeds: Option<usize>,
+        /// The training dataset, for Eq. 8's normalization (default: dataset.hdf5 beside the
+        /// checkpoint, as a study's run directory has it).
+        #[arg(long)]
+        dataset: Option<PathBuf>,
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Evaluate Legibility Diffuser over the study's [sweep] grid of w, α, γ with the study's
+    /// trained checkpoint; --shard i/n runs one slice (merge with `legible report`).
+    Sweep {
+        #[arg(default_value = "studies/block_reach.toml")]
+        study: PathBuf,
+        /// The study's run directory (default runs/<study>/full, or .../quick).
+        #[arg(long)]
+        run: Option<PathBuf>,
+        /// The sweep of the study's --quick profile.
+        #[arg(long)]
+        quick: bool,
+        /// The i-th (0-based) of n disjoint slices of the grid.
+        #[arg(long, default_value = "0/1")]
+        shard: crate::sweep::Shard,
+        /// The shard directory (default <run>/sweep/shard-<i>-of-<n>).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Plan the most legible reach of STUDY's scene to one block: DIR/plan.json, DIR/plan.png|svg,
     /// and the plan executed once in MuJoCo, DIR/rollouts/oracle.jsonl.
@@ -158,7 +214,53 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         }) => scene::check(&file, configurations, seed, tolerance, cli.json),
         Command::Scene(SceneCommand::Show { file, out }) => scene::show(&file, &out, cli.json),
         Command::Study { study, out, quick } => study::run(&study, out, quick, cli.quiet, cli.json),
-        Command::Report { run, publish } => study::report(&run, publish, cli.json),
+        Command::Report { runs, publish, out } => {
+            if runs[0].join("manifest.json").exists() {
+                sweep::report(&runs, out, publish, cli.json)
+            } else if runs.len() > 1 || out.is_some() {
+                anyhow::bail!(
+                    "{} is a study run: `legible report` takes one run directory and no --out \
+                     (several directories are for sweep shards)",
+                    runs[0].display()
+                )
+            } else {
+                study::report(&runs[0], publish, cli.json)
+            }
+        }
+        Command::Evaluate {
+            study,
+            checkpoint,
+            arm,
+            w,
+            alpha,
+            gamma,
+            ddim_steps,
+            seeds,
+            dataset,
+            out,
+        } => evaluate::run(
+            &study,
+            &checkpoint,
+            dataset,
+            &arm,
+            evaluate::GuidanceFlags {
+                w,
+                alpha,
+                gamma,
+                ddim_steps,
+            },
+            seeds,
+            &out,
+            cli.quiet,
+            cli.json,
+        ),
+        Command::Sweep {
+            study,
+            run,
+            quick,
+            shard,
+            out,
+        } => sweep::run(&study, run, quick, shard, out, cli.quiet, cli.json),
         Command::Plan { study, target, out } => plan::run(&study, &target, &out, cli.json),
         Command::Bench(BenchCommand::Oracle {
             scene,

@@ -45,16 +45,27 @@ pub fn report(run_dir: &Path, publish_it: bool, json: bool) -> anyhow::Result<Ex
             &results,
         )?);
     }
+    let summary = serde_json::to_string_pretty(&results.arms)?;
+    print_report(&results, &summary, &written, json);
+    Ok(ExitCode::SUCCESS)
+}
+
+/// What `legible report` prints: `{results, written}` as JSON, or `summary` and the files.
+pub fn print_report(
+    results: &impl serde::Serialize,
+    summary: &str,
+    written: &[PathBuf],
+    json: bool,
+) {
     if json {
         println!(
             "{}",
             serde_json::json!({ "results": results, "written": written })
         );
     } else {
-        println!("{}", serde_json::to_string_pretty(&results.arms)?);
+        println!("{summary}");
         for path in written {
             println!("wrote {}", path.display());
         }
     }
-    Ok(ExitCode::SUCCESS)
 }

@@ -22,6 +22,8 @@ pub struct BandView {
     pub y_desc: String,
     pub x_range: (f64, f64),
     pub y_range: (f64, f64),
+    /// Where the legend goes (out of the lines' way).
+    pub legend: SeriesLabelPosition,
 }
 
 impl Figure for BandView {
@@ -84,7 +86,7 @@ impl Figure for BandView {
                     PathElement::new([(x, y), (x + 20, y)], colour.stroke_width(3))
                 });
         }
-        super::draw_legend(&mut chart, SeriesLabelPosition::LowerRight)?;
+        super::draw_legend(&mut chart, self.legend.clone())?;
         Ok(())
     }
 }

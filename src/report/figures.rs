@@ -16,6 +16,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+use plotters::chart::SeriesLabelPosition;
 use plotters::style::RGBColor;
 use statrs::statistics::{Data, OrderStatistics};
 
@@ -328,6 +329,7 @@ fn observer_view(inputs: &FigureInputs<'_>, folder: &Path) -> Result<BandView, P
         y_desc: "P(g* | ξ 0→t)".into(),
         x_range: (0.0, 1.0),
         y_range: (0.0, 1.0),
+        legend: SeriesLabelPosition::LowerRight,
     })
 }
 

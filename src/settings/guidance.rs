@@ -30,12 +30,27 @@ impl Default for GuidanceSettings {
 
 impl GuidanceSettings {
     pub fn validate(&self, problems: &mut Problems) {
-        problems.non_negative("w", self.w);
-        if !(0.0..=1.0).contains(&self.alpha) {
-            problems.invalid("alpha", format!("must lie in [0, 1], got {}", self.alpha));
-        }
-        if !(self.gamma > 0.0 && self.gamma <= 1.0) {
-            problems.invalid("gamma", format!("must lie in (0, 1], got {}", self.gamma));
-        }
+        check_weight(problems, "w", self.w);
+        check_alpha(problems, "alpha", self.alpha);
+        check_gamma(problems, "gamma", self.gamma);
+    }
+}
+
+/// w ≥ 0 (Eq. 6).
+pub(super) fn check_weight(problems: &mut Problems, key: &str, w: f64) {
+    problems.non_negative(key, w);
+}
+
+/// α ∈ [0, 1] (Eq. 6).
+pub(super) fn check_alpha(problems: &mut Problems, key: &str, alpha: f64) {
+    if !(0.0..=1.0).contains(&alpha) {
+        problems.invalid(key, format!("must lie in [0, 1], got {alpha}"));
+    }
+}
+
+/// γ ∈ (0, 1] (Eq. 7).
+pub(super) fn check_gamma(problems: &mut Problems, key: &str, gamma: f64) {
+    if !(gamma > 0.0 && gamma <= 1.0) {
+        problems.invalid(key, format!("must lie in (0, 1], got {gamma}"));
     }
 }

@@ -17,6 +17,7 @@ mod oracle;
 mod problems;
 mod scene;
 mod score;
+mod sweep;
 mod training;
 
 use std::path::{Path, PathBuf};
@@ -29,6 +30,7 @@ pub use oracle::{FiniteDifference, OracleSettings, QpBackend};
 pub use problems::{Problem, Problems};
 pub use scene::SceneSettings;
 pub use score::ScoreSettings;
+pub use sweep::{FAMILIES, SweepSettings};
 pub use training::TrainingSettings;
 
 /// A whole study file.
@@ -51,6 +53,8 @@ pub struct Study {
     pub guidance: GuidanceSettings,
     /// `[training]`: the learned arms' network, schedule and optimizer.
     pub training: TrainingSettings,
+    /// `[sweep]`: the ablation grid of `legible sweep`.
+    pub sweep: SweepSettings,
 }
 
 /// A study file that could not be used.
@@ -147,6 +151,7 @@ impl Study {
         self.evaluation
             .validate(&mut problems.section("evaluation"));
         self.guidance.validate(&mut problems.section("guidance"));
+        self.sweep.validate(&mut problems.section("sweep"));
         found
     }
 }

@@ -1,7 +1,9 @@
 //! `[training]`: the learned arms' network, diffusion schedule and optimizer (`legible train`,
 //! `crate::diffusion`). Defaults follow Diffusion Policy's low-dimensional configuration except
-//! the width: the paper's `down_dims = [256, 512, 1024]` (65.8 M parameters) takes about 13 s per
-//! training step at batch 256 on a 2-core CPU; `[64, 128, 256]` (4.2 M) takes about 0.3 s.
+//! the width and batch, sized so that the default study trains in about half an hour on a
+//! 2-core CPU: the paper's `down_dims = [256, 512, 1024]` (65.8 M parameters) takes about 13 s
+//! per training step at batch 256 there, `[64, 128, 256]` (4.2 M) about 0.35 s, and the default
+//! `[32, 64, 128]` (1.1 M) at batch 128 about 0.11 s (9.2 steps/s, 20 000 steps in 36 min).
 
 use super::{Problems, ScoreSettings};
 
@@ -55,7 +57,7 @@ pub struct TrainingSettings {
 impl Default for TrainingSettings {
     fn default() -> Self {
         Self {
-            down_dims: vec![64, 128, 256],
+            down_dims: vec![32, 64, 128],
             kernel_size: 5,
             n_groups: 8,
             diffusion_step_embed_dim: 64,
@@ -63,7 +65,7 @@ impl Default for TrainingSettings {
             observation_steps: 2,
             diffusion_steps: 100,
             p_uncond: 0.2,
-            batch_size: 256,
+            batch_size: 128,
             steps: 20_000,
             learning_rate: 1e-4,
             weight_decay: 1e-6,

@@ -15,7 +15,9 @@ use crate::engine::{Demonstration, Joints, MujocoSim};
 use crate::eval::Episode;
 use crate::eval::episode::EpisodeContext;
 use crate::eval::open_loop::{Reach, episodes, execute_reach};
-use crate::eval::schedule::{episode_specs, seeds_for};
+use crate::diffusion::{Sampler, TrainedModel};
+use crate::eval::schedule::{EpisodeSpec, episode_specs, seeds_for};
+use crate::policy::{GuidanceSchedule, GuidedDiffusion, Policy};
 use crate::files::write_atomic;
 use crate::legibility::ScoreNormalization;
 use crate::oracle::run::write_plan;
@@ -42,43 +44,77 @@ pub fn rollout_stage(arm: &str) -> &'static str {
     }
 }
 
-/// The learned arms over the study's episodes, all in one batch of environments:
-/// `diffusion-policy` (w = 0) or `legibility-diffuser` (the study's `[guidance]`).
+/// A learned arm: the trained network sampled with one guidance schedule and sampler.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LearnedArm<'a> {
+    /// The `arm` field of its episodes.
+    pub name: &'a str,
+    pub schedule: GuidanceSchedule,
+    pub sampler: Sampler,
+}
+
+impl<'a> LearnedArm<'a> {
+    /// `arm` as `study` runs it: `diffusion-policy` is w = 0 (one conditioning, no decay),
+    /// anything else the study's `[guidance]`.
+    pub fn of_study(study: &Study, arm: &'a str) -> Self {
+        let guidance = &study.guidance;
+        let schedule = match arm {
+            "diffusion-policy" => GuidanceSchedule {
+                w: 0.0,
+                alpha: guidance.alpha,
+                gamma: 1.0,
+            },
+            _ => GuidanceSchedule {
+                w: guidance.w,
+                alpha: guidance.alpha,
+                gamma: guidance.gamma,
+            },
+        };
+        Self {
+            name: arm,
+            schedule,
+            sampler: sampler_of(guidance.ddim_steps),
+        }
+    }
+}
+
+/// The sampler of `ddim_steps` (0: DDPM over every training step; k: DDIM with k steps).
+pub fn sampler_of(ddim_steps: usize) -> Sampler {
+    match ddim_steps {
+        0 => Sampler::Ddpm,
+        steps => Sampler::Ddim { steps },
+    }
+}
+
+/// The trained network of `checkpoint` on the study's `training.device`.
+pub fn load_model(study: &Study, checkpoint: &Path) -> Result<TrainedModel, StudyError> {
+    let corrupt = |message: String| StudyError::Corrupt {
+        path: checkpoint.to_path_buf(),
+        message,
+    };
+    let device = crate::diffusion::train::device(&study.training.device)
+        .map_err(|error| corrupt(error.to_string()))?;
+    TrainedModel::load(checkpoint, device).map_err(|error| corrupt(error.to_string()))
+}
+
+/// `arm` over the episodes `specs`, all in one batch of environments, scored with
+/// `normalization` (`demos` give the closed gripper's opening of the goals).
 pub fn learned_rollouts(
     study: &Study,
-    arm: &str,
-    model: &crate::diffusion::TrainedModel,
+    model: &TrainedModel,
+    arm: &LearnedArm<'_>,
+    specs: &[EpisodeSpec],
     demos: &[Demonstration],
     normalization: &BTreeMap<String, ScoreNormalization>,
     progress: &ProgressBar,
 ) -> Result<Vec<Episode>, StudyError> {
-    use crate::diffusion::Sampler;
-    use crate::policy::{GuidanceSchedule, GuidedDiffusion, Policy};
     use rand::SeedableRng;
-    let guidance = &study.guidance;
-    let schedule = match arm {
-        "diffusion-policy" => GuidanceSchedule {
-            w: 0.0,
-            alpha: guidance.alpha,
-            gamma: 1.0,
-        },
-        _ => GuidanceSchedule {
-            w: guidance.w,
-            alpha: guidance.alpha,
-            gamma: guidance.gamma,
-        },
-    };
-    let sampler = match guidance.ddim_steps {
-        0 => Sampler::Ddpm,
-        steps => Sampler::Ddim { steps },
-    };
-    let specs = episode_specs(&study.evaluation);
     // One generator per episode, the same for both arms: they differ only by the guidance.
     let rngs = specs
         .iter()
         .map(|spec| rand_chacha::ChaCha8Rng::seed_from_u64(spec.seed))
         .collect();
-    let mut policy = GuidedDiffusion::new(arm, model, schedule, sampler, rngs);
+    let mut policy = GuidedDiffusion::new(arm.name, model, arm.schedule, arm.sampler, rngs);
     // The closed gripper's opening in a goal: the demos' mean final opening.
     let closed = demos
         .iter()
@@ -94,7 +130,7 @@ pub fn learned_rollouts(
     let recordings = crate::eval::policy_rollout::rollout_policy(
         &sim,
         &mut policy,
-        &specs,
+        specs,
         study,
         closed,
         progress,
@@ -104,7 +140,7 @@ pub fn learned_rollouts(
     for (spec, recording) in specs.iter().zip(&recordings) {
         let normalization = normalization.get(spec.target.name());
         all.extend(episodes(
-            arm,
+            arm.name,
             std::slice::from_ref(recording),
             spec.target,
             &[spec.seed],

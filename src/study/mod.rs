@@ -80,14 +80,13 @@ pub fn quick_profile(study: &mut Study) {
     study.guidance.ddim_steps = 10;
 }
 
-/// Runs the study at `path`.
-pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyError> {
+/// The study at `path` as it runs: with the `--quick` profile if asked, the scene by absolute
+/// path (so `config.toml` finds it from anywhere); and its name (the file's stem).
+pub fn load_study(path: &Path, quick: bool) -> Result<(Study, String), StudyError> {
     let mut study = Study::load(path)?;
-    if options.quick {
+    if quick {
         quick_profile(&mut study);
     }
-    // config.toml records the scene by absolute path, so `legible report RUN` finds it from
-    // the run directory.
     study.scene.mjcf =
         std::fs::canonicalize(&study.scene.mjcf).map_err(|error| StudyError::Corrupt {
             path: study.scene.mjcf.clone(),
@@ -97,11 +96,38 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "study".into());
-    let run_dir = options.out.clone().unwrap_or_else(|| {
-        Path::new("runs")
-            .join(&name)
-            .join(if options.quick { "quick" } else { "full" })
-    });
+    Ok((study, name))
+}
+
+/// The default run directory of study `name`: `runs/<name>/full`, or `runs/<name>/quick`.
+pub fn default_run_dir(name: &str, quick: bool) -> PathBuf {
+    Path::new("runs")
+        .join(name)
+        .join(if quick { "quick" } else { "full" })
+}
+
+/// The key of the scene: its settings and the MJCF file's content, not its path (the same
+/// scene moved elsewhere is the same scene; an edited MJCF reruns everything).
+pub fn scene_key(study: &Study) -> Result<String, StudyError> {
+    let scene_text =
+        std::fs::read_to_string(&study.scene.mjcf).map_err(|error| StudyError::Corrupt {
+            path: study.scene.mjcf.clone(),
+            message: format!("cannot read the scene: {error}"),
+        })?;
+    let scene_settings = crate::settings::SceneSettings {
+        mjcf: PathBuf::new(),
+        ..study.scene.clone()
+    };
+    Ok(key_of(&(&scene_settings, scene_text)))
+}
+
+/// Runs the study at `path`.
+pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyError> {
+    let (study, name) = load_study(path, options.quick)?;
+    let run_dir = options
+        .out
+        .clone()
+        .unwrap_or_else(|| default_run_dir(&name, options.quick));
     std::fs::create_dir_all(&run_dir).map_err(|source| WriteError {
         path: run_dir.clone(),
         source,
@@ -126,18 +152,7 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
         reused: Vec::new(),
     };
 
-    // The scene file's content is part of every key: editing the MJCF reruns everything.
-    let scene_text =
-        std::fs::read_to_string(&study.scene.mjcf).map_err(|error| StudyError::Corrupt {
-            path: study.scene.mjcf.clone(),
-            message: format!("cannot read the scene: {error}"),
-        })?;
-    // Keyed by content, not by path: the same scene moved elsewhere is the same scene.
-    let scene_settings = crate::settings::SceneSettings {
-        mjcf: PathBuf::new(),
-        ..study.scene.clone()
-    };
-    let scene_key = key_of(&(&scene_settings, scene_text));
+    let scene_key = scene_key(&study)?;
 
     // Demonstrations.
     let demos_key = key_of(&(&scene_key, &study.demos));
@@ -159,7 +174,8 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
     let (dataset_episodes, normalization) = arms::dataset_episodes(&dataset.demos, &study)?;
 
     // Training: the network both learned arms share. An interrupted run resumes from its last
-    // checkpoint.
+    // checkpoint; a checkpoint left by other training settings is removed and training starts
+    // over.
     let train_key = key_of(&(&demos_key, &study.training, study.score.action_steps));
     let checkpoint = run_dir.join("checkpoint.safetensors");
     let train_stage = Stage::new(
@@ -172,6 +188,12 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
         let bar = bars.add(ProgressBar::new(0).with_style(style(
             "  train {bar:30} {pos}/{len} {elapsed} (eta {eta}) {msg}",
         )));
+        if !train_stage.begin()? && checkpoint.exists() {
+            std::fs::remove_file(&checkpoint).map_err(|source| WriteError {
+                path: checkpoint.clone(),
+                source,
+            })?;
+        }
         let resume = crate::diffusion::TrainOptions {
             resume: true,
             stop_after: None,
@@ -238,19 +260,7 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
         run.episodes
             .insert(arm.to_string(), arms::read_episodes(&file)?);
     }
-    let model = crate::diffusion::TrainedModel::load(
-        &checkpoint,
-        crate::diffusion::train::device(&study.training.device).map_err(|error| {
-            StudyError::Corrupt {
-                path: checkpoint.clone(),
-                message: error.to_string(),
-            }
-        })?,
-    )
-    .map_err(|error| StudyError::Corrupt {
-        path: checkpoint.clone(),
-        message: error.to_string(),
-    })?;
+    let model = arms::load_model(&study, &checkpoint)?;
     for arm in ["diffusion-policy", "legibility-diffuser"] {
         let file = run_dir.join("rollouts").join(format!("{arm}.jsonl"));
         let key = key_of(&(rollout_key(&train_key), &study.guidance, arm));
@@ -260,8 +270,15 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
                 "  rollouts {prefix} {bar:30} {pos}/{len} control steps {elapsed} (eta {eta})",
             )));
             bar.set_prefix(arm);
-            let episodes =
-                arms::learned_rollouts(&study, arm, &model, &dataset.demos, &normalization, &bar)?;
+            let episodes = arms::learned_rollouts(
+                &study,
+                &model,
+                &arms::LearnedArm::of_study(&study, arm),
+                &crate::eval::schedule::episode_specs(&study.evaluation),
+                &dataset.demos,
+                &normalization,
+                &bar,
+            )?;
             bar.finish_and_clear();
             arms::write_episodes(&file, &episodes)
         })?;

@@ -48,6 +48,16 @@ impl Stage {
         complete.then(|| seconds.trim().parse().ok()).flatten()
     }
 
+    /// Marks the stage as begun with its key; `true` if it had begun with this same key before
+    /// (so partial outputs on disk, a checkpoint, are this stage's to continue), `false` if
+    /// whatever is on disk was made with other settings.
+    pub fn begin(&self) -> Result<bool, WriteError> {
+        let marker = self.stamp.with_extension("begun");
+        let same = std::fs::read_to_string(&marker).is_ok_and(|key| key.trim() == self.key);
+        write_atomic(&marker, format!("{}\n", self.key).as_bytes())?;
+        Ok(same)
+    }
+
     /// Records that the outputs are complete, made in `seconds`.
     pub fn mark_done(&self, seconds: f64) -> Result<(), WriteError> {
         write_atomic(&self.stamp, format!("{}\n{seconds}\n", self.key).as_bytes())
@@ -73,5 +83,16 @@ mod tests {
         std::fs::remove_file(&output).unwrap();
         assert_eq!(stage.done_in(), None, "an output is missing");
         assert_eq!(key_of(&("a", 1)).len(), 64);
+    }
+
+    #[test]
+    fn a_stage_begun_again_with_its_key_continues_and_with_another_starts_over() {
+        let dir = tempfile::tempdir().unwrap();
+        let first = Stage::new(dir.path(), "train", key_of(&1), Vec::new());
+        assert!(!first.begin().unwrap(), "never begun");
+        assert!(first.begin().unwrap(), "begun with this key: continue");
+        let changed = Stage::new(dir.path(), "train", key_of(&2), Vec::new());
+        assert!(!changed.begin().unwrap(), "begun with another key: start over");
+        assert!(!first.begin().unwrap());
     }
 }

@@ -1,0 +1,146 @@
+//! The paper's Fig. 5–8 from a merged sweep: legibility and success rate against w, one line
+//! per α (γ at its tuned value; Fig. 5, 6) and one line per γ (α at its tuned value; Fig. 7,
+//! 8), each with its 95% bootstrap interval as a band.
+
+use std::path::{Path, PathBuf};
+
+use plotters::chart::SeriesLabelPosition;
+use plotters::style::RGBColor;
+
+use super::merge::{PointResult, SweepResults};
+use crate::plot::band_view::{BandSeries, BandView};
+use crate::plot::{self, PlotError};
+
+/// Line colours, one per value of the varied parameter.
+const COLOURS: [RGBColor; 6] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+];
+
+/// Which statistic a figure plots.
+#[derive(Clone, Copy)]
+enum Measure {
+    Legibility,
+    Success,
+}
+
+impl Measure {
+    fn of(self, result: &PointResult) -> Option<(f64, [f64; 2])> {
+        match self {
+            Measure::Legibility => Some((result.legibility_mean?, result.legibility_ci95?)),
+            Measure::Success => Some((result.success_rate?, result.success_ci95?)),
+        }
+    }
+}
+
+/// `figures/fig5_alpha_legibility`, `fig6_alpha_success`, `fig7_gamma_legibility`,
+/// `fig8_gamma_success` (PNG and SVG) for the families the sweep ran.
+pub fn write_sweep_figures(
+    out_dir: &Path,
+    results: &SweepResults,
+) -> Result<Vec<PathBuf>, PlotError> {
+    let mut written = Vec::new();
+    for (number, family, measure) in [
+        (5, "alpha", Measure::Legibility),
+        (6, "alpha", Measure::Success),
+        (7, "gamma", Measure::Legibility),
+        (8, "gamma", Measure::Success),
+    ] {
+        let Some(view) = view(results, family, measure) else {
+            continue;
+        };
+        let name = match measure {
+            Measure::Legibility => "legibility",
+            Measure::Success => "success",
+        };
+        let base = out_dir
+            .join("figures")
+            .join(format!("fig{number}_{family}_{name}"));
+        written.extend(plot::save(&view, &base)?);
+    }
+    Ok(written)
+}
+
+/// One figure: a line per value of `family`'s parameter over w; `None` if no point lies on
+/// the family.
+fn view(results: &SweepResults, family: &str, measure: Measure) -> Option<BandView> {
+    let on_family: Vec<&PointResult> = results
+        .points
+        .iter()
+        .filter(|p| p.point.families.iter().any(|f| f == family))
+        .collect();
+    let first = on_family.first()?;
+    let value = |p: &PointResult| {
+        if family == "alpha" {
+            p.point.alpha
+        } else {
+            p.point.gamma
+        }
+    };
+    let mut values: Vec<f64> = on_family.iter().map(|p| value(p)).collect();
+    values.sort_by(f64::total_cmp);
+    values.dedup();
+    let (symbol, held, held_value) = if family == "alpha" {
+        ("α", "γ", first.point.gamma)
+    } else {
+        ("γ", "α", first.point.alpha)
+    };
+    let mut series = Vec::new();
+    for (i, &v) in values.iter().enumerate() {
+        let mut line: Vec<(f64, (f64, [f64; 2]))> = on_family
+            .iter()
+            .filter(|p| value(p) == v)
+            .filter_map(|p| Some((p.point.w, measure.of(p)?)))
+            .collect();
+        line.sort_by(|a, b| a.0.total_cmp(&b.0));
+        series.push(BandSeries {
+            label: format!("{symbol} = {v}"),
+            colour: COLOURS[i % COLOURS.len()],
+            x: line.iter().map(|(w, _)| *w).collect(),
+            centre: line.iter().map(|(_, (m, _))| *m).collect(),
+            band: line.iter().map(|(_, (_, ci))| *ci).collect(),
+        });
+    }
+    let ws = on_family.iter().map(|p| p.point.w);
+    let x_range = (
+        ws.clone().fold(f64::INFINITY, f64::min),
+        ws.fold(f64::NEG_INFINITY, f64::max),
+    );
+    let x_range = if x_range.0 < x_range.1 {
+        x_range
+    } else {
+        (x_range.0 - 1.0, x_range.0 + 1.0)
+    };
+    let (lowest, highest) = series
+        .iter()
+        .flat_map(|s| s.band.iter())
+        .fold((0.0f64, 1.0f64), |(lo, hi), [a, b]| (lo.min(*a), hi.max(*b)));
+    let sampler = match first.point.ddim_steps {
+        0 => "DDPM".to_string(),
+        steps => format!("DDIM {steps} steps"),
+    };
+    let (what, y_desc, legend) = match measure {
+        Measure::Legibility => (
+            "Legibility",
+            "legibility (Eq. 8, normalized)",
+            SeriesLabelPosition::LowerRight,
+        ),
+        Measure::Success => ("Success", "success rate", SeriesLabelPosition::LowerLeft),
+    };
+    Some(BandView {
+        series,
+        title: format!(
+            "{what} against w, per {symbol} ({held} = {held_value}; {} seeds, {sampler})",
+            results.seeds
+        ),
+        x_desc: "guidance weight w".into(),
+        y_desc: y_desc.into(),
+        x_range,
+        y_range: (lowest, highest.max(1.0) + 0.02),
+        legend,
+    })
+}

@@ -1,0 +1,106 @@
+//! `legible sweep`: Legibility Diffuser over a grid of guidance settings (w × α × γ, the
+//! paper's Sec. V-E) with a study's trained checkpoint, sliced into shards for a cluster
+//! ([`run`]), merged by `legible report` ([`merge`]) into `sweep.json`, Fig. 5–8
+//! ([`figures`]) and Table III ([`tuned`]).
+//!
+//! Merged output directory (default: the parent of the first shard directory):
+//!
+//! ```text
+//! sweep.json                  SweepResults: every point's statistics, the tuned point, DDIM's cost
+//! figures/fig5_alpha_legibility.png|svg, fig6_alpha_success, fig7_gamma_legibility, fig8_gamma_success
+//! tables/table3_tuned.md|tex
+//! ```
+
+pub mod figures;
+pub mod grid;
+pub mod merge;
+pub mod publish;
+pub mod run;
+pub mod tuned;
+
+use std::path::{Path, PathBuf};
+
+pub use grid::{GridPoint, Shard, grid};
+pub use merge::{SweepResults, merge};
+pub use run::{SweepOptions, run_shard};
+
+use crate::files::{WriteError, write_atomic};
+use crate::study::StudyError;
+
+/// A sweep that could not run or merge.
+#[derive(Debug, thiserror::Error)]
+pub enum SweepError {
+    #[error(transparent)]
+    Study(#[from] StudyError),
+    #[error(transparent)]
+    Settings(#[from] crate::settings::SettingsError),
+    #[error(transparent)]
+    Engine(#[from] crate::engine::EngineError),
+    #[error(transparent)]
+    Write(#[from] WriteError),
+    #[error(transparent)]
+    Plot(#[from] crate::plot::PlotError),
+    #[error("{path}: {message}")]
+    Read { path: PathBuf, message: String },
+    #[error("{checkpoint} does not exist: run `legible study` (its train stage) first")]
+    NoCheckpoint { checkpoint: PathBuf },
+    #[error("{dir}: {message}")]
+    Mismatch { dir: PathBuf, message: String },
+    #[error("{dir} is not a sweep shard: {message}")]
+    NotAShard { dir: PathBuf, message: String },
+    #[error("no shard directories to merge")]
+    NoShards,
+    #[error("shard {shard} is given twice: {} and {}", .dirs[0].display(), .dirs[1].display())]
+    DuplicateShard { shard: String, dirs: [PathBuf; 2] },
+    #[error("shard {shard} is missing (given: {})", .given.join(", "))]
+    MissingShard { shard: String, given: Vec<String> },
+    #[error("{dir}: {message}")]
+    Incomplete { dir: PathBuf, message: String },
+}
+
+/// `sweep.json`, Fig. 5–8 and Table III of `results` in `out_dir`; the paths written.
+pub fn write_report(out_dir: &Path, results: &SweepResults) -> Result<Vec<PathBuf>, SweepError> {
+    let json = out_dir.join("sweep.json");
+    let mut text = serde_json::to_string_pretty(results).expect("results serialize");
+    text.push('\n');
+    write_atomic(&json, text.as_bytes())?;
+    let mut written = vec![json];
+    written.extend(figures::write_sweep_figures(out_dir, results)?);
+    written.extend(tuned::write_table3(out_dir, results)?);
+    Ok(written)
+}
+
+/// The summary printed after a merge: one line per point, the tuned one and DDIM's cost.
+pub fn summary_table(results: &SweepResults) -> String {
+    let percent = |v: Option<f64>| v.map_or("–".into(), |v| format!("{:.0}%", 100.0 * v));
+    let number = |v: Option<f64>| v.map_or("–".into(), |v| format!("{v:.3}"));
+    let mut text = format!(
+        "{:<26} {:>9} {:>8} {:>20}\n",
+        "setting", "families", "success", "legibility (Eq. 8)"
+    );
+    for (index, result) in results.points.iter().enumerate() {
+        let mark = if Some(index) == results.tuned {
+            "  ← tuned"
+        } else {
+            ""
+        };
+        text += &format!(
+            "{:<26} {:>9} {:>8} {:>11} ± {:<6}{mark}\n",
+            result.point.id(),
+            result.point.families.join("+"),
+            percent(result.success_rate),
+            number(result.legibility_mean),
+            number(result.legibility_std),
+        );
+    }
+    if let Some(cost) = &results.ddim_cost {
+        text += &format!(
+            "DDIM ({}) − DDPM ({}): legibility {}, success {}\n",
+            results.points[cost.ddim].point.id(),
+            results.points[cost.ddpm].point.id(),
+            number(cost.legibility_difference),
+            number(cost.success_difference),
+        );
+    }
+    text
+}

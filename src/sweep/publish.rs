@@ -1,0 +1,179 @@
+//! `legible report SHARD... --publish`: Fig. 5–8 copied to the repository's `figures/`, Table
+//! III to `paper/tables/`, and `paper/ablations.md` regenerated with the two findings the
+//! paper draws from its ablations, measured on ours.
+
+use std::path::{Path, PathBuf};
+
+use super::SweepError;
+use super::merge::{PointResult, SweepResults};
+use crate::files::write_atomic;
+
+/// Copies the merged sweep in `out_dir` into `repository`; the paths written.
+pub fn publish(
+    out_dir: &Path,
+    repository: &Path,
+    results: &SweepResults,
+) -> Result<Vec<PathBuf>, SweepError> {
+    let mut written = Vec::new();
+    let figures: Vec<String> = ["fig5_alpha_legibility", "fig6_alpha_success", "fig7_gamma_legibility", "fig8_gamma_success"]
+        .iter()
+        .flat_map(|name| [format!("figures/{name}.png"), format!("figures/{name}.svg")])
+        .collect();
+    let tables = ["tables/table3_tuned.md", "tables/table3_tuned.tex"].map(String::from);
+    for relative in figures.iter().chain(&tables) {
+        let source = out_dir.join(relative);
+        if !source.exists() {
+            continue; // a family the sweep did not run
+        }
+        let bytes = std::fs::read(&source).map_err(|error| SweepError::Read {
+            path: source.clone(),
+            message: error.to_string(),
+        })?;
+        let target = if relative.starts_with("tables/") {
+            repository.join("paper").join(relative)
+        } else {
+            repository.join(relative)
+        };
+        write_atomic(&target, &bytes)?;
+        written.push(target);
+    }
+    let table3 = std::fs::read_to_string(out_dir.join("tables/table3_tuned.md")).unwrap_or_default();
+    let page = repository.join("paper").join("ablations.md");
+    write_atomic(&page, ablations_page(results, &table3).as_bytes())?;
+    written.push(page);
+    Ok(written)
+}
+
+/// Pearson's r of (w, legibility) over one line of a family; `None` below 3 points or
+/// without spread.
+pub fn trend(points: &[&PointResult]) -> Option<f64> {
+    let pairs: Vec<(f64, f64)> = points
+        .iter()
+        .filter_map(|p| Some((p.point.w, p.legibility_mean?)))
+        .collect();
+    if pairs.len() < 3 {
+        return None;
+    }
+    let n = pairs.len() as f64;
+    let (mx, my) = pairs
+        .iter()
+        .fold((0.0, 0.0), |(a, b), (x, y)| (a + x / n, b + y / n));
+    let (mut sxy, mut sxx, mut syy) = (0.0, 0.0, 0.0);
+    for (x, y) in &pairs {
+        sxy += (x - mx) * (y - my);
+        sxx += (x - mx) * (x - mx);
+        syy += (y - my) * (y - my);
+    }
+    (sxx > 0.0 && syy > 0.0).then(|| sxy / (sxx * syy).sqrt())
+}
+
+/// The lines of `family`: (value of the varied parameter, its points).
+fn lines<'a>(results: &'a SweepResults, family: &str) -> Vec<(f64, Vec<&'a PointResult>)> {
+    let mut lines: Vec<(f64, Vec<&PointResult>)> = Vec::new();
+    for point in results
+        .points
+        .iter()
+        .filter(|p| p.point.families.iter().any(|f| f == family))
+    {
+        let value = if family == "alpha" {
+            point.point.alpha
+        } else {
+            point.point.gamma
+        };
+        match lines.iter_mut().find(|(v, _)| *v == value) {
+            Some((_, members)) => members.push(point),
+            None => lines.push((value, vec![point])),
+        }
+    }
+    lines
+}
+
+fn ablations_page(results: &SweepResults, table3: &str) -> String {
+    let number = |v: Option<f64>| v.map_or("–".into(), |v| format!("{v:.3}"));
+    let mut trends = String::new();
+    for family in ["alpha", "gamma"] {
+        for (value, members) in lines(results, family) {
+            let by_w = |a: &&&PointResult, b: &&&PointResult| a.point.w.total_cmp(&b.point.w);
+            let lowest = members.iter().min_by(by_w).and_then(|p| p.legibility_mean);
+            let highest = members.iter().max_by(by_w).and_then(|p| p.legibility_mean);
+            trends += &format!(
+                "| {family} = {value} | {} | {} | {} |\n",
+                number(lowest),
+                number(highest),
+                number(trend(&members)),
+            );
+        }
+    }
+    let mut decay = String::new();
+    for (gamma, members) in lines(results, "gamma") {
+        let guided: Vec<f64> = members
+            .iter()
+            .filter(|p| p.point.w > 0.0)
+            .filter_map(|p| p.success_rate)
+            .collect();
+        let mean = (!guided.is_empty()).then(|| guided.iter().sum::<f64>() / guided.len() as f64);
+        let lowest = guided.iter().copied().reduce(f64::min);
+        decay += &format!(
+            "| {gamma} | {} | {} |\n",
+            mean.map_or("–".into(), |v| format!("{:.1}%", 100.0 * v)),
+            lowest.map_or("–".into(), |v| format!("{:.0}%", 100.0 * v)),
+        );
+    }
+    let ddim = results.ddim_cost.as_ref().map_or(
+        "The sweep sampled with DDPM only; no DDIM comparison.".to_string(),
+        |cost| {
+            let (ddim, ddpm) = (&results.points[cost.ddim], &results.points[cost.ddpm]);
+            format!(
+                "At `{}`, DDIM ({} steps) against DDPM ({}): legibility {} vs {} (difference {}), \
+                 success {} vs {}.",
+                ddim.point.id(),
+                ddim.point.ddim_steps,
+                ddpm.point.id(),
+                number(ddim.legibility_mean),
+                number(ddpm.legibility_mean),
+                number(cost.legibility_difference),
+                number(ddim.success_rate),
+                number(ddpm.success_rate),
+            )
+        },
+    );
+    format!(
+        r#"# Ablations: block reach
+
+Generated by `legible report <shard dirs> --publish` from the merged `legible sweep
+studies/block_reach.toml` ({seeds} seeds per setting; every number is read from its
+`sweep.json`). The figures are in `../figures/`.
+
+## Table III
+
+{table3}
+## Does legibility rise with w? (Fig. 5, 7)
+
+Mean legibility at the smallest and the largest w of each line, and Pearson's r of legibility
+against w over the line.
+
+| line | at min w | at max w | r |
+|---|---|---|---|
+{trends}
+![Fig. 5](../figures/fig5_alpha_legibility.png)
+
+![Fig. 7](../figures/fig7_gamma_legibility.png)
+
+## Does γ < 1 keep success up? (Fig. 6, 8)
+
+Success over the guided settings (w > 0) of each γ line.
+
+| γ | mean success | lowest success |
+|---|---|---|
+{decay}
+![Fig. 6](../figures/fig6_alpha_success.png)
+
+![Fig. 8](../figures/fig8_gamma_success.png)
+
+## What DDIM costs
+
+{ddim}
+"#,
+        seeds = results.seeds,
+    )
+}
