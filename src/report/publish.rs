@@ -58,6 +58,45 @@ pub fn publish(
     Ok(written)
 }
 
+/// The differences of the learned arms from the paper's, or that they are absent.
+fn learned_differences(study: &Study, results: &Results) -> String {
+    if !results.arms.contains_key(super::LEGIBILITY_DIFFUSER) {
+        return "- **No learned arms.** Legibility Diffuser and Diffusion Policy are not part of \
+                this run: their rows are absent, not estimated."
+            .into();
+    }
+    let training = &study.training;
+    let sampler = match study.guidance.ddim_steps {
+        0 => format!("DDPM over all {} steps", training.diffusion_steps),
+        steps => format!("DDIM with {steps} steps"),
+    };
+    let success = |arm: &str| results.arms.get(arm).and_then(|a| a.success_rate);
+    let drop = match (success(super::DIFFUSION_POLICY), success(super::LEGIBILITY_DIFFUSER)) {
+        (Some(dp), Some(ld)) if dp - ld > 0.05 => format!(
+            "\n- **Guidance costs success here.** At the paper's setting Legibility Diffuser \
+             succeeds in {:.0}% of the seeds against Diffusion Policy's {:.0}%: the guided \
+             chunks swing wide of the other block (the rollouts figure) and end in states the \
+             demos never visit, where the small network fails to grasp or lift. \
+             `ablations.md` has the setting that keeps success within the margin.",
+            100.0 * ld,
+            100.0 * dp
+        ),
+        _ => String::new(),
+    };
+    format!(
+        "- **A smaller network, trained shorter.** The paper's ConditionalUnet1D has widths \
+         [256, 512, 1024]; ours has {:?} (a CPU trains it in about half an hour), batch {}, \
+         {} steps. Sampling: {sampler}; guidance w = {}, α = {}, γ = {} (the paper's sim \
+         setting, Table III).",
+        training.down_dims,
+        training.batch_size,
+        training.steps,
+        study.guidance.w,
+        study.guidance.alpha,
+        study.guidance.gamma,
+    ) + &drop
+}
+
 fn paper_readme(study: &Study, results: &Results, table1: &str, table2: &str) -> String {
     let stages: String = results
         .seconds_per_stage
@@ -104,7 +143,7 @@ run's `results.json`; the figures are in `../figures/`.
 
 ![the observer's belief](../figures/observer.png)
 
-![the dataset](../figures/dataset.png)
+{learned_figure}![the dataset](../figures/dataset.png)
 
 ![the oracle's plan to the left block](../figures/plan_left.png)
 
@@ -125,10 +164,21 @@ run's `results.json`; the figures are in `../figures/`.
   belief in the goal earliest (see the observer figure), while Eq. 8, which rewards distance
   from the other block, prefers the demos' wider swings. Eq. 8 is a proxy, not Dragan's
   functional.
-- **No learned arms yet.** Legibility Diffuser and Diffusion Policy (issue 5) are not part of
-  this run: their rows are absent, not estimated.
+{learned}
 - **CPU only.** Everything ran on a 2-core machine without a GPU.
+
+## Ablations
+
+The sweep over w × α × γ (the paper's Fig. 5–8 and Table III) is in
+[ablations.md](ablations.md) (`legible sweep`, merged by `legible report`).
 "#,
+        learned = learned_differences(study, results),
+        learned_figure = if results.arms.contains_key(super::LEGIBILITY_DIFFUSER) {
+            "![learned versus optimized: each learned rollout's discrete Fréchet distance to the \
+             oracle's path](../figures/learned_vs_optimized.png)\n\n"
+        } else {
+            ""
+        },
         jitter = study.scene.jitter_m,
         control_hz = study.scene.control_hz,
         demos = study.demos.count,

@@ -129,7 +129,7 @@ fn view(results: &SweepResults, family: &str, measure: Measure) -> Option<BandVi
             "legibility (Eq. 8, normalized)",
             SeriesLabelPosition::LowerRight,
         ),
-        Measure::Success => ("Success", "success rate", SeriesLabelPosition::LowerLeft),
+        Measure::Success => ("Success", "success rate", SeriesLabelPosition::UpperRight),
     };
     Some(BandView {
         series,

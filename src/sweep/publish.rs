@@ -85,11 +85,13 @@ fn lines<'a>(results: &'a SweepResults, family: &str) -> Vec<(f64, Vec<&'a Point
             None => lines.push((value, vec![point])),
         }
     }
+    lines.sort_by(|a, b| a.0.total_cmp(&b.0));
     lines
 }
 
 fn ablations_page(results: &SweepResults, table3: &str) -> String {
     let number = |v: Option<f64>| v.map_or("–".into(), |v| format!("{v:.3}"));
+    let percent = |v: Option<f64>| v.map_or("–".into(), |v| format!("{:.0}%", 100.0 * v));
     let mut trends = String::new();
     for family in ["alpha", "gamma"] {
         for (value, members) in lines(results, family) {
@@ -132,8 +134,8 @@ fn ablations_page(results: &SweepResults, table3: &str) -> String {
                 number(ddim.legibility_mean),
                 number(ddpm.legibility_mean),
                 number(cost.legibility_difference),
-                number(ddim.success_rate),
-                number(ddpm.success_rate),
+                percent(ddim.success_rate),
+                percent(ddpm.success_rate),
             )
         },
     );
