@@ -54,10 +54,18 @@ const PAPER_SIM: (f64, f64, f64) = (7.5, 1.0, 0.5);
 /// `tables/table3_tuned.md` and `.tex`.
 pub fn write_table3(out_dir: &Path, results: &SweepResults) -> Result<Vec<PathBuf>, WriteError> {
     let tables = out_dir.join("tables");
+    let sampler = results
+        .diffusion_policy
+        .map(|index| match results.points[index].point.ddim_steps {
+            0 => "DDPM".to_string(),
+            steps => format!("DDIM with {steps} steps"),
+        })
+        .unwrap_or_default();
     let caption = format!(
         "Tuned hyperparameters (Eq. 6, 7) for Legibility Diffuser. Ours: the most legible \
-         setting of the sweep ({} seeds per setting) whose success rate is at least Diffusion \
-         Policy's (w = 0) minus {:.0} points; ties to the smaller w.",
+         setting of the sweep ({} seeds per setting, sampled with {sampler}) whose success rate \
+         is at least Diffusion Policy's (w = 0, the same sampler) minus {:.0} points; ties to \
+         the smaller w.",
         results.seeds,
         100.0 * results.success_margin
     );
