@@ -77,15 +77,16 @@ def write_dataset(path: str, demos: list, env_args: str, masks: dict,
                 group.attrs["num_samples"] = len(actions)
                 for name, value in attrs.items():
                     group.attrs[name] = value
-                group.create_dataset("actions", data=actions)
+                # No modification times: the same demos give the same bytes.
+                group.create_dataset("actions", data=actions, track_times=False)
                 for key, value in obs.items():
-                    group.create_dataset(f"obs/{key}", data=value)
+                    group.create_dataset(f"obs/{key}", data=value, track_times=False)
             data.attrs["total"] = sum(len(actions) for _, actions, _ in checked)
             data.attrs["env_args"] = env_args
             mask = file.create_group("mask")
             for name, indices in sorted(masks.items()):
                 mask.create_dataset(name, data=np.array([f"demo_{i}".encode() for i in indices],
-                                                        dtype="S"))
+                                                        dtype="S"), track_times=False)
         os.replace(temporary, path)
     except BaseException:
         if os.path.exists(temporary):

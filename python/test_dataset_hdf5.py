@@ -172,3 +172,12 @@ def test_empty_truncated_and_foreign_files_are_clear_errors(tmp_path):
         file.create_group("data")
     with pytest.raises(ds.DatasetError, match="holds no demonstrations"):
         read(tmp_path / "none.hdf5")
+
+
+def test_the_same_demos_give_the_same_bytes(tmp_path):
+    import time
+    demos = [demo(5, 0, "block_left"), demo(7, 1, "block_right")]
+    write(tmp_path / "a.hdf5", demos)
+    time.sleep(1.1)  # HDF5 stamps objects with the time in seconds unless told not to
+    write(tmp_path / "b.hdf5", demos)
+    assert (tmp_path / "a.hdf5").read_bytes() == (tmp_path / "b.hdf5").read_bytes()
