@@ -172,14 +172,20 @@ fn a_quick_study_writes_its_files_and_reuses_them() {
 
     // A changed training setting trains again from scratch (the old checkpoint is not
     // resumed) and reruns only the learned arms.
-    let retrained = std::fs::read_to_string(&changed_file)
-        .unwrap()
-        .replace("checkpoint_every = 1000\nseed = 0", "checkpoint_every = 1000\nseed = 1");
+    let retrained = std::fs::read_to_string(&changed_file).unwrap().replace(
+        "checkpoint_every = 1000\nseed = 0",
+        "checkpoint_every = 1000\nseed = 1",
+    );
     std::fs::write(&changed_file, retrained).unwrap();
     let fourth = run_quick(&out, &changed_file);
     assert_eq!(
         reused(&fourth),
-        ["demos", "oracle", "rollouts-oracle", "rollouts-dataset-best"],
+        [
+            "demos",
+            "oracle",
+            "rollouts-oracle",
+            "rollouts-dataset-best"
+        ],
         "{fourth}"
     );
 }

@@ -47,7 +47,9 @@ fn small_sweep_study(dir: &Path) -> PathBuf {
                 root.join("studies/scenes/block_reach.xml").display()
             ),
         );
-    let shipped = &text[..text.find("\n[sweep]").expect("the study has a [sweep] table")];
+    let shipped = &text[..text
+        .find("\n[sweep]")
+        .expect("the study has a [sweep] table")];
     let text = format!(
         "{shipped}\n[sweep]\nw = [0.0, 5.0]\nalpha = [1.0]\ngamma = [0.5, 1.0]\nseeds = 4\n\
          ddim_steps = 10\nddpm_reference = false\n"
@@ -83,10 +85,16 @@ fn shards_merge_to_the_whole_sweep_and_bad_shard_sets_are_named() {
     let dir = tempfile::tempdir().unwrap();
     let study = small_sweep_study(dir.path());
     let run_dir = dir.path().join("run");
-    ok(run(&["study", "--quick", "--json", "--out"], &[&run_dir, &study]));
+    ok(run(
+        &["study", "--quick", "--json", "--out"],
+        &[&run_dir, &study],
+    ));
 
     // The whole grid in one shard, merged at once into <run>/sweep.
-    let whole = ok(run(&["sweep", "--quick", "--json", "--run"], &[&run_dir, &study]));
+    let whole = ok(run(
+        &["sweep", "--quick", "--json", "--run"],
+        &[&run_dir, &study],
+    ));
     assert_eq!(whole["evaluated"].as_array().unwrap().len(), 4, "{whole}");
     let merged = run_dir.join("sweep");
     let whole_json = std::fs::read(merged.join("sweep.json")).unwrap();
@@ -112,7 +120,10 @@ fn shards_merge_to_the_whole_sweep_and_bad_shard_sets_are_named() {
     for i in 0..2 {
         let report = ok(sweep_shard(&study, &run_dir, &format!("{i}/2"), &shard(i)));
         assert_eq!(report["evaluated"].as_array().unwrap().len(), 2, "{report}");
-        assert!(report["results"].is_null(), "a slice is not merged on its own");
+        assert!(
+            report["results"].is_null(),
+            "a slice is not merged on its own"
+        );
     }
     let out = dir.path().join("merged");
     ok(run(
@@ -133,7 +144,10 @@ fn shards_merge_to_the_whole_sweep_and_bad_shard_sets_are_named() {
     assert!(missing.contains("shard 1/2 is missing"), "{missing}");
     let twice = error(run(&["report"], &[&shard(0), &shard(0), &shard(1)]));
     assert!(twice.contains("shard 0/2 is given twice"), "{twice}");
-    let mixed = error(run(&["report"], &[&run_dir.join("sweep/shard-0-of-1"), &shard(1)]));
+    let mixed = error(run(
+        &["report"],
+        &[&run_dir.join("sweep/shard-0-of-1"), &shard(1)],
+    ));
     assert!(
         mixed.contains("shard-1-of-2") && mixed.contains("shard count"),
         "{mixed}"
@@ -142,7 +156,11 @@ fn shards_merge_to_the_whole_sweep_and_bad_shard_sets_are_named() {
     std::fs::create_dir_all(forged.join("rollouts")).unwrap();
     for entry in std::fs::read_dir(shard(1).join("rollouts")).unwrap() {
         let entry = entry.unwrap();
-        std::fs::copy(entry.path(), forged.join("rollouts").join(entry.file_name())).unwrap();
+        std::fs::copy(
+            entry.path(),
+            forged.join("rollouts").join(entry.file_name()),
+        )
+        .unwrap();
     }
     std::fs::copy(shard(1).join("config.toml"), forged.join("config.toml")).unwrap();
     let manifest = std::fs::read_to_string(shard(1).join("manifest.json")).unwrap();
@@ -163,19 +181,23 @@ fn shards_merge_to_the_whole_sweep_and_bad_shard_sets_are_named() {
     std::fs::remove_file(&first_file).unwrap();
     std::fs::write(forged.join("manifest.json"), {
         let mut m = manifest.clone();
-        m["checkpoint_sha256"] =
-            serde_json::from_str::<serde_json::Value>(
-                &std::fs::read_to_string(shard(0).join("manifest.json")).unwrap(),
-            )
-            .unwrap()["checkpoint_sha256"]
-                .clone();
+        m["checkpoint_sha256"] = serde_json::from_str::<serde_json::Value>(
+            &std::fs::read_to_string(shard(0).join("manifest.json")).unwrap(),
+        )
+        .unwrap()["checkpoint_sha256"]
+            .clone();
         m.to_string()
     })
     .unwrap();
     let incomplete = error(run(&["report"], &[&shard(0), &forged]));
     assert!(
-        incomplete.contains(&first_file.file_name().unwrap().to_string_lossy().to_string())
-            && incomplete.contains("missing"),
+        incomplete.contains(
+            &first_file
+                .file_name()
+                .unwrap()
+                .to_string_lossy()
+                .to_string()
+        ) && incomplete.contains("missing"),
         "{incomplete}"
     );
     let not_a_shard = error(run(&["report"], &[&shard(0), dir.path()]));
@@ -186,7 +208,14 @@ fn shards_merge_to_the_whole_sweep_and_bad_shard_sets_are_named() {
     let evaluated = dir.path().join("evaluated");
     let checkpoint = run_dir.join("checkpoint.safetensors");
     let output = legible()
-        .args(["evaluate", "--json", "--arm", "diffusion-policy", "--seeds", "4"])
+        .args([
+            "evaluate",
+            "--json",
+            "--arm",
+            "diffusion-policy",
+            "--seeds",
+            "4",
+        ])
         .args(["--ddim-steps", "10", "--checkpoint"])
         .arg(&checkpoint)
         .arg("--out")
@@ -201,11 +230,21 @@ fn shards_merge_to_the_whole_sweep_and_bad_shard_sets_are_named() {
     let study_own = episodes(&run_dir.join("rollouts/diffusion-policy.jsonl"));
     assert_eq!(ours.len(), 4);
     for (a, b) in ours.iter().zip(&study_own) {
-        assert_eq!((a.seed, &a.target, a.success), (b.seed, &b.target, b.success));
+        assert_eq!(
+            (a.seed, &a.target, a.success),
+            (b.seed, &b.target, b.success)
+        );
         assert!((a.legibility_raw - b.legibility_raw).abs() < 1e-9);
     }
     let refused = legible()
-        .args(["evaluate", "--arm", "diffusion-policy", "--w", "3", "--checkpoint"])
+        .args([
+            "evaluate",
+            "--arm",
+            "diffusion-policy",
+            "--w",
+            "3",
+            "--checkpoint",
+        ])
         .arg(&checkpoint)
         .arg("--out")
         .arg(&evaluated)

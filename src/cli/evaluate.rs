@@ -36,7 +36,9 @@ pub fn run(
         study.evaluation.seeds = seeds;
     }
     if arm == "diffusion-policy" && flags.w.is_some_and(|w| w != 0.0) {
-        anyhow::bail!("--arm diffusion-policy samples with w = 0; pass --arm legibility-diffuser for w > 0");
+        anyhow::bail!(
+            "--arm diffusion-policy samples with w = 0; pass --arm legibility-diffuser for w > 0"
+        );
     }
     let guidance = &mut study.guidance;
     guidance.w = flags.w.unwrap_or(guidance.w);

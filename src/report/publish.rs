@@ -71,7 +71,10 @@ fn learned_differences(study: &Study, results: &Results) -> String {
         steps => format!("DDIM with {steps} steps"),
     };
     let success = |arm: &str| results.arms.get(arm).and_then(|a| a.success_rate);
-    let drop = match (success(super::DIFFUSION_POLICY), success(super::LEGIBILITY_DIFFUSER)) {
+    let drop = match (
+        success(super::DIFFUSION_POLICY),
+        success(super::LEGIBILITY_DIFFUSER),
+    ) {
         (Some(dp), Some(ld)) if dp - ld > 0.05 => format!(
             "\n- **Guidance costs success here.** At the paper's setting Legibility Diffuser \
              succeeds in {:.0}% of the seeds against Diffusion Policy's {:.0}%: the guided \

@@ -48,7 +48,11 @@ pub const FAMILIES: [&str; 2] = ["alpha", "gamma"];
 
 impl SweepSettings {
     pub fn validate(&self, problems: &mut Problems) {
-        for (key, values) in [("w", &self.w), ("alpha", &self.alpha), ("gamma", &self.gamma)] {
+        for (key, values) in [
+            ("w", &self.w),
+            ("alpha", &self.alpha),
+            ("gamma", &self.gamma),
+        ] {
             if values.is_empty() {
                 problems.invalid(key, "must list at least one value");
             }

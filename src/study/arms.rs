@@ -11,16 +11,16 @@ use super::StudyError;
 use crate::demos::outcome::Criteria;
 use crate::demos::script::grasp_and_lift;
 use crate::demos::task::Target;
+use crate::diffusion::{Sampler, TrainedModel};
 use crate::engine::{Demonstration, Joints, MujocoSim};
 use crate::eval::Episode;
 use crate::eval::episode::EpisodeContext;
 use crate::eval::open_loop::{Reach, episodes, execute_reach};
-use crate::diffusion::{Sampler, TrainedModel};
 use crate::eval::schedule::{EpisodeSpec, episode_specs, seeds_for};
-use crate::policy::{GuidanceSchedule, GuidedDiffusion, Policy};
 use crate::files::write_atomic;
 use crate::legibility::ScoreNormalization;
 use crate::oracle::run::write_plan;
+use crate::policy::{GuidanceSchedule, GuidedDiffusion, Policy};
 use crate::settings::Study;
 
 /// The stages in the order a study runs them (for the overall progress bar).

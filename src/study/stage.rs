@@ -92,7 +92,10 @@ mod tests {
         assert!(!first.begin().unwrap(), "never begun");
         assert!(first.begin().unwrap(), "begun with this key: continue");
         let changed = Stage::new(dir.path(), "train", key_of(&2), Vec::new());
-        assert!(!changed.begin().unwrap(), "begun with another key: start over");
+        assert!(
+            !changed.begin().unwrap(),
+            "begun with another key: start over"
+        );
         assert!(!first.begin().unwrap());
     }
 }

@@ -118,7 +118,9 @@ fn view(results: &SweepResults, family: &str, measure: Measure) -> Option<BandVi
     let (lowest, highest) = series
         .iter()
         .flat_map(|s| s.band.iter())
-        .fold((0.0f64, 1.0f64), |(lo, hi), [a, b]| (lo.min(*a), hi.max(*b)));
+        .fold((0.0f64, 1.0f64), |(lo, hi), [a, b]| {
+            (lo.min(*a), hi.max(*b))
+        });
     let sampler = match first.point.ddim_steps {
         0 => "DDPM".to_string(),
         steps => format!("DDIM {steps} steps"),

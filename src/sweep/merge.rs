@@ -80,8 +80,14 @@ pub fn merge(shard_dirs: &[PathBuf]) -> Result<(SweepResults, Study), SweepError
         let (a, b) = (&first.manifest, &shard.manifest);
         let differs = [
             ("study", a.study != b.study),
-            ("settings_key (the study's settings)", a.settings_key != b.settings_key),
-            ("checkpoint_sha256 (the checkpoint)", a.checkpoint_sha256 != b.checkpoint_sha256),
+            (
+                "settings_key (the study's settings)",
+                a.settings_key != b.settings_key,
+            ),
+            (
+                "checkpoint_sha256 (the checkpoint)",
+                a.checkpoint_sha256 != b.checkpoint_sha256,
+            ),
             ("grid", a.grid != b.grid),
             ("shard count", a.shard.count != b.shard.count),
         ];
@@ -108,7 +114,10 @@ pub fn merge(shard_dirs: &[PathBuf]) -> Result<(SweepResults, Study), SweepError
     if let Some(missing) = (0..count).find(|index| !by_index.contains_key(index)) {
         return Err(SweepError::MissingShard {
             shard: format!("{missing}/{count}"),
-            given: shards.iter().map(|s| s.manifest.shard.to_string()).collect(),
+            given: shards
+                .iter()
+                .map(|s| s.manifest.shard.to_string())
+                .collect(),
         });
     }
     let study = Study::load(&first.dir.join("config.toml"))?;

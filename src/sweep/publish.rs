@@ -15,10 +15,15 @@ pub fn publish(
     results: &SweepResults,
 ) -> Result<Vec<PathBuf>, SweepError> {
     let mut written = Vec::new();
-    let figures: Vec<String> = ["fig5_alpha_legibility", "fig6_alpha_success", "fig7_gamma_legibility", "fig8_gamma_success"]
-        .iter()
-        .flat_map(|name| [format!("figures/{name}.png"), format!("figures/{name}.svg")])
-        .collect();
+    let figures: Vec<String> = [
+        "fig5_alpha_legibility",
+        "fig6_alpha_success",
+        "fig7_gamma_legibility",
+        "fig8_gamma_success",
+    ]
+    .iter()
+    .flat_map(|name| [format!("figures/{name}.png"), format!("figures/{name}.svg")])
+    .collect();
     let tables = ["tables/table3_tuned.md", "tables/table3_tuned.tex"].map(String::from);
     for relative in figures.iter().chain(&tables) {
         let source = out_dir.join(relative);
@@ -37,7 +42,8 @@ pub fn publish(
         write_atomic(&target, &bytes)?;
         written.push(target);
     }
-    let table3 = std::fs::read_to_string(out_dir.join("tables/table3_tuned.md")).unwrap_or_default();
+    let table3 =
+        std::fs::read_to_string(out_dir.join("tables/table3_tuned.md")).unwrap_or_default();
     let page = repository.join("paper").join("ablations.md");
     write_atomic(&page, ablations_page(results, &table3).as_bytes())?;
     written.push(page);

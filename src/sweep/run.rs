@@ -23,7 +23,9 @@ use crate::engine::dataset;
 use crate::eval::schedule::episode_specs;
 use crate::files::write_atomic;
 use crate::settings::Study;
-use crate::study::arms::{LearnedArm, dataset_episodes, learned_rollouts, load_model, write_episodes};
+use crate::study::arms::{
+    LearnedArm, dataset_episodes, learned_rollouts, load_model, write_episodes,
+};
 use crate::study::stage::key_of;
 use crate::study::{default_run_dir, load_study, scene_key};
 

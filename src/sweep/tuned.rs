@@ -71,7 +71,8 @@ pub fn write_table3(out_dir: &Path, results: &SweepResults) -> Result<Vec<PathBu
     );
     let ours = results.tuned.map(|index| &results.points[index]);
     let dp = results.diffusion_policy.map(|index| &results.points[index]);
-    let value = |f: fn(&PointResult) -> f64| ours.map_or("–".to_string(), |p| format!("{}", f(p)));
+    let value =
+        |f: fn(&PointResult) -> f64| ours.map_or("–".to_string(), |p| format!("{}", f(p)));
     let score = |p: Option<&PointResult>| {
         p.and_then(|p| Some((p.legibility_mean?, p.success_rate?)))
             .map_or("–".to_string(), |(l, s)| {
