@@ -197,14 +197,7 @@ fn run_batch(
         .collect();
     let mut demos: Vec<Demonstration> = batch
         .iter()
-        .map(|attempt| Demonstration {
-            target: attempt.target.name().to_string(),
-            mode: Some(attempt.mode.name().to_string()),
-            ee_position: Vec::new(),
-            gripper_opening: Vec::new(),
-            blocks: Vec::new(),
-            actions: Vec::new(),
-        })
+        .map(|attempt| Demonstration::empty(attempt.target.name(), Some(attempt.mode.name())))
         .collect();
     let longest = scripts[..batch.len()]
         .iter()

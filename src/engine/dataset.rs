@@ -46,6 +46,18 @@ pub struct Demonstration {
 }
 
 impl Demonstration {
+    /// A recording of no steps yet, reaching for `target` (with the scripted `mode`, if any).
+    pub fn empty(target: &str, mode: Option<&str>) -> Self {
+        Self {
+            target: target.to_string(),
+            mode: mode.map(str::to_string),
+            ee_position: Vec::new(),
+            gripper_opening: Vec::new(),
+            blocks: Vec::new(),
+            actions: Vec::new(),
+        }
+    }
+
     /// T, the number of control steps.
     pub fn steps(&self) -> usize {
         self.actions.len()

@@ -37,14 +37,7 @@ pub fn execute_reach(
     let n = sim.environments();
     let mut observation = sim.reset(seeds)?;
     let mut recordings: Vec<Demonstration> = (0..n)
-        .map(|_| Demonstration {
-            target: target.name().to_string(),
-            mode: None,
-            ee_position: Vec::new(),
-            gripper_opening: Vec::new(),
-            blocks: Vec::new(),
-            actions: Vec::new(),
-        })
+        .map(|_| Demonstration::empty(target.name(), None))
         .collect();
     let steps = match reach {
         Reach::Joints(path) => path.len(),

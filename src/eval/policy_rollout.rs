@@ -65,14 +65,7 @@ pub fn rollout_policy(
         .collect();
     let mut recordings: Vec<Demonstration> = specs
         .iter()
-        .map(|spec| Demonstration {
-            target: spec.target.name().to_string(),
-            mode: None,
-            ee_position: Vec::new(),
-            gripper_opening: Vec::new(),
-            blocks: Vec::new(),
-            actions: Vec::new(),
-        })
+        .map(|spec| Demonstration::empty(spec.target.name(), None))
         .collect();
     let mut history: Vec<Vec<[f64; OBSERVATION_DIM]>> = vec![Vec::new(); n];
     let steps = study.scene.max_steps();
