@@ -1,11 +1,10 @@
 //! The binary's commands, run as a user would.
 
-use std::path::Path;
-use std::process::Command;
+mod common;
 
-fn legible() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_legible"))
-}
+use std::path::Path;
+
+use common::{assert_success, legible};
 
 fn scene() -> String {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -22,12 +21,7 @@ fn doctor_loads_every_engine_with_the_environments_libpython() {
         .env("LD_LIBRARY_PATH", "/usr/lib/x86_64-linux-gnu")
         .output()
         .unwrap();
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    let report: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    let report = common::json_of(output);
     let loaded = report["libpython_loaded"].as_str().unwrap();
     assert!(
         !loaded.starts_with("/usr/lib"),
@@ -69,12 +63,7 @@ fn scene_check_reports_the_largest_deviation_and_passes() {
         .args(["scene", "check", &scene(), "--json"])
         .output()
         .unwrap();
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    let result: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    let result = common::json_of(output);
     assert_eq!(result["agreement"]["configurations"], 100);
     assert!(result["agreement"]["max_position_error"].as_f64().unwrap() <= 1e-9);
     assert_eq!(result["pass"], true);
@@ -99,11 +88,7 @@ fn scene_show_writes_both_views_as_png_and_svg() {
         .arg(out.path())
         .output()
         .unwrap();
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
+    assert_success(&output);
     for view in ["top", "side"] {
         let png = std::fs::read(out.path().join(format!("block_reach_{view}.png"))).unwrap();
         assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");

@@ -1,6 +1,8 @@
 //! The scripted demonstrator in MuJoCo: determinism, what a kept demo does, and the modes
 //! showing up as separate clusters in the recorded paths. A few demos each, so it stays fast.
 
+mod common;
+
 use std::path::Path;
 
 use indicatif::ProgressBar;
@@ -153,7 +155,7 @@ fn a_demonstrator_that_misses_the_block_fails_and_counts_its_failures() {
 #[test]
 fn the_stage_writes_a_dataset_its_figure_and_a_summary() {
     let out = tempfile::tempdir().unwrap();
-    let output = std::process::Command::new(env!("CARGO_BIN_EXE_legible"))
+    let output = common::legible()
         .args([
             "demos",
             "studies/block_reach.toml",
@@ -168,12 +170,7 @@ fn the_stage_writes_a_dataset_its_figure_and_a_summary() {
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .unwrap();
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    let report: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    let report = common::json_of(output);
     let summary = &report["summary"];
     assert_eq!(summary["demos"], 3);
     assert_eq!(summary["targets"]["block_left"]["demos"], 2);

@@ -1,15 +1,12 @@
 //! `legible study --quick` end to end (slow-ish: about 10 s): every file of the run layout
 //! that exists so far, stage reuse, and the written scores recomputed from the written paths.
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
-use legible::eval::Episode;
+use common::{episodes, legible};
 use legible::legibility::block_reach_score;
-
-fn legible() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_legible"))
-}
 
 fn study_file() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/block_reach.toml")
@@ -27,20 +24,7 @@ fn run_quick(out: &Path, study: &Path) -> serde_json::Value {
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .unwrap();
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    serde_json::from_slice(&output.stdout).unwrap()
-}
-
-fn episodes(path: &Path) -> Vec<Episode> {
-    std::fs::read_to_string(path)
-        .unwrap()
-        .lines()
-        .map(|line| serde_json::from_str(line).unwrap())
-        .collect()
+    common::json_of(output)
 }
 
 #[test]

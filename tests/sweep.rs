@@ -2,14 +2,12 @@
 //! to the same bytes, bad shard sets are errors that name the shard, a finished shard is
 //! reused; and `legible evaluate` reproduces the study's own rollouts of an arm.
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
-use legible::eval::Episode;
-
-fn legible() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_legible"))
-}
+use common::{episodes, json_of, legible};
 
 fn run(args: &[&str], paths: &[&Path]) -> Output {
     let mut command = legible();
@@ -18,15 +16,6 @@ fn run(args: &[&str], paths: &[&Path]) -> Output {
         command.arg(path);
     }
     command.output().unwrap()
-}
-
-fn ok(output: Output) -> serde_json::Value {
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    serde_json::from_slice(&output.stdout).unwrap_or(serde_json::Value::Null)
 }
 
 fn error(output: Output) -> String {
@@ -72,26 +61,18 @@ fn sweep_shard(study: &Path, run_dir: &Path, spec: &str, out: &Path) -> Output {
         .unwrap()
 }
 
-fn episodes(path: &Path) -> Vec<Episode> {
-    std::fs::read_to_string(path)
-        .unwrap()
-        .lines()
-        .map(|line| serde_json::from_str(line).unwrap())
-        .collect()
-}
-
 #[test]
 fn shards_merge_to_the_whole_sweep_and_bad_shard_sets_are_named() {
     let dir = tempfile::tempdir().unwrap();
     let study = small_sweep_study(dir.path());
     let run_dir = dir.path().join("run");
-    ok(run(
+    json_of(run(
         &["study", "--quick", "--json", "--out"],
         &[&run_dir, &study],
     ));
 
     // The whole grid in one shard, merged at once into <run>/sweep.
-    let whole = ok(run(
+    let whole = json_of(run(
         &["sweep", "--quick", "--json", "--run"],
         &[&run_dir, &study],
     ));
@@ -118,7 +99,7 @@ fn shards_merge_to_the_whole_sweep_and_bad_shard_sets_are_named() {
     let shards = dir.path().join("shards");
     let shard = |i: usize| shards.join(format!("shard-{i}-of-2"));
     for i in 0..2 {
-        let report = ok(sweep_shard(&study, &run_dir, &format!("{i}/2"), &shard(i)));
+        let report = json_of(sweep_shard(&study, &run_dir, &format!("{i}/2"), &shard(i)));
         assert_eq!(report["evaluated"].as_array().unwrap().len(), 2, "{report}");
         assert!(
             report["results"].is_null(),
@@ -126,14 +107,14 @@ fn shards_merge_to_the_whole_sweep_and_bad_shard_sets_are_named() {
         );
     }
     let out = dir.path().join("merged");
-    ok(run(
+    json_of(run(
         &["report", "--json", "--out"],
         &[&out, &shard(1), &shard(0)],
     ));
     assert_eq!(std::fs::read(out.join("sweep.json")).unwrap(), whole_json);
 
     // A finished shard run again evaluates nothing.
-    let again = ok(sweep_shard(&study, &run_dir, "0/2", &shard(0)));
+    let again = json_of(sweep_shard(&study, &run_dir, "0/2", &shard(0)));
     assert!(again["evaluated"].as_array().unwrap().is_empty(), "{again}");
     // ... and a shard directory of another slice is refused.
     let other = error(sweep_shard(&study, &run_dir, "1/2", &shard(0)));
@@ -224,7 +205,7 @@ fn shards_merge_to_the_whole_sweep_and_bad_shard_sets_are_named() {
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .unwrap();
-    let report = ok(output);
+    let report = json_of(output);
     assert_eq!(report["n"], 4, "{report}");
     let ours = episodes(&evaluated.join("rollouts/diffusion-policy.jsonl"));
     let study_own = episodes(&run_dir.join("rollouts/diffusion-policy.jsonl"));
