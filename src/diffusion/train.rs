@@ -21,7 +21,6 @@ use indicatif::ProgressBar;
 use rand::Rng;
 use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
-use sha2::{Digest, Sha256};
 use tch::{Device, Kind, Reduction, Tensor};
 
 use super::checkpoint::{
@@ -541,12 +540,8 @@ fn validation_loss(
 
 /// SHA-256 of a file's bytes, hex.
 fn file_sha256(path: &Path) -> Result<String, DiffusionError> {
-    let bytes = std::fs::read(path).map_err(|source| DiffusionError::Dataset {
+    crate::files::file_sha256(path).map_err(|source| DiffusionError::Dataset {
         path: path.to_path_buf(),
         message: format!("cannot read: {source}"),
-    })?;
-    Ok(Sha256::digest(&bytes)
-        .iter()
-        .map(|byte| format!("{byte:02x}"))
-        .collect())
+    })
 }

@@ -6,7 +6,6 @@
 use std::path::{Path, PathBuf};
 
 use serde::Serialize;
-use sha2::{Digest, Sha256};
 
 use crate::files::{WriteError, write_atomic};
 
@@ -14,10 +13,7 @@ use crate::files::{WriteError, write_atomic};
 /// the stages it reads.
 pub fn key_of(inputs: &impl Serialize) -> String {
     let json = serde_json::to_string(inputs).expect("settings serialize to JSON");
-    Sha256::digest(json.as_bytes())
-        .iter()
-        .map(|byte| format!("{byte:02x}"))
-        .collect()
+    crate::files::sha256_hex(json.as_bytes())
 }
 
 /// One stage of a run: its name, key and the files it writes.

@@ -15,7 +15,6 @@
 use std::path::{Path, PathBuf};
 
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
-use sha2::{Digest, Sha256};
 
 use super::SweepError;
 use super::grid::{GridPoint, Shard, grid};
@@ -239,12 +238,8 @@ fn settings_key(study: &Study) -> Result<String, SweepError> {
 }
 
 fn file_sha256(path: &Path) -> Result<String, SweepError> {
-    let bytes = std::fs::read(path).map_err(|error| SweepError::Read {
+    crate::files::file_sha256(path).map_err(|error| SweepError::Read {
         path: path.to_path_buf(),
         message: error.to_string(),
-    })?;
-    Ok(Sha256::digest(&bytes)
-        .iter()
-        .map(|byte| format!("{byte:02x}"))
-        .collect())
+    })
 }
