@@ -53,6 +53,26 @@ pub struct ArmResult {
     pub success_rate: Option<f64>,
 }
 
+impl ArmResult {
+    /// The statistics of `episodes`, whose normalized scores are `scores`
+    /// ([`normalized_scores`]); the interval's resamples are drawn from `rng`.
+    pub fn of(
+        episodes: &[Episode],
+        scores: &[f64],
+        bootstrap_resamples: usize,
+        rng: &mut impl Rng,
+    ) -> Self {
+        let outcomes: Vec<bool> = episodes.iter().map(|episode| episode.success).collect();
+        ArmResult {
+            n: episodes.len(),
+            legibility_mean: mean(scores),
+            legibility_std: sample_std(scores),
+            legibility_ci95: bootstrap_mean_ci95(scores, bootstrap_resamples, rng),
+            success_rate: success_rate(&outcomes),
+        }
+    }
+}
+
 /// Welch's two-sided test of mean legibility(a) = mean legibility(b).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TTestRow {
@@ -81,15 +101,7 @@ pub fn compute_results(
     let arm_results = arms
         .iter()
         .map(|(arm, episodes)| {
-            let values = &scores[arm.as_str()];
-            let outcomes: Vec<bool> = episodes.iter().map(|episode| episode.success).collect();
-            let result = ArmResult {
-                n: episodes.len(),
-                legibility_mean: mean(values),
-                legibility_std: sample_std(values),
-                legibility_ci95: bootstrap_mean_ci95(values, bootstrap_resamples, rng),
-                success_rate: success_rate(&outcomes),
-            };
+            let result = ArmResult::of(episodes, &scores[arm.as_str()], bootstrap_resamples, rng);
             (arm.clone(), result)
         })
         .collect();
@@ -118,7 +130,7 @@ pub fn write_results(path: &Path, results: &Results) -> Result<(), WriteError> {
 }
 
 /// The normalized Eq. 8 scores of the episodes that have one, in episode order.
-fn normalized_scores(episodes: &[Episode]) -> Vec<f64> {
+pub fn normalized_scores(episodes: &[Episode]) -> Vec<f64> {
     episodes
         .iter()
         .filter_map(|episode| episode.legibility)

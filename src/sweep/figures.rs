@@ -31,8 +31,8 @@ enum Measure {
 impl Measure {
     fn of(self, result: &PointResult) -> Option<(f64, [f64; 2])> {
         match self {
-            Measure::Legibility => Some((result.legibility_mean?, result.legibility_ci95?)),
-            Measure::Success => Some((result.success_rate?, result.success_ci95?)),
+            Measure::Legibility => Some((result.arm.legibility_mean?, result.arm.legibility_ci95?)),
+            Measure::Success => Some((result.arm.success_rate?, result.success_ci95?)),
         }
     }
 }
@@ -68,35 +68,19 @@ pub fn write_sweep_figures(
 /// One figure: a line per value of `family`'s parameter over w; `None` if no point lies on
 /// the family.
 fn view(results: &SweepResults, family: &str, measure: Measure) -> Option<BandView> {
-    let on_family: Vec<&PointResult> = results
-        .points
-        .iter()
-        .filter(|p| p.point.families.iter().any(|f| f == family))
-        .collect();
-    let first = on_family.first()?;
-    let value = |p: &PointResult| {
-        if family == "alpha" {
-            p.point.alpha
-        } else {
-            p.point.gamma
-        }
-    };
-    let mut values: Vec<f64> = on_family.iter().map(|p| value(p)).collect();
-    values.sort_by(f64::total_cmp);
-    values.dedup();
+    let lines = results.lines(family);
+    let first = *lines.first()?.1.first()?;
     let (symbol, held, held_value) = if family == "alpha" {
         ("α", "γ", first.point.gamma)
     } else {
         ("γ", "α", first.point.alpha)
     };
     let mut series = Vec::new();
-    for (i, &v) in values.iter().enumerate() {
-        let mut line: Vec<(f64, (f64, [f64; 2]))> = on_family
+    for (i, (v, members)) in lines.iter().enumerate() {
+        let line: Vec<(f64, (f64, [f64; 2]))> = members
             .iter()
-            .filter(|p| value(p) == v)
             .filter_map(|p| Some((p.point.w, measure.of(p)?)))
             .collect();
-        line.sort_by(|a, b| a.0.total_cmp(&b.0));
         series.push(BandSeries {
             label: format!("{symbol} = {v}"),
             colour: COLOURS[i % COLOURS.len()],
@@ -105,7 +89,9 @@ fn view(results: &SweepResults, family: &str, measure: Measure) -> Option<BandVi
             band: line.iter().map(|(_, (_, ci))| *ci).collect(),
         });
     }
-    let ws = on_family.iter().map(|p| p.point.w);
+    let ws = lines
+        .iter()
+        .flat_map(|(_, members)| members.iter().map(|p| p.point.w));
     let x_range = (
         ws.clone().fold(f64::INFINITY, f64::min),
         ws.fold(f64::NEG_INFINITY, f64::max),

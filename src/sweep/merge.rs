@@ -13,8 +13,9 @@ use super::grid::GridPoint;
 use super::run::{MANIFEST_FORMAT, Manifest, point_file};
 use super::tuned::{diffusion_policy_point, tuned_point};
 use crate::eval::Episode;
+use crate::report::results::{ArmResult, normalized_scores};
 use crate::settings::Study;
-use crate::stats::{bootstrap_mean_ci95, mean, sample_std, success_rate};
+use crate::stats::bootstrap_mean_ci95;
 use crate::study::arms::read_episodes;
 
 /// `sweep.json`.
@@ -35,17 +36,14 @@ pub struct SweepResults {
     pub ddim_cost: Option<DdimCost>,
 }
 
-/// One grid point's numbers (normalized Eq. 8, all episodes; `null` where undefined).
+/// One grid point's numbers: an arm's statistics as in `results.json` (normalized Eq. 8, all
+/// episodes; `null` where undefined) and an interval of the success rate.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PointResult {
     #[serde(flatten)]
     pub point: GridPoint,
-    pub n: usize,
-    pub legibility_mean: Option<f64>,
-    pub legibility_std: Option<f64>,
-    /// 95% percentile bootstrap interval of the mean.
-    pub legibility_ci95: Option<[f64; 2]>,
-    pub success_rate: Option<f64>,
+    #[serde(flatten)]
+    pub arm: ArmResult,
     /// 95% percentile bootstrap interval of the success rate.
     pub success_ci95: Option<[f64; 2]>,
 }
@@ -58,6 +56,34 @@ pub struct DdimCost {
     /// Mean legibility with DDIM minus with DDPM.
     pub legibility_difference: Option<f64>,
     pub success_difference: Option<f64>,
+}
+
+impl SweepResults {
+    /// The lines of Fig. 5–8 for `family`: each value of the varied parameter (ascending) with
+    /// the points of the family at that value (ascending w).
+    pub fn lines(&self, family: &str) -> Vec<(f64, Vec<&PointResult>)> {
+        let mut lines: Vec<(f64, Vec<&PointResult>)> = Vec::new();
+        for point in self
+            .points
+            .iter()
+            .filter(|p| p.point.families.iter().any(|f| f == family))
+        {
+            let value = if family == "alpha" {
+                point.point.alpha
+            } else {
+                point.point.gamma
+            };
+            match lines.iter_mut().find(|(v, _)| *v == value) {
+                Some((_, members)) => members.push(point),
+                None => lines.push((value, vec![point])),
+            }
+        }
+        lines.sort_by(|a, b| a.0.total_cmp(&b.0));
+        for (_, members) in &mut lines {
+            members.sort_by(|a, b| a.point.w.total_cmp(&b.point.w));
+        }
+        lines
+    }
 }
 
 /// One shard directory, read.
@@ -158,19 +184,15 @@ pub fn merge(shard_dirs: &[PathBuf]) -> Result<(SweepResults, Study), SweepError
         .zip(&episodes)
         .map(|(point, episodes)| {
             let episodes = episodes.as_deref().unwrap_or_default();
-            let scores: Vec<f64> = episodes.iter().filter_map(|e| e.legibility).collect();
+            let scores = normalized_scores(episodes);
+            let arm = ArmResult::of(episodes, &scores, resamples, &mut rng);
             let outcomes: Vec<f64> = episodes
                 .iter()
                 .map(|e| f64::from(u8::from(e.success)))
                 .collect();
-            let successes: Vec<bool> = episodes.iter().map(|e| e.success).collect();
             PointResult {
                 point: point.clone(),
-                n: episodes.len(),
-                legibility_mean: mean(&scores),
-                legibility_std: sample_std(&scores),
-                legibility_ci95: bootstrap_mean_ci95(&scores, resamples, &mut rng),
-                success_rate: success_rate(&successes),
+                arm,
                 success_ci95: bootstrap_mean_ci95(&outcomes, resamples, &mut rng),
             }
         })
@@ -226,9 +248,12 @@ fn ddim_cost(points: &[PointResult]) -> Option<DdimCost> {
         ddim,
         ddpm,
         legibility_difference: difference(
-            points[ddim].legibility_mean,
-            points[ddpm].legibility_mean,
+            points[ddim].arm.legibility_mean,
+            points[ddpm].arm.legibility_mean,
         ),
-        success_difference: difference(points[ddim].success_rate, points[ddpm].success_rate),
+        success_difference: difference(
+            points[ddim].arm.success_rate,
+            points[ddpm].arm.success_rate,
+        ),
     })
 }

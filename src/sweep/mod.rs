@@ -88,9 +88,9 @@ pub fn summary_table(results: &SweepResults) -> String {
             "{:<26} {:>9} {:>8} {:>11} ± {:<6}{mark}\n",
             result.point.id(),
             result.point.families.join("+"),
-            percent(result.success_rate),
-            number(result.legibility_mean),
-            number(result.legibility_std),
+            percent(result.arm.success_rate),
+            number(result.arm.legibility_mean),
+            number(result.arm.legibility_std),
         );
     }
     if let Some(cost) = &results.ddim_cost {

@@ -55,7 +55,7 @@ pub fn publish(
 pub fn trend(points: &[&PointResult]) -> Option<f64> {
     let pairs: Vec<(f64, f64)> = points
         .iter()
-        .filter_map(|p| Some((p.point.w, p.legibility_mean?)))
+        .filter_map(|p| Some((p.point.w, p.arm.legibility_mean?)))
         .collect();
     if pairs.len() < 3 {
         return None;
@@ -73,37 +73,21 @@ pub fn trend(points: &[&PointResult]) -> Option<f64> {
     (sxx > 0.0 && syy > 0.0).then(|| sxy / (sxx * syy).sqrt())
 }
 
-/// The lines of `family`: (value of the varied parameter, its points).
-fn lines<'a>(results: &'a SweepResults, family: &str) -> Vec<(f64, Vec<&'a PointResult>)> {
-    let mut lines: Vec<(f64, Vec<&PointResult>)> = Vec::new();
-    for point in results
-        .points
-        .iter()
-        .filter(|p| p.point.families.iter().any(|f| f == family))
-    {
-        let value = if family == "alpha" {
-            point.point.alpha
-        } else {
-            point.point.gamma
-        };
-        match lines.iter_mut().find(|(v, _)| *v == value) {
-            Some((_, members)) => members.push(point),
-            None => lines.push((value, vec![point])),
-        }
-    }
-    lines.sort_by(|a, b| a.0.total_cmp(&b.0));
-    lines
-}
-
 fn ablations_page(results: &SweepResults, table3: &str) -> String {
     let number = |v: Option<f64>| v.map_or("–".into(), |v| format!("{v:.3}"));
     let percent = |v: Option<f64>| v.map_or("–".into(), |v| format!("{:.0}%", 100.0 * v));
     let mut trends = String::new();
     for family in ["alpha", "gamma"] {
-        for (value, members) in lines(results, family) {
+        for (value, members) in results.lines(family) {
             let by_w = |a: &&&PointResult, b: &&&PointResult| a.point.w.total_cmp(&b.point.w);
-            let lowest = members.iter().min_by(by_w).and_then(|p| p.legibility_mean);
-            let highest = members.iter().max_by(by_w).and_then(|p| p.legibility_mean);
+            let lowest = members
+                .iter()
+                .min_by(by_w)
+                .and_then(|p| p.arm.legibility_mean);
+            let highest = members
+                .iter()
+                .max_by(by_w)
+                .and_then(|p| p.arm.legibility_mean);
             trends += &format!(
                 "| {family} = {value} | {} | {} | {} |\n",
                 number(lowest),
@@ -113,11 +97,11 @@ fn ablations_page(results: &SweepResults, table3: &str) -> String {
         }
     }
     let mut decay = String::new();
-    for (gamma, members) in lines(results, "gamma") {
+    for (gamma, members) in results.lines("gamma") {
         let guided: Vec<f64> = members
             .iter()
             .filter(|p| p.point.w > 0.0)
-            .filter_map(|p| p.success_rate)
+            .filter_map(|p| p.arm.success_rate)
             .collect();
         let mean = (!guided.is_empty()).then(|| guided.iter().sum::<f64>() / guided.len() as f64);
         let lowest = guided.iter().copied().reduce(f64::min);
@@ -137,11 +121,11 @@ fn ablations_page(results: &SweepResults, table3: &str) -> String {
                 ddim.point.id(),
                 ddim.point.ddim_steps,
                 ddpm.point.id(),
-                number(ddim.legibility_mean),
-                number(ddpm.legibility_mean),
+                number(ddim.arm.legibility_mean),
+                number(ddpm.arm.legibility_mean),
                 number(cost.legibility_difference),
-                percent(ddim.success_rate),
-                percent(ddpm.success_rate),
+                percent(ddim.arm.success_rate),
+                percent(ddpm.arm.success_rate),
             )
         },
     );

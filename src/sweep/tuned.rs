@@ -18,7 +18,7 @@ pub fn diffusion_policy_point(points: &[PointResult]) -> Option<usize> {
 
 /// The tuned point by the module's rule; `None` without a w = 0 point or any scores.
 pub fn tuned_point(points: &[PointResult], success_margin: f64) -> Option<usize> {
-    let baseline = points[diffusion_policy_point(points)?].success_rate?;
+    let baseline = points[diffusion_policy_point(points)?].arm.success_rate?;
     // A hair of tolerance so that "at least baseline − margin" is not lost to rounding.
     let threshold = baseline - success_margin - 1e-12;
     let mut best: Option<(usize, f64)> = None;
@@ -26,7 +26,8 @@ pub fn tuned_point(points: &[PointResult], success_margin: f64) -> Option<usize>
         if result.point.families.is_empty() {
             continue;
         }
-        let (Some(legibility), Some(success)) = (result.legibility_mean, result.success_rate)
+        let (Some(legibility), Some(success)) =
+            (result.arm.legibility_mean, result.arm.success_rate)
         else {
             continue;
         };
@@ -74,7 +75,7 @@ pub fn write_table3(out_dir: &Path, results: &SweepResults) -> Result<Vec<PathBu
     let value =
         |f: fn(&PointResult) -> f64| ours.map_or("–".to_string(), |p| format!("{}", f(p)));
     let score = |p: Option<&PointResult>| {
-        p.and_then(|p| Some((p.legibility_mean?, p.success_rate?)))
+        p.and_then(|p| Some((p.arm.legibility_mean?, p.arm.success_rate?)))
             .map_or("–".to_string(), |(l, s)| {
                 format!("legibility {l:.3}, success {:.0}%", 100.0 * s)
             })
@@ -120,6 +121,7 @@ pub fn write_table3(out_dir: &Path, results: &SweepResults) -> Result<Vec<PathBu
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::report::results::ArmResult;
     use crate::sweep::grid::GridPoint;
 
     fn point(w: f64, alpha: f64, legibility: f64, success: f64) -> PointResult {
@@ -131,11 +133,13 @@ mod tests {
                 ddim_steps: 10,
                 families: vec!["alpha".into()],
             },
-            n: 50,
-            legibility_mean: Some(legibility),
-            legibility_std: Some(0.1),
-            legibility_ci95: Some([legibility - 0.05, legibility + 0.05]),
-            success_rate: Some(success),
+            arm: ArmResult {
+                n: 50,
+                legibility_mean: Some(legibility),
+                legibility_std: Some(0.1),
+                legibility_ci95: Some([legibility - 0.05, legibility + 0.05]),
+                success_rate: Some(success),
+            },
             success_ci95: Some([success - 0.1, success.min(1.0)]),
         }
     }
