@@ -5,9 +5,8 @@ use std::process::ExitCode;
 
 use crate::engine::dataset;
 use crate::eval::schedule::episode_specs;
-use crate::policy::GuidanceSchedule;
 use crate::study::arms::{
-    LearnedArm, dataset_episodes, learned_rollouts, load_model, sampler_of, write_episodes,
+    LearnedArm, dataset_episodes, learned_rollouts, load_model, write_episodes,
 };
 use crate::study::load_study;
 
@@ -50,18 +49,8 @@ pub fn run(
     if let Some(problem) = problems.first() {
         anyhow::bail!("--{}: {}", problem.key, problem.message);
     }
-    let learned = match arm {
-        "diffusion-policy" => LearnedArm::of_study(&study, arm),
-        _ => LearnedArm {
-            name: arm,
-            schedule: GuidanceSchedule {
-                w: study.guidance.w,
-                alpha: study.guidance.alpha,
-                gamma: study.guidance.gamma,
-            },
-            sampler: sampler_of(study.guidance.ddim_steps),
-        },
-    };
+    // The flags are in `[guidance]` now; `diffusion-policy` samples it with w = 0.
+    let learned = LearnedArm::of_study(&study, arm);
     // Eq. 8's normalization comes from the demos the network was trained on.
     let dataset_path = dataset_path.unwrap_or_else(|| {
         checkpoint
