@@ -236,8 +236,24 @@ def test_the_training_benchmark_times_each_step():
     import bench_diffusion
     config = {"input_dim": 4, "global_cond_dim": 6, "diffusion_step_embed_dim": 8,
               "down_dims": [8, 16], "kernel_size": 3, "n_groups": 4}
-    seconds = bench_diffusion.training_step_seconds(config, batch=4, horizon=8, repeats=3,
-                                                    warmup=1)
-    assert len(seconds) == 3 and all(s > 0 for s in seconds)
-    assert bench_diffusion.parameter_count(config) == sum(
-        p.numel() for p in ref.ConditionalUnet1D(4, 6, 8, [8, 16], 3, 4).parameters())
+    step = bench_diffusion.TrainingStep(config, batch=4, horizon=8)
+    before = [p.detach().clone() for p in step.network.parameters()]
+    phases = step()
+    assert len(phases) == 3 and min(phases) > 0
+    assert any(not torch.equal(a, p) for a, p in zip(before, step.network.parameters()))
+
+
+def test_the_chunk_benchmark_samples_with_every_term():
+    import bench_diffusion
+    config = {"input_dim": 4, "global_cond_dim": 12, "diffusion_step_embed_dim": 8,
+              "down_dims": [8, 16], "kernel_size": 3, "n_groups": 4}
+    chunks = []
+    for alpha in (0.0, 1.0):
+        chunk = bench_diffusion.GuidedChunk(config, environments=3, horizon=8,
+                                            observation_steps=2, observation_dim=3,
+                                            diffusion_steps=5, weight=2.0, alpha=alpha)
+        assert chunk() > 0
+        assert chunk.chunk.shape == (3, 8, 4) and torch.isfinite(chunk.chunk).all()
+        chunks.append(chunk.chunk)
+    # Same network, conditions and noise: α moves the negative guidance from ∅ to g⁻.
+    assert not torch.allclose(chunks[0], chunks[1])

@@ -106,3 +106,61 @@ fn scene_show_writes_both_views_as_png_and_svg() {
         .collect();
     assert!(leftovers.is_empty(), "temporary files left: {leftovers:?}");
 }
+
+/// `legible bench diffusion` on a tiny network: every side runs, in turn, and the batched call
+/// has a block of E rows per conditioning that weighs (three at α = 0.5, two at the paper's
+/// α = 1, where ε(∅) has weight zero).
+#[test]
+fn bench_diffusion_times_every_side_and_leaves_out_the_weightless_term() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/block_reach.toml"),
+    )
+    .unwrap();
+    let tiny = text
+        .replace("down_dims = [32, 64, 128]", "down_dims = [8, 16]")
+        .replace("diffusion_steps = 100", "diffusion_steps = 4")
+        .replace(
+            "mjcf = \"scenes/block_reach.xml\"",
+            &format!("mjcf = \"{}\"", scene()),
+        );
+    assert_ne!(tiny, text);
+    let study = dir.path().join("tiny.toml");
+    std::fs::write(&study, tiny).unwrap();
+    let output = legible()
+        .args([
+            "--json",
+            "bench",
+            "diffusion",
+            "--batch",
+            "4",
+            "--envs",
+            "3",
+        ])
+        .args(["--repeats", "1", "--study"])
+        .arg(&study)
+        .output()
+        .unwrap();
+    let bench = common::json_of(output);
+    assert_eq!(bench["network"]["down_dims"], serde_json::json!([8, 16]));
+    assert_eq!(bench["diffusion_steps"], 4);
+    for side in ["tch_step", "pytorch_step"] {
+        let step = &bench[side];
+        let total = step["total_secs"].as_f64().unwrap();
+        for phase in ["forward_secs", "backward_secs", "optimizer_secs"] {
+            let secs = step[phase].as_f64().unwrap();
+            assert!(secs > 0.0 && secs <= total, "{side}.{phase}: {step}");
+        }
+    }
+    for (row, rows) in [("three_terms", 9), ("paper_alpha", 6)] {
+        let chunk = &bench[row];
+        assert_eq!(chunk["batched_rows"], rows, "{chunk}");
+        for secs in [
+            "batched_chunk_secs",
+            "separate_chunk_secs",
+            "pytorch_chunk_secs",
+        ] {
+            assert!(chunk[secs].as_f64().unwrap() > 0.0, "{row}.{secs}: {chunk}");
+        }
+    }
+}

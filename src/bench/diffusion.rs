@@ -3,8 +3,14 @@
 //!
 //! - one training step (forward, MSE, backward, AdamW) of the study's ConditionalUnet1D at a
 //!   batch, in Rust through tch and in PyTorch from Python (`python/bench_diffusion.py`);
-//! - one guided chunk of K DDPM steps for E environments, the three conditionings of Eq. 6 in
-//!   one batched call (3E rows) against three separate calls of E rows.
+//! - one guided chunk of K DDPM steps for E environments, the conditionings of Eq. 6 in one
+//!   batched call against three separate calls of E rows per step (the paper's code's way), both
+//!   in this crate and in PyTorch from Python (`bench_diffusion.GuidedChunk`), at two settings: α = 0.5, where all three terms weigh (3E rows), and the paper's α = 1, where
+//!   ε(∅)'s coefficient (1 − α) w is zero and the batched call leaves it out (2E rows).
+//!
+//! The sides of a comparison take turns, one repetition each per round (which one goes first
+//! rotates), after two untimed rounds: this machine's speed drifts by ±20% over a minute,
+//! and timing one side's repetitions after the other's measured the drift, not the code.
 
 use std::time::Instant;
 
@@ -34,18 +40,62 @@ pub struct DiffusionBench {
     pub threads: i32,
     pub batch: usize,
     pub repeats: usize,
-    /// Median seconds of one training step.
-    pub tch_step_secs: f64,
-    pub pytorch_step_secs: f64,
-    /// pytorch / tch.
+    /// One training step, in Rust through tch.
+    pub tch_step: StepPhases,
+    /// The same step in PyTorch from Python.
+    pub pytorch_step: StepPhases,
+    /// PyTorch's total / tch's total.
     pub training_speedup: f64,
     pub environments: usize,
     pub diffusion_steps: usize,
-    /// Median seconds of one guided chunk.
+    /// w = 1, α = 0.5: three weighted conditionings.
+    pub three_terms: ChunkBench,
+    /// w = 1, α = 1 (the paper's sim setting): ε(∅) weighs nothing.
+    pub paper_alpha: ChunkBench,
+}
+
+/// Median seconds of a training step and of its phases.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct StepPhases {
+    /// Forward and the MSE to the noise.
+    pub forward_secs: f64,
+    /// Zeroing the gradients and backward.
+    pub backward_secs: f64,
+    /// The AdamW update.
+    pub optimizer_secs: f64,
+    /// The whole step (the median of the sums).
+    pub total_secs: f64,
+}
+
+impl StepPhases {
+    /// Medians over steps of [forward, backward, optimizer] seconds.
+    fn of(steps: &[[f64; 3]]) -> Self {
+        let phase = |index: usize| median(steps.iter().map(|step| step[index]).collect());
+        Self {
+            forward_secs: phase(0),
+            backward_secs: phase(1),
+            optimizer_secs: phase(2),
+            total_secs: median(steps.iter().map(|step| step.iter().sum()).collect()),
+        }
+    }
+}
+
+/// One guided chunk, batched against three separate passes.
+#[derive(Debug, Clone, Serialize)]
+pub struct ChunkBench {
+    pub guidance: Guidance,
+    /// Rows of the batched call: E times the conditionings with a non-zero coefficient.
+    pub batched_rows: usize,
+    /// Median seconds of one chunk, one batched call per step.
     pub batched_chunk_secs: f64,
+    /// Median seconds of one chunk, three calls of E rows per step.
     pub separate_chunk_secs: f64,
+    /// The same in PyTorch from Python.
+    pub pytorch_chunk_secs: f64,
     /// separate / batched.
     pub batching_speedup: f64,
+    /// PyTorch's separate / batched.
+    pub pytorch_speedup: f64,
 }
 
 /// Times `repeats` of each (after one untimed warm-up) on the CPU.
@@ -60,8 +110,16 @@ pub fn bench_diffusion(
     let network = Network::new(&config, Device::Cpu, Kind::Float, &mut rng);
     let horizon = settings.horizon as i64;
 
-    let tch_steps = training_steps(&network, batch as i64, horizon, repeats, &mut rng);
-    let pytorch_steps = pytorch_training_steps(&config, batch, settings.horizon, repeats)?;
+    let mut tch_step = TchTrainingStep::new(&network, batch as i64, horizon, &mut rng);
+    let pytorch_step = pytorch_training_step(&config, batch, settings.horizon)?;
+    let [tch_steps, pytorch_steps] = in_turn(
+        repeats,
+        [&mut || Ok(tch_step.run()), &mut || {
+            call_python(&pytorch_step, "bench_diffusion.TrainingStep")
+        }],
+    )?;
+    drop(tch_step);
+    let (tch_step, pytorch_step) = (StepPhases::of(&tch_steps), StepPhases::of(&pytorch_steps));
 
     let schedule = NoiseSchedule::squaredcos_cap_v2(settings.diffusion_steps);
     let e = environments as i64;
@@ -88,114 +146,192 @@ pub fn bench_diffusion(
         target: &target,
         opposing: Some(&opposing),
     };
-    let guidance = Guidance {
-        weight: 1.0,
-        alpha: 0.5,
-    };
     let mut network = network;
     network.freeze();
-    let batched = timed(repeats, || {
-        let mut noise = ChaCha8Rng::seed_from_u64(1);
-        sample_chunk(
-            &network,
-            &schedule,
-            Sampler::Ddpm,
-            horizon,
-            &conditioning,
+    let chunk = |alpha: f64| -> Result<ChunkBench, DiffusionError> {
+        let guidance = Guidance { weight: 1.0, alpha };
+        let pytorch = pytorch_chunk(&config, settings, environments, guidance)?;
+        let [batched, separate, pytorch] = in_turn(
+            repeats,
+            [
+                &mut || {
+                    let mut noise = ChaCha8Rng::seed_from_u64(1);
+                    let started = Instant::now();
+                    let _chunk = sample_chunk(
+                        &network,
+                        &schedule,
+                        Sampler::Ddpm,
+                        horizon,
+                        &conditioning,
+                        guidance,
+                        Noise::Shared(&mut noise),
+                    )?;
+                    Ok(started.elapsed().as_secs_f64())
+                },
+                &mut || {
+                    let started = Instant::now();
+                    separate_passes(&network, &schedule, horizon, &conditioning, guidance);
+                    Ok(started.elapsed().as_secs_f64())
+                },
+                &mut || call_python(&pytorch, "bench_diffusion.GuidedChunk"),
+            ],
+        )?;
+        let terms = guidance
+            .coefficients()
+            .iter()
+            .filter(|c| **c != 0.0)
+            .count();
+        let batched_chunk_secs = median(batched);
+        let (separate_chunk_secs, pytorch_chunk_secs) = (median(separate), median(pytorch));
+        Ok(ChunkBench {
             guidance,
-            Noise::Shared(&mut noise),
-        )
-        .map(drop)
-    })?;
-    let separate = timed(repeats, || {
-        separate_passes(&network, &schedule, horizon, &conditioning, guidance);
-        Ok(())
-    })?;
+            batched_rows: terms * environments,
+            batched_chunk_secs,
+            separate_chunk_secs,
+            pytorch_chunk_secs,
+            batching_speedup: separate_chunk_secs / batched_chunk_secs,
+            pytorch_speedup: pytorch_chunk_secs / batched_chunk_secs,
+        })
+    };
+    let three_terms = chunk(0.5)?;
+    let paper_alpha = chunk(1.0)?;
 
-    let tch_step_secs = median(tch_steps);
-    let pytorch_step_secs = median(pytorch_steps);
-    let batched_chunk_secs = median(batched);
-    let separate_chunk_secs = median(separate);
     Ok(DiffusionBench {
         parameters: network.parameter_count(),
         network: config,
         threads: tch::get_num_threads(),
         batch,
         repeats,
-        tch_step_secs,
-        pytorch_step_secs,
-        training_speedup: pytorch_step_secs / tch_step_secs,
+        tch_step,
+        pytorch_step,
+        training_speedup: pytorch_step.total_secs / tch_step.total_secs,
         environments,
         diffusion_steps: settings.diffusion_steps,
-        batched_chunk_secs,
-        separate_chunk_secs,
-        batching_speedup: separate_chunk_secs / batched_chunk_secs,
+        three_terms,
+        paper_alpha,
     })
 }
 
-/// Seconds of each training step after one warm-up.
-fn training_steps(
-    network: &Network,
-    batch: i64,
-    horizon: i64,
-    repeats: usize,
-    rng: &mut ChaCha8Rng,
-) -> Vec<f64> {
-    let input_dim = network.config().input_dim;
-    let sample = gaussian(rng, &[batch, horizon, input_dim], Kind::Float, Device::Cpu);
-    let noise = gaussian(rng, &[batch, horizon, input_dim], Kind::Float, Device::Cpu);
-    let condition = gaussian(
-        rng,
-        &[batch, network.config().global_cond_dim],
-        Kind::Float,
-        Device::Cpu,
-    );
-    let steps = Tensor::from_slice(&(0..batch).map(|i| i % 100).collect::<Vec<i64>>());
-    let parameters = network.tensors();
-    let mut optimizer = AdamW::new(&parameters, [0.95, 0.999], 1e-6);
-    let mut seconds = Vec::new();
-    for index in 0..=repeats {
+/// One training step (forward, MSE to the noise, backward, AdamW) of the crate's network on
+/// fixed random data.
+struct TchTrainingStep<'a> {
+    network: &'a Network,
+    sample: Tensor,
+    noise: Tensor,
+    condition: Tensor,
+    steps: Tensor,
+    parameters: Vec<Tensor>,
+    optimizer: AdamW,
+}
+
+impl<'a> TchTrainingStep<'a> {
+    fn new(network: &'a Network, batch: i64, horizon: i64, rng: &mut ChaCha8Rng) -> Self {
+        let config = network.config();
+        let shape = [batch, horizon, config.input_dim];
+        let parameters = network.tensors();
+        Self {
+            network,
+            sample: gaussian(rng, &shape, Kind::Float, Device::Cpu),
+            noise: gaussian(rng, &shape, Kind::Float, Device::Cpu),
+            condition: gaussian(
+                rng,
+                &[batch, config.global_cond_dim],
+                Kind::Float,
+                Device::Cpu,
+            ),
+            steps: Tensor::from_slice(&(0..batch).map(|i| i % 100).collect::<Vec<i64>>()),
+            optimizer: AdamW::new(&parameters, [0.95, 0.999], 1e-6),
+            parameters,
+        }
+    }
+
+    /// Seconds of [forward, backward, optimizer].
+    fn run(&mut self) -> [f64; 3] {
         let started = Instant::now();
-        let loss = network
-            .forward(&sample, &steps, &condition)
-            .mse_loss(&noise, Reduction::Mean);
-        for parameter in &parameters {
+        let loss = self
+            .network
+            .forward(&self.sample, &self.steps, &self.condition)
+            .mse_loss(&self.noise, Reduction::Mean);
+        let forward = Instant::now();
+        for parameter in &self.parameters {
             parameter.shallow_clone().zero_grad();
         }
         loss.backward();
-        optimizer.step(&parameters, 1e-4);
-        if index > 0 {
-            seconds.push(started.elapsed().as_secs_f64());
-        }
+        let backward = Instant::now();
+        self.optimizer.step(&self.parameters, 1e-4);
+        [
+            (forward - started).as_secs_f64(),
+            (backward - forward).as_secs_f64(),
+            backward.elapsed().as_secs_f64(),
+        ]
     }
-    seconds
 }
 
-fn pytorch_training_steps(
+/// `bench_diffusion.TrainingStep`: the same step in PyTorch; calling it runs one step and
+/// returns the seconds of its phases.
+fn pytorch_training_step(
     config: &UnetConfig,
     batch: usize,
     horizon: usize,
-    repeats: usize,
-) -> Result<Vec<f64>, DiffusionError> {
-    let call = "bench_diffusion.training_step_seconds";
-    Ok(with_python(call, |py| {
-        let arguments = PyDict::new(py);
-        arguments.set_item("input_dim", config.input_dim)?;
-        arguments.set_item("global_cond_dim", config.global_cond_dim)?;
-        arguments.set_item("diffusion_step_embed_dim", config.diffusion_step_embed_dim)?;
-        arguments.set_item("down_dims", config.down_dims.clone())?;
-        arguments.set_item("kernel_size", config.kernel_size)?;
-        arguments.set_item("n_groups", config.n_groups)?;
-        import(py, "bench_diffusion")?
-            .call_method1(
-                "training_step_seconds",
-                (arguments, batch, horizon, repeats, 1),
-            )?
-            .extract()
+) -> Result<Py<PyAny>, DiffusionError> {
+    Ok(with_python("bench_diffusion.TrainingStep", |py| {
+        Ok(import(py, "bench_diffusion")?
+            .getattr("TrainingStep")?
+            .call1((config_dict(py, config)?, batch, horizon))?
+            .unbind())
     })?)
 }
 
-/// ε̄ from three network calls of E rows per step: what one batched call replaces.
+/// `bench_diffusion.GuidedChunk`: the chunk the paper's code's way, in PyTorch; calling it
+/// samples one and returns its seconds.
+fn pytorch_chunk(
+    config: &UnetConfig,
+    settings: &TrainingSettings,
+    environments: usize,
+    guidance: Guidance,
+) -> Result<Py<PyAny>, DiffusionError> {
+    Ok(with_python("bench_diffusion.GuidedChunk", |py| {
+        let arguments = (
+            config_dict(py, config)?,
+            environments,
+            settings.horizon,
+            settings.observation_steps,
+            OBSERVATION_DIM,
+            settings.diffusion_steps,
+            guidance.weight,
+            guidance.alpha,
+        );
+        Ok(import(py, "bench_diffusion")?
+            .getattr("GuidedChunk")?
+            .call1(arguments)?
+            .unbind())
+    })?)
+}
+
+/// UnetConfig's fields as the Python side's `config`.
+fn config_dict<'py>(py: Python<'py>, config: &UnetConfig) -> PyResult<Bound<'py, PyDict>> {
+    let arguments = PyDict::new(py);
+    arguments.set_item("input_dim", config.input_dim)?;
+    arguments.set_item("global_cond_dim", config.global_cond_dim)?;
+    arguments.set_item("diffusion_step_embed_dim", config.diffusion_step_embed_dim)?;
+    arguments.set_item("down_dims", config.down_dims.clone())?;
+    arguments.set_item("kernel_size", config.kernel_size)?;
+    arguments.set_item("n_groups", config.n_groups)?;
+    Ok(arguments)
+}
+
+/// Calls a Python timer object and reads what it returns.
+fn call_python<T: for<'a, 'py> FromPyObjectOwned<'py>>(
+    timer: &Py<PyAny>,
+    call: &str,
+) -> Result<T, DiffusionError> {
+    Ok(with_python(call, |py| {
+        timer.bind(py).call0()?.extract().map_err(Into::into)
+    })?)
+}
+
+/// ε̄ from three network calls of E rows per step, whatever the coefficients (as the paper's
+/// code does): what one batched call replaces.
 fn separate_passes(
     network: &Network,
     schedule: &NoiseSchedule,
@@ -228,20 +364,24 @@ fn separate_passes(
     });
 }
 
-/// Seconds of each of `repeats` runs of `body` after one warm-up.
-fn timed(
+/// `repeats` measurements of each body, the bodies taking turns after two untimed rounds:
+/// round r runs them starting from body r mod N.
+fn in_turn<T, const N: usize>(
     repeats: usize,
-    mut body: impl FnMut() -> Result<(), DiffusionError>,
-) -> Result<Vec<f64>, DiffusionError> {
-    let mut seconds = Vec::new();
-    for index in 0..=repeats {
-        let started = Instant::now();
-        body()?;
-        if index > 0 {
-            seconds.push(started.elapsed().as_secs_f64());
+    bodies: [&mut dyn FnMut() -> Result<T, DiffusionError>; N],
+) -> Result<[Vec<T>; N], DiffusionError> {
+    const WARM_UP: usize = 2;
+    let mut measured: [Vec<T>; N] = std::array::from_fn(|_| Vec::new());
+    for round in 0..WARM_UP + repeats {
+        for offset in 0..N {
+            let index = (round + offset) % N;
+            let value = bodies[index]()?;
+            if round >= WARM_UP {
+                measured[index].push(value);
+            }
         }
     }
-    Ok(seconds)
+    Ok(measured)
 }
 
 fn median(mut values: Vec<f64>) -> f64 {
@@ -256,24 +396,48 @@ fn median(mut values: Vec<f64>) -> f64 {
     }
 }
 
-/// The two comparisons as a table.
+/// The comparisons as a table.
 pub fn format_table(bench: &DiffusionBench) -> String {
+    let chunk = |row: &ChunkBench| {
+        format!(
+            "guided chunk, {} envs × {} DDPM steps, w = {}, α = {}   one {}-row call {:>7.2} s   \
+             three {}-row calls {:>7.2} s (ratio {:.2}), in PyTorch {:>7.2} s (ratio {:.2})\n",
+            bench.environments,
+            bench.diffusion_steps,
+            row.guidance.weight,
+            row.guidance.alpha,
+            row.batched_rows,
+            row.batched_chunk_secs,
+            bench.environments,
+            row.separate_chunk_secs,
+            row.batching_speedup,
+            row.pytorch_chunk_secs,
+            row.pytorch_speedup,
+        )
+    };
+    let phase = |name: &str, secs: fn(&StepPhases) -> f64| {
+        format!(
+            "  {name:<22}              tch {:>8.1} ms   PyTorch {:>8.1} ms\n",
+            1e3 * secs(&bench.tch_step),
+            1e3 * secs(&bench.pytorch_step),
+        )
+    };
     format!(
         "ConditionalUnet1D {:?}, {} parameters, {} libtorch threads, medians of {}\n\
          training step, batch {:>4}   tch {:>8.1} ms   PyTorch {:>8.1} ms   PyTorch/tch {:.2}\n\
-         guided chunk, {} envs × {} DDPM steps   one 3E-row call {:>7.2} s   three E-row calls {:>7.2} s   ratio {:.2}\n",
+         {}{}{}{}{}",
         bench.network.down_dims,
         bench.parameters,
         bench.threads,
         bench.repeats,
         bench.batch,
-        1e3 * bench.tch_step_secs,
-        1e3 * bench.pytorch_step_secs,
+        1e3 * bench.tch_step.total_secs,
+        1e3 * bench.pytorch_step.total_secs,
         bench.training_speedup,
-        bench.environments,
-        bench.diffusion_steps,
-        bench.batched_chunk_secs,
-        bench.separate_chunk_secs,
-        bench.batching_speedup,
+        phase("forward + MSE", |step| step.forward_secs),
+        phase("zero_grad + backward", |step| step.backward_secs),
+        phase("AdamW", |step| step.optimizer_secs),
+        chunk(&bench.three_terms),
+        chunk(&bench.paper_alpha),
     )
 }

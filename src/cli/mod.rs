@@ -150,8 +150,9 @@ pub enum Command {
 
 #[derive(Debug, Subcommand)]
 pub enum BenchCommand {
-    /// A training step of STUDY's network in tch against PyTorch, and a guided chunk with the
-    /// three conditionings in one batched call against three separate calls.
+    /// A training step of STUDY's network in tch against PyTorch, and a guided chunk (α = 0.5
+    /// and the paper's α = 1) in one batched call against three separate calls per step, in
+    /// this crate and in PyTorch; the sides take turns.
     Diffusion {
         #[arg(long, default_value = "studies/block_reach.toml")]
         study: PathBuf,
