@@ -114,8 +114,7 @@ pub fn optimize(
             .violations(&candidate, &candidate_evaluation)
             .worst()
             > FEASIBILITY_TOLERANCE
-        {
-            if let Correction::Corrected {
+            && let Correction::Corrected {
                 trajectory,
                 evaluation,
                 ..
@@ -127,9 +126,9 @@ pub fn optimize(
                 &candidate_evaluation,
                 &metric,
                 &mut solver,
-            )? {
-                (candidate, candidate_evaluation) = (trajectory, evaluation);
-            }
+            )?
+        {
+            (candidate, candidate_evaluation) = (trajectory, evaluation);
         }
         let candidate_merit = merit_of(problem, settings, home, &candidate, &candidate_evaluation);
         let improvement = merit - candidate_merit;
@@ -153,11 +152,11 @@ pub fn optimize(
             merit = candidate_merit;
             step_cost = (step_cost * STEP_COST_DECREASE).max(1e-6);
             merit_history.push(merit);
-            if let Some(&earlier) = merit_history.iter().rev().nth(CONVERGENCE_WINDOW) {
-                if earlier - merit <= settings.relative_tolerance * merit.abs().max(1e-3) {
-                    status = PlanStatus::Converged;
-                    break;
-                }
+            if let Some(&earlier) = merit_history.iter().rev().nth(CONVERGENCE_WINDOW)
+                && earlier - merit <= settings.relative_tolerance * merit.abs().max(1e-3)
+            {
+                status = PlanStatus::Converged;
+                break;
             }
         } else {
             step_cost *= STEP_COST_INCREASE;

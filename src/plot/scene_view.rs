@@ -21,9 +21,12 @@ pub struct SceneView<'a> {
     pub title: String,
 }
 
-/// Outlines in the view plane, far to near, with their fill colour and opacity.
-fn outlines(geometry: &[SceneGeometry], view: View) -> Vec<(Vec<(f64, f64)>, RGBColor, f64)> {
-    let mut shapes: Vec<(f64, Vec<(f64, f64)>, RGBColor, f64)> = geometry
+/// A shape's outline in the view plane, its fill colour and opacity.
+type Outline = (Vec<(f64, f64)>, RGBColor, f64);
+
+/// Outlines in the view plane, far to near.
+fn outlines(geometry: &[SceneGeometry], view: View) -> Vec<Outline> {
+    let mut shapes: Vec<(f64, Outline)> = geometry
         .iter()
         .filter_map(|geom| {
             let points = surface_points(geom);
@@ -42,14 +45,11 @@ fn outlines(geometry: &[SceneGeometry], view: View) -> Vec<(Vec<(f64, f64)>, RGB
                 _ if geom.collides => (ARM, 0.55),
                 _ => (ARM, 0.25),
             };
-            Some((depth, hull, colour, opacity))
+            Some((depth, (hull, colour, opacity)))
         })
         .collect();
     shapes.sort_by(|a, b| a.0.total_cmp(&b.0));
-    shapes
-        .into_iter()
-        .map(|(_, hull, c, o)| (hull, c, o))
-        .collect()
+    shapes.into_iter().map(|(_, outline)| outline).collect()
 }
 
 impl Figure for SceneView<'_> {
