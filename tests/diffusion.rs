@@ -163,6 +163,15 @@ struct Stub {
     calls: RefCell<Vec<i64>>,
 }
 
+impl Stub {
+    fn new() -> Self {
+        Self {
+            values: [0.3, -1.7, 2.9],
+            calls: RefCell::new(Vec::new()),
+        }
+    }
+}
+
 const GOAL_DIM: i64 = 2;
 const STEPS: i64 = 2;
 
@@ -199,10 +208,7 @@ fn stub_conditioning(batch: i64) -> (Tensor, Tensor, Tensor) {
 
 #[test]
 fn guidance_combines_the_three_predictions_as_eq_6_in_one_batched_pass() {
-    let stub = Stub {
-        values: [0.3, -1.7, 2.9],
-        calls: RefCell::new(Vec::new()),
-    };
+    let stub = Stub::new();
     let (observations, target, opposing) = stub_conditioning(5);
     let conditioning = Conditioning {
         observations: &observations,
@@ -230,10 +236,7 @@ fn guidance_combines_the_three_predictions_as_eq_6_in_one_batched_pass() {
 
 #[test]
 fn without_guidance_one_pass_of_b_rows_gives_the_target_prediction() {
-    let stub = Stub {
-        values: [0.3, -1.7, 2.9],
-        calls: RefCell::new(Vec::new()),
-    };
+    let stub = Stub::new();
     let (observations, target, _) = stub_conditioning(4);
     // No opposing goal is needed with w = 0.
     let conditioning = Conditioning {
@@ -526,6 +529,15 @@ fn weights_of_another_network_shape_are_refused_naming_the_tensor() {
     assert!(error.contains("`param.down_modules.1."), "{error}");
 }
 
+/// The error of `legible train --resume`.
+fn resume_error(study: &Study, dataset: &Path, out: &Path) -> String {
+    let options = TrainOptions {
+        resume: true,
+        stop_after: None,
+    };
+    run(study, dataset, out, options).unwrap_err().to_string()
+}
+
 #[test]
 fn resuming_with_other_settings_or_from_a_truncated_checkpoint_fails_clearly() {
     let (folder, dataset) = dataset_file(3);
@@ -535,17 +547,7 @@ fn resuming_with_other_settings_or_from_a_truncated_checkpoint_fails_clearly() {
 
     let mut wider = study.clone();
     wider.training.down_dims = vec![32, 64];
-    let error = run(
-        &wider,
-        &dataset,
-        &out,
-        TrainOptions {
-            resume: true,
-            stop_after: None,
-        },
-    )
-    .unwrap_err()
-    .to_string();
+    let error = resume_error(&wider, &dataset, &out);
     assert!(
         error.contains("training.down_dims: checkpoint [16,32], study [32,64]"),
         "{error}"
@@ -557,17 +559,7 @@ fn resuming_with_other_settings_or_from_a_truncated_checkpoint_fails_clearly() {
 
     let bytes = std::fs::read(&report.checkpoint).unwrap();
     std::fs::write(&report.checkpoint, &bytes[..bytes.len() / 2]).unwrap();
-    let error = run(
-        &study,
-        &dataset,
-        &out,
-        TrainOptions {
-            resume: true,
-            stop_after: None,
-        },
-    )
-    .unwrap_err()
-    .to_string();
+    let error = resume_error(&study, &dataset, &out);
     assert!(error.contains("truncated"), "{error}");
     assert!(
         error.starts_with(&report.checkpoint.display().to_string()),
