@@ -98,7 +98,7 @@ pub struct ChunkBench {
     pub pytorch_speedup: f64,
 }
 
-/// Times `repeats` of each (after one untimed warm-up) on the CPU.
+/// Times `repeats` of each side on the CPU, the sides taking turns after two untimed rounds.
 pub fn bench_diffusion(
     settings: &TrainingSettings,
     batch: usize,
