@@ -5,7 +5,8 @@
 //!   batch, in Rust through tch and in PyTorch from Python (`python/bench_diffusion.py`);
 //! - one guided chunk of K DDPM steps for E environments, the conditionings of Eq. 6 in one
 //!   batched call against three separate calls of E rows per step (the paper's code's way), both
-//!   in this crate and in PyTorch from Python (`bench_diffusion.GuidedChunk`), at two settings: α = 0.5, where all three terms weigh (3E rows), and the paper's α = 1, where
+//!   in this crate and in PyTorch from Python (`bench_diffusion.GuidedChunk`), at two
+//!   settings: α = 0.5, where all three terms weigh (3E rows), and the paper's α = 1, where
 //!   ε(∅)'s coefficient (1 − α) w is zero and the batched call leaves it out (2E rows).
 //!
 //! The sides of a comparison take turns, one repetition each per round (which one goes first
