@@ -70,10 +70,18 @@ pub fn write_report(out_dir: &Path, results: &SweepResults) -> Result<Vec<PathBu
     Ok(written)
 }
 
+/// A statistic to three decimals, `–` where undefined.
+fn number(value: Option<f64>) -> String {
+    value.map_or("–".into(), |v| format!("{v:.3}"))
+}
+
+/// A rate as a whole percentage, `–` where undefined.
+fn percent(value: Option<f64>) -> String {
+    value.map_or("–".into(), |v| format!("{:.0}%", 100.0 * v))
+}
+
 /// The summary printed after a merge: one line per point, the tuned one and DDIM's cost.
 pub fn summary_table(results: &SweepResults) -> String {
-    let percent = |v: Option<f64>| v.map_or("–".into(), |v| format!("{:.0}%", 100.0 * v));
-    let number = |v: Option<f64>| v.map_or("–".into(), |v| format!("{v:.3}"));
     let mut text = format!(
         "{:<26} {:>9} {:>8} {:>20}\n",
         "setting", "families", "success", "legibility (Eq. 8)"

@@ -6,7 +6,9 @@ use std::path::{Path, PathBuf};
 
 use super::SweepError;
 use super::merge::{PointResult, SweepResults};
+use super::{number, percent};
 use crate::files::write_atomic;
+use crate::stats::mean;
 
 /// Copies the merged sweep in `out_dir` into `repository`; the paths written.
 pub fn publish(
@@ -74,8 +76,6 @@ pub fn trend(points: &[&PointResult]) -> Option<f64> {
 }
 
 fn ablations_page(results: &SweepResults, table3: &str) -> String {
-    let number = |v: Option<f64>| v.map_or("–".into(), |v| format!("{v:.3}"));
-    let percent = |v: Option<f64>| v.map_or("–".into(), |v| format!("{:.0}%", 100.0 * v));
     let mut trends = String::new();
     for family in ["alpha", "gamma"] {
         for (value, members) in results.lines(family) {
@@ -103,12 +103,11 @@ fn ablations_page(results: &SweepResults, table3: &str) -> String {
             .filter(|p| p.point.w > 0.0)
             .filter_map(|p| p.arm.success_rate)
             .collect();
-        let mean = (!guided.is_empty()).then(|| guided.iter().sum::<f64>() / guided.len() as f64);
         let lowest = guided.iter().copied().reduce(f64::min);
         decay += &format!(
             "| {gamma} | {} | {} |\n",
-            mean.map_or("–".into(), |v| format!("{:.1}%", 100.0 * v)),
-            lowest.map_or("–".into(), |v| format!("{:.0}%", 100.0 * v)),
+            mean(&guided).map_or("–".into(), |v| format!("{:.1}%", 100.0 * v)),
+            percent(lowest),
         );
     }
     let ddim = results.ddim_cost.as_ref().map_or(
