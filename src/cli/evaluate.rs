@@ -87,7 +87,7 @@ pub fn run(
     progress.finish_and_clear();
     let file = out.join("rollouts").join(format!("{arm}.jsonl"));
     write_episodes(&file, &episodes)?;
-    let scores: Vec<f64> = episodes.iter().filter_map(|e| e.legibility).collect();
+    let scores = crate::report::results::normalized_scores(&episodes);
     let successes: Vec<bool> = episodes.iter().map(|e| e.success).collect();
     let success = crate::stats::success_rate(&successes);
     let mean = crate::stats::mean(&scores);
