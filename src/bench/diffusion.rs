@@ -85,7 +85,8 @@ impl StepPhases {
 #[derive(Debug, Clone, Serialize)]
 pub struct ChunkBench {
     pub guidance: Guidance,
-    /// Rows of the batched call: E times the conditionings with a non-zero coefficient.
+    /// Rows of the batched call: E times the conditionings the sampler computes
+    /// ([`Guidance::weighted_terms`]).
     pub batched_rows: usize,
     /// Median seconds of one chunk, one batched call per step.
     pub batched_chunk_secs: f64,
@@ -177,16 +178,11 @@ pub fn bench_diffusion(
                 &mut || call_python(&pytorch, "bench_diffusion.GuidedChunk"),
             ],
         )?;
-        let terms = guidance
-            .coefficients()
-            .iter()
-            .filter(|c| **c != 0.0)
-            .count();
         let batched_chunk_secs = median(batched);
         let (separate_chunk_secs, pytorch_chunk_secs) = (median(separate), median(pytorch));
         Ok(ChunkBench {
             guidance,
-            batched_rows: terms * environments,
+            batched_rows: guidance.weighted_terms().len() * environments,
             batched_chunk_secs,
             separate_chunk_secs,
             pytorch_chunk_secs,

@@ -58,6 +58,31 @@ impl Guidance {
         let (w, alpha) = (self.weight, self.alpha);
         [1.0 + w, -(alpha * w), -((1.0 - alpha) * w)]
     }
+
+    /// The terms the sampler computes, in batch order, with their coefficients: ε(g*) always,
+    /// ε(g⁻) and ε(∅) only where their coefficient is not zero (so with w = 0, ε(g*) alone).
+    pub fn weighted_terms(&self) -> Vec<(Term, f64)> {
+        let [target, opposing, null] = self.coefficients();
+        let mut terms = vec![(Term::Target, target)];
+        if opposing != 0.0 {
+            terms.push((Term::Opposing, opposing));
+        }
+        if null != 0.0 {
+            terms.push((Term::Null, null));
+        }
+        terms
+    }
+}
+
+/// A conditioning of Eq. 6.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Term {
+    /// The target goal g*.
+    Target,
+    /// The opposing goal g⁻.
+    Opposing,
+    /// The null token ∅.
+    Null,
 }
 
 /// The normalized conditioning of B chunks.
@@ -76,27 +101,23 @@ impl Conditioning<'_> {
         self.observations.size()[0]
     }
 
-    /// The global conditions of the terms with a non-zero coefficient, stacked, and those
-    /// coefficients.
+    /// The global conditions of [`Guidance::weighted_terms`], stacked, and their coefficients.
     fn stacked(&self, guidance: Guidance) -> Result<(Tensor, Vec<f64>), DiffusionError> {
-        let [target, opposing, null] = guidance.coefficients();
-        let mut conditions = vec![global_condition(self.observations, Some(self.target))];
-        let mut coefficients = vec![target];
-        if guidance.weight != 0.0 {
-            if opposing != 0.0 {
-                let goals = self.opposing.ok_or_else(|| {
+        let mut conditions = Vec::new();
+        let mut coefficients = Vec::new();
+        for (term, coefficient) in guidance.weighted_terms() {
+            let goals = match term {
+                Term::Target => Some(self.target),
+                Term::Opposing => Some(self.opposing.ok_or_else(|| {
                     DiffusionError::Input(format!(
                         "guidance w = {}, α = {} needs the opposing goals g⁻",
                         guidance.weight, guidance.alpha
                     ))
-                })?;
-                conditions.push(global_condition(self.observations, Some(goals)));
-                coefficients.push(opposing);
-            }
-            if null != 0.0 {
-                conditions.push(global_condition(self.observations, None));
-                coefficients.push(null);
-            }
+                })?),
+                Term::Null => None,
+            };
+            conditions.push(global_condition(self.observations, goals));
+            coefficients.push(coefficient);
         }
         Ok((Tensor::cat(&conditions, 0), coefficients))
     }

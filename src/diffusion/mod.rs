@@ -39,7 +39,9 @@ pub mod unet;
 
 pub use checkpoint::{CheckpointMeta, TensorFile};
 pub use error::DiffusionError;
-pub use guidance::{Conditioning, Guidance, Noise, NoisePredictor, guided_noise, sample_chunk};
+pub use guidance::{
+    Conditioning, Guidance, Noise, NoisePredictor, Term, guided_noise, sample_chunk,
+};
 pub use model::{ActionChunk, TrainedModel};
 pub use network::Network;
 pub use normalizer::{MinMax, Normalizer};
