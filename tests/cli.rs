@@ -113,17 +113,10 @@ fn scene_show_writes_both_views_as_png_and_svg() {
 #[test]
 fn bench_diffusion_times_every_side_and_leaves_out_the_weightless_term() {
     let dir = tempfile::tempdir().unwrap();
-    let text = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/block_reach.toml"),
-    )
-    .unwrap();
+    let text = common::study_text();
     let tiny = text
         .replace("down_dims = [32, 64, 128]", "down_dims = [8, 16]")
-        .replace("diffusion_steps = 100", "diffusion_steps = 4")
-        .replace(
-            "mjcf = \"scenes/block_reach.xml\"",
-            &format!("mjcf = \"{}\"", scene()),
-        );
+        .replace("diffusion_steps = 100", "diffusion_steps = 4");
     assert_ne!(tiny, text);
     let study = dir.path().join("tiny.toml");
     std::fs::write(&study, tiny).unwrap();

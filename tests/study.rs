@@ -134,16 +134,7 @@ fn a_quick_study_writes_its_files_and_reuses_them() {
     }
 
     // A changed evaluation setting reruns only the rollouts.
-    let text = std::fs::read_to_string(study_file()).unwrap();
-    let changed = text.replace("first_seed = 0", "first_seed = 100").replace(
-        "mjcf = \"scenes/block_reach.xml\"",
-        &format!(
-            "mjcf = \"{}\"",
-            Path::new(env!("CARGO_MANIFEST_DIR"))
-                .join("studies/scenes/block_reach.xml")
-                .display()
-        ),
-    );
+    let changed = common::study_text().replace("first_seed = 0", "first_seed = 100");
     let changed_file = dir.path().join("block_reach.toml");
     std::fs::write(&changed_file, changed).unwrap();
     let third = run_quick(&out, &changed_file);

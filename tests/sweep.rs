@@ -7,7 +7,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::Output;
 
-use common::{episodes, json_of, legible};
+use common::{episodes, json_of, legible, study_text};
 
 fn run(args: &[&str], paths: &[&Path]) -> Output {
     let mut command = legible();
@@ -26,16 +26,7 @@ fn error(output: Output) -> String {
 /// The default study with the scene by absolute path and its `[sweep]` replaced by a 4-point
 /// sweep over 4 seeds.
 fn small_sweep_study(dir: &Path) -> PathBuf {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(root.join("studies/block_reach.toml"))
-        .unwrap()
-        .replace(
-            "mjcf = \"scenes/block_reach.xml\"",
-            &format!(
-                "mjcf = \"{}\"",
-                root.join("studies/scenes/block_reach.xml").display()
-            ),
-        );
+    let text = study_text();
     let shipped = &text[..text
         .find("\n[sweep]")
         .expect("the study has a [sweep] table")];

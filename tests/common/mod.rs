@@ -27,6 +27,21 @@ pub fn json_of(output: Output) -> serde_json::Value {
     serde_json::from_slice(&output.stdout).unwrap()
 }
 
+/// `studies/block_reach.toml`'s text with the scene by absolute path, so that the study can
+/// be written (and edited) anywhere.
+pub fn study_text() -> String {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    std::fs::read_to_string(root.join("studies/block_reach.toml"))
+        .unwrap()
+        .replace(
+            "mjcf = \"scenes/block_reach.xml\"",
+            &format!(
+                "mjcf = \"{}\"",
+                root.join("studies/scenes/block_reach.xml").display()
+            ),
+        )
+}
+
 /// The episodes of a `rollouts/<arm>.jsonl` file.
 pub fn episodes(path: &Path) -> Vec<Episode> {
     std::fs::read_to_string(path)
