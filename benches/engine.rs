@@ -12,7 +12,8 @@ use rand_chacha::ChaCha8Rng;
 
 fn engine(c: &mut Criterion) {
     let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/scenes/block_reach.xml");
-    let drake = DrakeArm::load(&scene).unwrap();
+    let objects = legible::engine::mjcf::free_bodies(&scene).unwrap();
+    let drake = DrakeArm::load(&scene, &objects).unwrap();
     let (lower, upper) = drake.joint_limits().unwrap();
     let batch = random_configurations(&lower, &upper, 64, &mut ChaCha8Rng::seed_from_u64(0));
 
@@ -27,7 +28,7 @@ fn engine(c: &mut Criterion) {
     });
 
     let environments = 50;
-    let sim = MujocoSim::load(&scene, environments, 20.0, 0.0).unwrap();
+    let sim = MujocoSim::load(&scene, &objects, environments, 20.0, 0.0).unwrap();
     let seeds: Vec<u64> = (0..environments as u64).collect();
     let start = sim.reset(&seeds).unwrap();
     let targets: Vec<[f64; 3]> = start

@@ -120,8 +120,9 @@ def read_dataset(path: str, obs_keys: dict, actions: tuple, target_attribute: st
                  target_masks: list) -> tuple:
     """Reads every `data/<demo>` of a robomimic-layout file.
 
-    obs_keys: our name -> (key under obs/, width D); actions: (key, width D_a); a demo's target
-    is its attribute `target_attribute`, else the one mask of `target_masks` that lists it.
+    obs_keys: our name -> (key under obs/, width D, or None for any width: still (T, D));
+    actions: (key, width D_a); a demo's target is its attribute `target_attribute`, else the
+    one mask of `target_masks` that lists it.
     Returns (demos, env_args): demos a list, in robomimic's order, of dicts with "name", "obs"
     (our name -> (T, D) float64), "actions" (T, D_a), "target" and "mode" (None if absent);
     env_args the JSON string, or None.

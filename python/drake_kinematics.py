@@ -1,7 +1,9 @@
 """Drake side of legible: forward kinematics, translational Jacobians and signed distances of the
 scene's arm, for the oracle's optimizer.
 
-The scene is an MJCF file (see studies/scenes/block_reach.xml) parsed by Drake's MJCF parser.
+The scene is an MJCF file (e.g. studies/scenes/block_reach.xml) parsed by Drake's MJCF parser.
+The world side of every collision pair is the collision geometry on the world body and on the
+task's scene objects (bodies named by the caller).
 Batch methods take joint angles q of shape (N, 7) (joint1..joint7, radians; a single (7,) row is
 taken as N = 1) and reuse one Drake context.
 """
@@ -20,9 +22,6 @@ from pydrake.systems.framework import DiagramBuilder
 
 ARM_JOINTS = tuple(f"joint{i}" for i in range(1, 8))
 FINGER_JOINTS = ("finger_joint1", "finger_joint2")
-BLOCKS = ("block_left", "block_right")
-# The world side of every collision pair: the table and the blocks.
-WORLD_GEOMETRIES = ("table",) + BLOCKS
 EE_BODY = "ee"
 _ORIGIN = np.zeros(3)
 # A capsule whose core segment is closer than this to a box is treated as deeply penetrating.
@@ -118,10 +117,11 @@ class DrakeArm:
     """Kinematics and signed distances of the 7-joint arm of an MJCF scene.
 
     mjcf_path: the scene. finger_position: each finger joint's fixed value in every query (m;
-    0.04 is fully open).
+    0.04 is fully open). objects: names of the task's scene objects (bodies of the scene), in
+    the task's order; their collision geometry joins the world side of the collision pairs.
     """
 
-    def __init__(self, mjcf_path: str, finger_position: float = 0.04):
+    def __init__(self, mjcf_path: str, finger_position: float = 0.04, objects=()):
         builder = DiagramBuilder()
         plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step=0.0)
         self._parser_warnings = _parse_quietly(plant, mjcf_path)
@@ -140,10 +140,16 @@ class DrakeArm:
         self._ee_frame = plant.GetBodyByName(EE_BODY).body_frame()
         self._ee_index = int(self._ee_frame.body().index())
         self._world_frame = plant.world_frame()
-        self._blocks = [plant.GetBodyByName(name) for name in BLOCKS]
+        self._objects = []
+        for name in objects:
+            if not plant.HasBodyNamed(name):
+                raise ValueError(f"{mjcf_path}: no body {name!r} (named as a scene object)")
+            self._objects.append(plant.GetBodyByName(name))
+        # The objects set_object_positions moves: the free (floating) ones, in objects order.
+        self._free_objects = [b for b in self._objects if b.is_floating_base_body()]
         self._body_poses = plant.get_body_poses_output_port()
 
-        # Full position vector (arm, fingers, blocks' quaternion + xyz); only the arm part changes.
+        # Full position vector (arm, fingers, objects); only the arm part changes.
         self._q_full = plant.GetPositions(self._context).copy()
         for name in FINGER_JOINTS:
             self._q_full[plant.GetJointByName(name).position_start()] = finger_position
@@ -153,22 +159,25 @@ class DrakeArm:
 
     def _make_pairs(self, inspector) -> None:
         """Builds the fixed pair list: every (arm geometry, world geometry) pair that SceneGraph
-        does not filter (filtered pairs, like the base welded onto the table, never change)."""
+        does not filter (filtered pairs, like the base welded onto the table, never change).
+
+        World geometries, in column order: those on the world body, then each object's, in
+        objects order; within a body in SceneGraph's (stable) geometry order."""
         plant = self._plant
-        world_bodies = {plant.world_body().index()} | {b.index() for b in self._blocks}
-        arm, world = [], {}
+        world_bodies = [int(plant.world_body().index())] + [int(b.index()) for b in self._objects]
+        arm, on_body = [], {index: [] for index in world_bodies}
         for gid in inspector.GetAllGeometryIds():
             if inspector.GetProximityProperties(gid) is None:
                 continue
             body = plant.GetBodyFromFrameId(inspector.GetFrameId(gid))
             name = inspector.GetName(gid).rsplit("::", 1)[-1]  # drop the model-instance scope
-            if body.index() in world_bodies:
-                world[name] = gid
+            if int(body.index()) in on_body:
+                on_body[int(body.index())].append((name, gid))
             else:
                 arm.append((name, gid, body))
-        missing = set(WORLD_GEOMETRIES) - set(world)
-        if missing:
-            raise ValueError(f"scene lacks world collision geometry {sorted(missing)}")
+        world = [entry for index in world_bodies for entry in on_body[index]]
+        if not world:
+            raise ValueError("scene has no collision geometry on the world body or the objects")
 
         # Arm bodies with collision geometry, and which arm joints move each of them.
         bodies = list({int(body.index()): body for _, _, body in arm})
@@ -182,14 +191,14 @@ class DrakeArm:
             raise ValueError(f"body {EE_BODY!r} is not moved by every arm joint")
         self._body_joint_mask = self._body_joint_mask[:-1]
 
-        self._world_ids = [world[name] for name in WORLD_GEOMETRIES]
+        self._world_ids = [gid for _, gid in world]
         shapes = [inspector.GetShape(gid) for gid in self._world_ids]
         self._world_half = [s.size() / 2 if isinstance(s, Box) else None for s in shapes]
 
         names, arm_ids, world_slot, body_slot, X_BG, capsule = [], [], [], [], [], []
         for name, gid, body in arm:
             shape = inspector.GetShape(gid)
-            for w, world_name in enumerate(WORLD_GEOMETRIES):
+            for w, (world_name, _) in enumerate(world):
                 if inspector.CollisionFiltered(gid, self._world_ids[w]):
                     continue
                 names.append(f"{name}|{world_name}")
@@ -340,17 +349,18 @@ class DrakeArm:
             witness[i, deep] = ((X_WG[i, deep, :3, :3] @ p_GC[i, deep, :, None])[..., 0]
                                 + X_WG[i, deep, :3, 3])
 
-    def set_block_positions(self, xyz: np.ndarray) -> None:
-        """Moves block_left and block_right to the centre positions xyz (2, 3), unrotated."""
-        xyz = np.asarray(xyz, dtype=float).reshape(2, 3)
-        for body, p in zip(self._blocks, xyz):
+    def set_object_positions(self, xyz: np.ndarray) -> None:
+        """Moves the K free-body objects (in objects order) to the positions xyz (K, 3),
+        unrotated."""
+        xyz = np.asarray(xyz, dtype=float).reshape(len(self._free_objects), 3)
+        for body, p in zip(self._free_objects, xyz):
             self._plant.SetFreeBodyPose(self._context, body, RigidTransform(p))
         self._q_full = self._plant.GetPositions(self._context).copy()
 
-    def block_positions(self) -> np.ndarray:
-        """Centre positions of block_left and block_right: (2, 3)."""
+    def object_positions(self) -> np.ndarray:
+        """World positions of the K free-body objects' origins, in objects order: (K, 3)."""
         return np.array([self._plant.EvalBodyPoseInWorld(self._context, b).translation()
-                         for b in self._blocks])
+                         for b in self._free_objects]).reshape(len(self._free_objects), 3)
 
     def parser_warnings(self) -> list[str]:
         """The warnings Drake's MJCF parser gave for the scene (about elements it ignores)."""

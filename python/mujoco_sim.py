@@ -1,4 +1,5 @@
-"""MuJoCo side of legible: batched simulation of the block-reach scene with a task-space
+"""MuJoCo side of legible: batched simulation of an MJCF scene (a 7-joint arm with a two-finger
+gripper, and the task's scene objects, e.g. studies/scenes/block_reach.xml) with a task-space
 controller, for demonstrations and policy rollouts.
 
 One MjModel is shared by n_envs MjData. Physics runs at the model's timestep (500 Hz); every
@@ -12,7 +13,6 @@ import mujoco
 
 ARM_JOINTS = tuple(f"joint{i}" for i in range(1, 8))
 FINGER_JOINTS = ("finger_joint1", "finger_joint2")
-BLOCKS = ("block_left", "block_right")
 EE_BODY = "ee"
 GRIPPER_ACTUATOR = "gripper"
 HOME_KEY = "home"
@@ -23,11 +23,28 @@ def versions() -> dict:
     return {"mujoco": mujoco.__version__}
 
 
-class BlockReachSim:
-    """n_envs copies of the block-reach scene.
+def _first_joint_type(model: mujoco.MjModel, body: int):
+    """MuJoCo's type (mjtJoint) of a body's first joint, or None if it has no joint."""
+    if not model.body_jntnum[body]:
+        return None
+    return mujoco.mjtJoint(model.jnt_type[model.body_jntadr[body]])
+
+
+def free_bodies(mjcf_path: str) -> list[str]:
+    """Names of the scene's bodies whose first joint is free, in body-id order."""
+    m = mujoco.MjModel.from_xml_path(mjcf_path)
+    return [m.body(b).name for b in range(m.nbody)
+            if _first_joint_type(m, b) == mujoco.mjtJoint.mjJNT_FREE]
+
+
+class SceneSim:
+    """n_envs copies of an MJCF scene.
 
     mjcf_path: the scene; control_hz: control rate (must divide the physics rate);
-    jitter_m: half-width of the uniform jitter of each block's x and y at reset (m).
+    objects: names of the task's scene objects (bodies of the model), in the task's order; an
+    object's state is its world position (3 numbers) if its first joint is free, the joint's
+    position (1 number) if hinge or slide. jitter_m: half-width of the uniform jitter of each
+    free object's x and y at reset (m).
     """
 
     # Task-space controller, per control step (see _ik_step):
@@ -38,7 +55,7 @@ class BlockReachSim:
     LIMIT_MARGIN = 0.01  # rad kept clear of every joint limit
 
     def __init__(self, mjcf_path: str, n_envs: int, control_hz: float = 20.0,
-                 jitter_m: float = 0.0):
+                 objects=(), jitter_m: float = 0.0):
         self.model = mujoco.MjModel.from_xml_path(mjcf_path)
         m = self.model
         ratio = 1.0 / (control_hz * m.opt.timestep)
@@ -55,8 +72,9 @@ class BlockReachSim:
         self._arm_qpos = np.array([m.joint(n).qposadr[0] for n in ARM_JOINTS])
         self._arm_dof = np.array([m.joint(n).dofadr[0] for n in ARM_JOINTS])
         self._finger_qpos = np.array([m.joint(n).qposadr[0] for n in FINGER_JOINTS])
-        self._block_qpos = np.array([m.jnt_qposadr[m.body(n).jntadr[0]] for n in BLOCKS])
-        self._block_body = np.array([m.body(n).id for n in BLOCKS])
+        self._objects = self._object_layout(mjcf_path, list(objects))
+        # qpos addresses of the free objects' joints (x, y, z first), in objects order.
+        self._free_qpos = [adr for _, free, _, adr in self._objects if free]
         self._ee_body = m.body(EE_BODY).id
         self._arm_act = np.array([self._actuator_for(n) for n in ARM_JOINTS])
         self._gripper_act = m.actuator(GRIPPER_ACTUATOR).id
@@ -69,6 +87,37 @@ class BlockReachSim:
         mujoco.mj_resetDataKeyframe(m, self._scratch, self._home_key)
         mujoco.mj_kinematics(m, self._scratch)
         self._R_hold = self._scratch.xmat[self._ee_body].reshape(3, 3).copy()
+
+    def _object_layout(self, mjcf_path: str, objects: list) -> list:
+        """Per object: (first column in observe()'s "objects", free?, body id, qpos address of
+        its first joint); raises ValueError for a name that is no body or a body without a
+        free, hinge or slide first joint."""
+        m = self.model
+        if len(set(objects)) != len(objects):
+            raise ValueError(f"{mjcf_path}: objects {objects} name a body twice")
+        layout, column = [], 0
+        for name in objects:
+            body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, name)
+            if body < 0:
+                jointed = [m.body(b).name for b in range(m.nbody) if m.body_jntnum[b]]
+                raise ValueError(f"{mjcf_path}: no body {name!r}; the bodies with a joint are "
+                                 f"{jointed}")
+            kind = _first_joint_type(m, body)
+            if kind not in (mujoco.mjtJoint.mjJNT_FREE, mujoco.mjtJoint.mjJNT_HINGE,
+                            mujoco.mjtJoint.mjJNT_SLIDE):
+                what = ("no joint" if kind is None
+                        else f"a {kind.name.removeprefix('mjJNT_').lower()} joint")
+                raise ValueError(f"{mjcf_path}: object body {name!r} has {what}; an object needs "
+                                 "a free, hinge or slide (first) joint")
+            free = kind == mujoco.mjtJoint.mjJNT_FREE
+            layout.append((column, free, body, int(m.jnt_qposadr[m.body_jntadr[body]])))
+            column += 3 if free else 1
+        return layout
+
+    def object_widths(self) -> list[int]:
+        """Width of each object's state in observe()'s "objects", in objects order: 3 for a
+        free body (world position), 1 for a hinge or slide joint (its position)."""
+        return [3 if free else 1 for _, free, _, _ in self._objects]
 
     def _actuator_for(self, joint_name: str) -> int:
         """Index of the actuator driving a joint."""
@@ -88,8 +137,9 @@ class BlockReachSim:
         return self._lower.copy(), self._upper.copy()
 
     def reset(self, seeds: list[int]) -> dict:
-        """Puts every environment at the home keyframe, with each block's x and y jittered
-        uniformly in +-jitter_m by numpy.random.default_rng(seed) (same seed, same positions).
+        """Puts every environment at the home keyframe, with each free object's x and y
+        jittered uniformly in +-jitter_m by numpy.random.default_rng(seed), one (n_free, 2)
+        draw in objects order (same seed, same positions; no draw without free objects).
 
         seeds: n_envs integers. Returns observe().
         """
@@ -97,9 +147,11 @@ class BlockReachSim:
             raise ValueError(f"expected {self.n_envs} seeds, got {len(seeds)}")
         for d, seed in zip(self.data, seeds):
             mujoco.mj_resetDataKeyframe(self.model, d, self._home_key)
-            offsets = np.random.default_rng(seed).uniform(-self.jitter_m, self.jitter_m, (2, 2))
-            for adr, offset in zip(self._block_qpos, offsets):
-                d.qpos[adr:adr + 2] += offset
+            if self._free_qpos:
+                offsets = np.random.default_rng(seed).uniform(-self.jitter_m, self.jitter_m,
+                                                              (len(self._free_qpos), 2))
+                for adr, offset in zip(self._free_qpos, offsets):
+                    d.qpos[adr:adr + 2] += offset
             mujoco.mj_forward(self.model, d)
         return self.observe()
 
@@ -181,12 +233,21 @@ class BlockReachSim:
 
     def observe(self) -> dict:
         """Observation of every environment, numpy arrays:
-        ee_pos (N, 3) m; gripper_opening (N,) m between the finger pads; blocks (N, 2, 3) centres
-        of block_left, block_right; qpos_arm (N, 7) rad; time (N,) s."""
+        ee_pos (N, 3) m; gripper_opening (N,) m between the finger pads; objects
+        (N, sum(object_widths())) the objects' states concatenated in objects order (a free
+        body's world position x, y, z in m, a hinge or slide joint's position in rad or m);
+        qpos_arm (N, 7) rad; time (N,) s."""
+        objects = np.empty((self.n_envs, sum(self.object_widths())))
+        for row, d in zip(objects, self.data):
+            for column, free, body, adr in self._objects:
+                if free:
+                    row[column:column + 3] = d.xpos[body]
+                else:
+                    row[column] = d.qpos[adr]
         return {
             "ee_pos": np.array([d.xpos[self._ee_body] for d in self.data]),
             "gripper_opening": np.array([d.qpos[self._finger_qpos].sum() for d in self.data]),
-            "blocks": np.array([d.xpos[self._block_body] for d in self.data]),
+            "objects": objects,
             "qpos_arm": np.array([d.qpos[self._arm_qpos] for d in self.data]),
             "time": np.array([d.time for d in self.data]),
         }

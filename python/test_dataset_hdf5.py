@@ -3,17 +3,22 @@ and every kind of bad input failing with a message that names the demo and the k
 
 import json
 import os
+from pathlib import Path
 
 import h5py
 import numpy as np
 import pytest
 
 import dataset_hdf5 as ds
+from mujoco_sim import free_bodies
 
+SCENE = str(Path(__file__).resolve().parent.parent / "studies" / "scenes" / "block_reach.xml")
+# As the Rust side asks: the objects' state at any width (None).
 OURS = {"ee_position": ("robot0_eef_pos", 3), "gripper_opening": ("robot0_gripper_qpos", 1),
-        "blocks": ("object", 6)}
+        "objects": ("object", None)}
 ACTIONS = ("actions", 4)
-MASKS = ["block_left", "block_right"]
+MASKS = free_bodies(SCENE)  # one target per scene object
+FIRST, SECOND = MASKS
 
 
 def demo(steps: int, seed: int, target: str) -> dict:
@@ -27,7 +32,7 @@ def demo(steps: int, seed: int, target: str) -> dict:
 
 def write(path, demos, masks=None):
     ds.write_dataset(str(path), demos, json.dumps({"env_name": "block_reach"}),
-                     masks if masks is not None else {"block_left": [0], "block_right": [1]})
+                     masks if masks is not None else {FIRST: [0], SECOND: [1]})
 
 
 def read(path, **overrides):
@@ -39,14 +44,14 @@ def read(path, **overrides):
 
 def test_round_trip_is_exact_and_has_robomimics_layout(tmp_path):
     path = tmp_path / "dataset.hdf5"
-    demos = [demo(5, 0, "block_left"), demo(7, 1, "block_right")]
+    demos = [demo(5, 0, FIRST), demo(7, 1, SECOND)]
     write(path, demos)
     with h5py.File(path) as file:
         assert file["data"].attrs["total"] == 12
         assert json.loads(file["data"].attrs["env_args"]) == {"env_name": "block_reach"}
         assert file["data/demo_1"].attrs["num_samples"] == 7
         assert file["data/demo_1/obs/object"].shape == (7, 6)
-        assert list(file["mask/block_right"][()]) == [b"demo_1"]
+        assert list(file[f"mask/{SECOND}"][()]) == [b"demo_1"]
     back, env_args = read(path)
     assert json.loads(env_args) == {"env_name": "block_reach"}
     assert [d["name"] for d in back] == ["demo_0", "demo_1"]
@@ -77,33 +82,33 @@ def test_a_foreign_file_is_read_through_a_key_mapping(tmp_path):
         file["mask/right"] = np.array([b"demo_10"])
         file["mask/train"] = np.array([b"demo_2", b"demo_10"])
     mapping = {"ee_position": ("eef", 3), "gripper_opening": ("finger", 1),
-               "blocks": ("cubes", 6)}
+               "objects": ("cubes", 6)}
     demos, env_args = read(path, obs_keys=mapping, actions=("act", 4),
                            target_masks=["left", "right"])
     assert env_args is None
     assert [(d["name"], d["target"], len(d["actions"]), d["mode"]) for d in demos] == [
         ("demo_2", "left", 3, None), ("demo_10", "right", 4, None)]
     with h5py.File(path) as file:
-        np.testing.assert_array_equal(demos[1]["obs"]["blocks"], file["data/demo_10/obs/cubes"])
+        np.testing.assert_array_equal(demos[1]["obs"]["objects"], file["data/demo_10/obs/cubes"])
 
 
 @pytest.mark.parametrize("value", [np.nan, np.inf, -np.inf])
 def test_non_finite_values_are_refused_and_nothing_is_written(tmp_path, value):
     path = tmp_path / "dataset.hdf5"
-    bad = demo(5, 1, "block_right")
+    bad = demo(5, 1, SECOND)
     bad["obs"]["object"][3, 2] = value
     with pytest.raises(ds.DatasetError, match=r"data/demo_1/obs/object: .* at step 3, column 2"):
-        write(path, [demo(4, 0, "block_left"), bad])
+        write(path, [demo(4, 0, FIRST), bad])
     assert os.listdir(tmp_path) == []
 
 
 def test_a_failed_write_keeps_the_previous_file_and_no_partial_one(tmp_path):
     path = tmp_path / "dataset.hdf5"
-    write(path, [demo(4, 0, "block_left")])
+    write(path, [demo(4, 0, FIRST)])
     before = path.read_bytes()
     with pytest.raises(TypeError):
         # An attribute h5py cannot store fails midway through writing the temporary file.
-        ds.write_dataset(str(path), [dict(demo(4, 0, "block_left"), attrs={"target": object()})],
+        ds.write_dataset(str(path), [dict(demo(4, 0, FIRST), attrs={"target": object()})],
                          "{}", {})
     assert path.read_bytes() == before
     assert os.listdir(tmp_path) == ["dataset.hdf5"]
@@ -111,7 +116,7 @@ def test_a_failed_write_keeps_the_previous_file_and_no_partial_one(tmp_path):
 
 def test_stored_non_finite_values_are_refused_on_read(tmp_path):
     path = tmp_path / "dataset.hdf5"
-    write(path, [demo(4, 0, "block_left"), demo(5, 1, "block_right")])
+    write(path, [demo(4, 0, FIRST), demo(5, 1, SECOND)])
     with h5py.File(path, "r+") as file:
         file["data/demo_1/actions"][2, 0] = np.nan
     with pytest.raises(ds.DatasetError, match=r"data/demo_1/actions: nan at step 2, column 0"):
@@ -120,7 +125,7 @@ def test_stored_non_finite_values_are_refused_on_read(tmp_path):
 
 def test_a_missing_key_names_the_demo_and_what_is_there(tmp_path):
     path = tmp_path / "dataset.hdf5"
-    write(path, [demo(4, 0, "block_left")])
+    write(path, [demo(4, 0, FIRST)])
     mapping = dict(OURS, ee_position=("eef_pos", 3))
     with pytest.raises(ds.DatasetError, match=r"data/demo_0: no 'obs/eef_pos'; its obs/ holds "
                                               r"\['object', 'robot0_eef_pos'"):
@@ -129,10 +134,10 @@ def test_a_missing_key_names_the_demo_and_what_is_there(tmp_path):
 
 def test_shape_mismatches_are_refused(tmp_path):
     path = tmp_path / "dataset.hdf5"
-    write(path, [demo(4, 0, "block_left")])
+    write(path, [demo(4, 0, FIRST)])
     with pytest.raises(ds.DatasetError, match=r"obs/object: shape \(4, 6\), expected \(T, 7\)"):
-        read(path, obs_keys=dict(OURS, blocks=("object", 7)))
-    short = demo(4, 0, "block_left")
+        read(path, obs_keys=dict(OURS, objects=("object", 7)))
+    short = demo(4, 0, FIRST)
     short["obs"]["object"] = short["obs"]["object"][:3]
     with pytest.raises(ds.DatasetError, match=r"demo_0/obs/object: 3 rows, but the demo has 4"):
         write(tmp_path / "other.hdf5", [short])
@@ -142,9 +147,28 @@ def test_shape_mismatches_are_refused(tmp_path):
         read(path)
 
 
+def test_a_width_of_none_takes_any_width_but_still_two_dimensions_and_t_rows(tmp_path):
+    path = tmp_path / "dataset.hdf5"
+    wide = demo(4, 0, FIRST)
+    wide["obs"]["object"] = np.random.default_rng(5).normal(size=(4, 7))  # e.g. a slide + 2 cubes
+    write(path, [wide])
+    back, _ = read(path)
+    np.testing.assert_array_equal(back[0]["obs"]["objects"], wide["obs"]["object"])
+    with h5py.File(path, "r+") as file:
+        del file["data/demo_0/obs/object"]
+        file["data/demo_0/obs/object"] = np.zeros(4)
+    with pytest.raises(ds.DatasetError, match=r"obs/object: shape \(4,\), expected \(T, D\)"):
+        read(path)
+    with h5py.File(path, "r+") as file:
+        del file["data/demo_0/obs/object"]
+        file["data/demo_0/obs/object"] = np.zeros((3, 7))
+    with pytest.raises(ds.DatasetError, match=r"obs/object: 3 rows, but the demo has 4 steps"):
+        read(path)
+
+
 def test_an_unknown_target_is_refused(tmp_path):
     path = tmp_path / "dataset.hdf5"
-    unlabelled = demo(4, 0, "block_left")
+    unlabelled = demo(4, 0, FIRST)
     unlabelled["attrs"] = {}
     write(path, [unlabelled], masks={})
     with pytest.raises(ds.DatasetError, match=r"demo_0: no attribute 'target'.*target is unknown"):
@@ -157,7 +181,7 @@ def test_empty_truncated_and_foreign_files_are_clear_errors(tmp_path):
     with pytest.raises(ds.DatasetError, match="the file is empty"):
         read(empty)
     path = tmp_path / "dataset.hdf5"
-    write(path, [demo(400, 0, "block_left")])
+    write(path, [demo(400, 0, FIRST)])
     truncated = tmp_path / "truncated.hdf5"
     truncated.write_bytes(path.read_bytes()[: path.stat().st_size // 2])
     with pytest.raises(ds.DatasetError, match="truncated"):
@@ -176,7 +200,7 @@ def test_empty_truncated_and_foreign_files_are_clear_errors(tmp_path):
 
 def test_the_same_demos_give_the_same_bytes(tmp_path):
     import time
-    demos = [demo(5, 0, "block_left"), demo(7, 1, "block_right")]
+    demos = [demo(5, 0, FIRST), demo(7, 1, SECOND)]
     write(tmp_path / "a.hdf5", demos)
     time.sleep(1.1)  # HDF5 stamps objects with the time in seconds unless told not to
     write(tmp_path / "b.hdf5", demos)

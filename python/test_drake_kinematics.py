@@ -1,5 +1,6 @@
-"""Tests of drake_kinematics: Drake's kinematics and signed distances of the block-reach scene,
-checked against MuJoCo (the other engine), finite differences and exact geometry."""
+"""Tests of drake_kinematics: Drake's kinematics and signed distances of
+studies/scenes/block_reach.xml with its free bodies as the scene objects, checked against MuJoCo
+(the other engine), finite differences and exact geometry."""
 
 import re
 from pathlib import Path
@@ -10,9 +11,14 @@ import pytest
 from scipy.optimize import minimize_scalar
 
 from drake_kinematics import DrakeArm, _segment_box, versions
-from mujoco_sim import BlockReachSim
+from mujoco_sim import SceneSim, free_bodies
 
 SCENE = str(Path(__file__).resolve().parent.parent / "studies" / "scenes" / "block_reach.xml")
+OBJECTS = tuple(free_bodies(SCENE))
+_MODEL = mujoco.MjModel.from_xml_path(SCENE)
+# Each object's collision geometry names (one cube each here): the world side of the pairs.
+OBJECT_GEOMS = [[_MODEL.geom(g).name for g in range(_MODEL.ngeom)
+                 if _MODEL.geom_bodyid[g] == _MODEL.body(name).id] for name in OBJECTS]
 # Franka's datasheet limits, joint1..joint7.
 LOWER = np.array([-2.8973, -1.7628, -2.8973, -3.0718, -2.8973, -0.0175, -2.8973])
 UPPER = np.array([2.8973, 1.7628, 2.8973, -0.0698, 2.8973, 3.7525, 2.8973])
@@ -20,12 +26,12 @@ UPPER = np.array([2.8973, 1.7628, 2.8973, -0.0698, 2.8973, 3.7525, 2.8973])
 
 @pytest.fixture(scope="module")
 def arm():
-    return DrakeArm(SCENE)
+    return DrakeArm(SCENE, objects=OBJECTS)
 
 
 @pytest.fixture(scope="module")
 def sim():
-    return BlockReachSim(SCENE, n_envs=1)
+    return SceneSim(SCENE, n_envs=1, objects=OBJECTS)
 
 
 def random_q(n: int, seed: int = 0) -> np.ndarray:
@@ -94,9 +100,12 @@ def test_collision_pairs(arm):
     pairs = arm.collision_pairs()
     arm_geoms = ["link0", "link1", "link2", "link3", "link3_elbow", "link4", "link4_arm",
                  "link5", "link6", "link7", "hand", "finger1", "finger2"]
-    expected = [f"{a}|{w}" for a in arm_geoms for w in ("table", "block_left", "block_right")]
+    # Arm geometries in scene order; world side: the world body's (the table), then each
+    # object's, in objects order.
+    world = ["table"] + [g for geoms in OBJECT_GEOMS for g in geoms]
+    expected = [f"{a}|{w}" for a in arm_geoms for w in world]
     expected.remove("link0|table")  # the base stands on the table
-    assert sorted(pairs) == sorted(expected)
+    assert pairs == expected
     phi, normal, grad = arm.signed_distances(random_q(3))
     assert phi.shape == (3, len(pairs))
     assert normal.shape == (3, len(pairs), 3) and grad.shape == (3, len(pairs), 7)
@@ -181,12 +190,12 @@ def test_signed_distance_signs(arm, sim):
     assert (phi[3, fingers] < 0).all()
     np.testing.assert_allclose(phi[3, fingers], -0.01, atol=1e-3)
 
-    # Closed fingers lowered onto the top of block_left.
-    closed = DrakeArm(SCENE, finger_position=0.0)
-    block = closed.block_positions()[0]
-    on_block = sim.solve_ik([block + [0.0, 0.0, 0.025 + 0.02]])
-    phi, normal, _ = closed.signed_distances(on_block)
-    k = pairs.index("finger1|block_left")
+    # Closed fingers lowered onto the top of the first object (a 5 cm cube).
+    closed = DrakeArm(SCENE, finger_position=0.0, objects=OBJECTS)
+    cube = closed.object_positions()[0]
+    on_cube = sim.solve_ik([cube + [0.0, 0.0, 0.025 + 0.02]])
+    phi, normal, _ = closed.signed_distances(on_cube)
+    k = pairs.index(f"finger1|{OBJECT_GEOMS[0][0]}")
     assert abs(phi[0, k]) < 1e-3
     np.testing.assert_allclose(normal[0, k], [0, 0, 1], atol=1e-3)
 
@@ -213,16 +222,41 @@ def test_signed_distance_gradient_matches_finite_differences(arm, sim):
     assert (err <= 1e-4 * scale)[deep].all(), err[deep].max()
 
 
-def test_set_block_positions(arm):
-    moved = DrakeArm(SCENE)
-    start = moved.block_positions()
+def test_set_object_positions(arm):
+    moved = DrakeArm(SCENE, objects=OBJECTS)
+    start = moved.object_positions()
     np.testing.assert_allclose(start, [[0.55, 0.10, 0.025], [0.55, -0.10, 0.025]])
     pairs = moved.collision_pairs()
-    k = pairs.index("hand|block_left")
+    k = pairs.index(f"hand|{OBJECT_GEOMS[0][0]}")
     before, _, _ = moved.signed_distances(moved.home_q())
-    moved.set_block_positions(start + [0.0, 0.0, 0.1])
-    np.testing.assert_allclose(moved.block_positions(), start + [0.0, 0.0, 0.1])
+    moved.set_object_positions(start + [0.0, 0.0, 0.1])
+    np.testing.assert_allclose(moved.object_positions(), start + [0.0, 0.0, 0.1])
     after, _, _ = moved.signed_distances(moved.home_q())
     assert after[0, k] < before[0, k] - 0.05
-    # The arm's kinematics do not depend on where the blocks are.
+    # The arm's kinematics do not depend on where the objects are.
     np.testing.assert_array_equal(moved.fk_jacobian(moved.home_q())[0], arm.fk_jacobian(arm.home_q())[0])
+
+
+def test_objects_order_sets_the_world_columns(arm):
+    backward = DrakeArm(SCENE, objects=OBJECTS[::-1])
+    a, b = OBJECT_GEOMS[0][0], OBJECT_GEOMS[1][0]
+    swap = {a: b, b: a}
+    pairs = arm.collision_pairs()
+    swapped = [f"{g}|{swap.get(w, w)}" for g, w in (p.split("|") for p in pairs)]
+    assert backward.collision_pairs() == swapped
+    order = [pairs.index(p) for p in backward.collision_pairs()]
+    q = random_q(5, seed=5)
+    np.testing.assert_array_equal(backward.signed_distances(q)[0],
+                                  arm.signed_distances(q)[0][:, order])
+    np.testing.assert_array_equal(backward.object_positions(), arm.object_positions()[::-1])
+
+
+def test_without_objects_only_the_world_body_collides():
+    bare = DrakeArm(SCENE)
+    assert {p.split("|")[1] for p in bare.collision_pairs()} == {"table"}
+    assert bare.object_positions().shape == (0, 3)
+
+
+def test_unknown_objects_are_refused():
+    with pytest.raises(ValueError, match=r"block_reach\.xml: no body 'nothing_here'"):
+        DrakeArm(SCENE, objects=OBJECTS + ("nothing_here",))

@@ -1,4 +1,5 @@
-"""Tests of mujoco_sim: the block-reach simulation, its controller and a scripted grasp."""
+"""Tests of mujoco_sim: the simulation of studies/scenes/block_reach.xml, its scene objects,
+controller and a scripted grasp. Object names come from the scene (its free bodies)."""
 
 from pathlib import Path
 
@@ -6,14 +7,15 @@ import mujoco
 import numpy as np
 import pytest
 
-from mujoco_sim import BlockReachSim, versions
+from mujoco_sim import SceneSim, free_bodies, versions
 
 SCENE = str(Path(__file__).resolve().parent.parent / "studies" / "scenes" / "block_reach.xml")
-BLOCKS_AT_HOME = np.array([[0.55, 0.10, 0.025], [0.55, -0.10, 0.025]])
+OBJECTS = tuple(free_bodies(SCENE))  # the two cubes, in body order
+OBJECTS_AT_HOME = np.array([[0.55, 0.10, 0.025], [0.55, -0.10, 0.025]])
 OPEN, CLOSED = -1.0, 1.0
 
 
-def run(sim: BlockReachSim, targets: np.ndarray, gripper: float, seconds: float) -> list[dict]:
+def run(sim: SceneSim, targets: np.ndarray, gripper: float, seconds: float) -> list[dict]:
     """Holds end-effector targets (N, 3) and one gripper command for some seconds of sim time;
     returns the observation after every control step."""
     steps = int(round(seconds / sim.control_dt))
@@ -26,41 +28,104 @@ def test_versions():
 
 
 def test_control_rate():
-    sim = BlockReachSim(SCENE, n_envs=1)
+    sim = SceneSim(SCENE, n_envs=1)
     assert sim.model.opt.timestep == 0.002
     assert sim.n_substeps == 25 and sim.control_dt == pytest.approx(0.05)
     with pytest.raises(ValueError):
-        BlockReachSim(SCENE, n_envs=1, control_hz=30.0)
+        SceneSim(SCENE, n_envs=1, control_hz=30.0)
 
 
 def test_reset_observation():
-    sim = BlockReachSim(SCENE, n_envs=3)
+    sim = SceneSim(SCENE, n_envs=3, objects=OBJECTS)
     obs = sim.reset([0, 1, 2])
-    assert obs["ee_pos"].shape == (3, 3) and obs["blocks"].shape == (3, 2, 3)
+    assert obs["ee_pos"].shape == (3, 3) and obs["objects"].shape == (3, 6)
     assert obs["qpos_arm"].shape == (3, 7) and obs["gripper_opening"].shape == (3,)
     np.testing.assert_array_equal(obs["time"], 0.0)
     np.testing.assert_allclose(obs["qpos_arm"], np.tile(sim.home_q(), (3, 1)))
     np.testing.assert_allclose(obs["ee_pos"], np.tile(sim.fk_jacobian(sim.home_q())[0], (3, 1)))
     np.testing.assert_allclose(obs["ee_pos"][0], [0.307, 0.0, 0.487], atol=1e-3)
     np.testing.assert_allclose(obs["gripper_opening"], 0.08)
-    np.testing.assert_allclose(obs["blocks"], np.tile(BLOCKS_AT_HOME, (3, 1, 1)))
+    np.testing.assert_allclose(obs["objects"], np.tile(OBJECTS_AT_HOME.ravel(), (3, 1)))
+
+
+def test_the_scene_has_two_free_objects():
+    assert len(OBJECTS) == 2
+    m = mujoco.MjModel.from_xml_path(SCENE)
+    assert [m.body(name).id for name in OBJECTS] == sorted(m.body(name).id for name in OBJECTS)
+    assert "finger1" not in OBJECTS and "link1" not in OBJECTS  # slide and hinge bodies
+
+
+def test_without_objects_the_state_is_empty():
+    sim = SceneSim(SCENE, n_envs=2, jitter_m=0.03)
+    assert sim.object_widths() == []
+    obs = sim.reset([0, 1])
+    assert obs["objects"].shape == (2, 0)
+    np.testing.assert_allclose(obs["qpos_arm"], np.tile(sim.home_q(), (2, 1)))
+
+
+def test_object_widths_and_a_slide_object():
+    # finger1's first joint is a slide: its state is that joint's position, one number.
+    sim = SceneSim(SCENE, n_envs=2, objects=("finger1",) + OBJECTS)
+    assert sim.object_widths() == [1, 3, 3]
+    obs = sim.reset([0, 1])
+    assert obs["objects"].shape == (2, 7)
+    np.testing.assert_allclose(obs["objects"][:, 0], 0.04)  # open at home
+    np.testing.assert_allclose(obs["objects"][:, 1:], np.tile(OBJECTS_AT_HOME.ravel(), (2, 1)))
+    obs = run(sim, obs["ee_pos"], CLOSED, 1.0)[-1]
+    finger = sim.model.joint("finger_joint1").qposadr[0]
+    np.testing.assert_array_equal(obs["objects"][:, 0], [d.qpos[finger] for d in sim.data])
+    assert (obs["objects"][:, 0] < 0.01).all()
+    hinge = SceneSim(SCENE, n_envs=1, objects=("link1",))  # joint1, a hinge
+    assert hinge.object_widths() == [1]
+    np.testing.assert_array_equal(hinge.reset([0])["objects"], [[hinge.home_q()[0]]])
+
+
+def test_objects_order_is_respected():
+    forward = SceneSim(SCENE, n_envs=1, objects=OBJECTS).reset([0])["objects"]
+    backward = SceneSim(SCENE, n_envs=1, objects=OBJECTS[::-1]).reset([0])["objects"]
+    np.testing.assert_array_equal(backward, forward[:, [3, 4, 5, 0, 1, 2]])
+
+
+def test_unknown_and_unusable_objects_are_refused():
+    with pytest.raises(ValueError, match=r"block_reach\.xml: no body 'nothing_here'.*'finger1'"):
+        SceneSim(SCENE, n_envs=1, objects=(OBJECTS[0], "nothing_here"))
+    with pytest.raises(ValueError, match=r"block_reach\.xml: object body 'link0' has no joint"):
+        SceneSim(SCENE, n_envs=1, objects=("link0",))
+    with pytest.raises(ValueError, match="twice"):
+        SceneSim(SCENE, n_envs=1, objects=OBJECTS + OBJECTS[:1])
 
 
 def test_reset_seeds():
-    sim = BlockReachSim(SCENE, n_envs=3, jitter_m=0.03)
-    first = sim.reset([7, 7, 8])["blocks"]
-    again = sim.reset([8, 7, 7])["blocks"]
+    sim = SceneSim(SCENE, n_envs=3, objects=OBJECTS, jitter_m=0.03)
+    first = sim.reset([7, 7, 8])["objects"].reshape(3, 2, 3)
+    again = sim.reset([8, 7, 7])["objects"].reshape(3, 2, 3)
     np.testing.assert_array_equal(first[0], first[1])
     np.testing.assert_array_equal(first[0], again[1])
     np.testing.assert_array_equal(first[2], again[0])
     assert np.abs(first[0] - first[2]).max() > 1e-3
-    offsets = first - BLOCKS_AT_HOME
+    offsets = first - OBJECTS_AT_HOME
     assert np.abs(offsets[..., :2]).max() <= 0.03 and np.abs(offsets[..., :2]).max() > 0.0
     np.testing.assert_array_equal(offsets[..., 2], 0.0)
+    # One (n_free, 2) draw per seed, rows in objects order.
+    draw = np.random.default_rng(7).uniform(-0.03, 0.03, (2, 2))
+    np.testing.assert_array_equal(first[0, :, :2], OBJECTS_AT_HOME[:, :2] + draw)
+
+
+def test_jitter_follows_the_objects_order_and_skips_jointed_objects():
+    home = dict(zip(OBJECTS, OBJECTS_AT_HOME))
+    draw = np.random.default_rng(5).uniform(-0.03, 0.03, (2, 2))
+    backward = SceneSim(SCENE, n_envs=1, objects=OBJECTS[::-1], jitter_m=0.03).reset([5])
+    np.testing.assert_array_equal(backward["objects"][0, :2], home[OBJECTS[1]][:2] + draw[0])
+    np.testing.assert_array_equal(backward["objects"][0, 3:5], home[OBJECTS[0]][:2] + draw[1])
+    # The slide object is not jittered and takes no draw: one free object, a (1, 2) draw.
+    one = np.random.default_rng(5).uniform(-0.03, 0.03, (1, 2))
+    mixed = SceneSim(SCENE, n_envs=1, objects=("finger1", OBJECTS[1]), jitter_m=0.03).reset([5])
+    assert mixed["objects"][0, 0] == 0.04
+    np.testing.assert_array_equal(mixed["objects"][0, 1:3], home[OBJECTS[1]][:2] + one[0])
 
 
 def test_fk_jacobian_matches_finite_differences():
-    sim = BlockReachSim(SCENE, n_envs=1)
+    sim = SceneSim(SCENE, n_envs=1)
     lower, upper = sim.joint_limits()
     q = np.random.default_rng(0).uniform(lower, upper, (20, 7))
     _, jac = sim.fk_jacobian(q)
@@ -73,7 +138,7 @@ def test_fk_jacobian_matches_finite_differences():
 def test_controller_reaches_target_20cm_away():
     directions = np.array([[1, 0, 0], [0, 1, 0], [0, 0, -1], [-1, -1, 1]], dtype=float)
     directions /= np.linalg.norm(directions, axis=1, keepdims=True)
-    sim = BlockReachSim(SCENE, n_envs=4)
+    sim = SceneSim(SCENE, n_envs=4)
     start = sim.reset([0, 1, 2, 3])["ee_pos"]
     targets = start + 0.2 * directions
     trace = run(sim, targets, OPEN, 4.0)
@@ -90,23 +155,23 @@ def test_controller_reaches_target_20cm_away():
 
 
 def test_descending_to_the_table_does_not_hit_it():
-    sim = BlockReachSim(SCENE, n_envs=1)
+    sim = SceneSim(SCENE, n_envs=1, objects=OBJECTS)
     sim.reset([0])
     target = np.array([[0.45, 0.0, 0.025]])  # fingertips 5 mm above the table
     run(sim, target + [0.0, 0.0, 0.1], OPEN, 1.5)
     d, m = sim.data[0], sim.model
     table = m.geom("table").id
-    blocks = {m.geom(name).id for name in ("block_left", "block_right")}
+    objects = {g for g in range(m.ngeom) if m.body(m.geom_bodyid[g]).name in OBJECTS}
     lowest = np.inf
     for _ in range(40):
         lowest = min(lowest, sim.step(target, np.array([OPEN]))["ee_pos"][0, 2])
         touching = {c.geom1 + c.geom2 - table for c in d.contact[:d.ncon] if table in (c.geom1, c.geom2)}
-        assert touching <= blocks  # only the blocks rest on the table
+        assert touching <= objects  # only the objects rest on the table
     assert lowest > target[0, 2] - 0.003
 
 
 def test_step_joints_tracks_joint_targets():
-    sim = BlockReachSim(SCENE, n_envs=2)
+    sim = SceneSim(SCENE, n_envs=2)
     sim.reset([0, 1])
     rng = np.random.default_rng(1)
     q_target = sim.home_q() + rng.uniform(-0.3, 0.3, (2, 7))
@@ -116,7 +181,7 @@ def test_step_joints_tracks_joint_targets():
 
 
 def test_joint_limits_hold_for_unreachable_targets():
-    sim = BlockReachSim(SCENE, n_envs=1)
+    sim = SceneSim(SCENE, n_envs=1)
     sim.reset([0])
     lower, upper = sim.joint_limits()
     for obs in run(sim, np.array([[1.5, 0.0, 0.4]]), OPEN, 3.0):
@@ -124,7 +189,7 @@ def test_joint_limits_hold_for_unreachable_targets():
 
 
 def test_solve_ik_points_the_gripper_down():
-    sim = BlockReachSim(SCENE, n_envs=1)
+    sim = SceneSim(SCENE, n_envs=1)
     targets = np.array([[0.45, 0.0, 0.02], [0.55, 0.1, 0.2], [0.3, -0.3, 0.4]])
     q = sim.solve_ik(targets)
     pos, _ = sim.fk_jacobian(q)
@@ -137,28 +202,30 @@ def test_solve_ik_points_the_gripper_down():
                                    [0, 0, -1], atol=1e-5)
 
 
-def test_scripted_grasp_lifts_the_left_block():
-    sim = BlockReachSim(SCENE, n_envs=1)
-    start = sim.reset([0])["blocks"][0]
-    block = start[0]
-    run(sim, [block + [0, 0, 0.12]], OPEN, 2.0)  # above the block
-    run(sim, [block + [0, 0, 0.005]], OPEN, 1.5)  # fingertips 2 cm below the TCP: 1 cm above table
-    trace = run(sim, [block + [0, 0, 0.005]], CLOSED, 0.75)
+def test_scripted_grasp_lifts_the_first_object():
+    sim = SceneSim(SCENE, n_envs=1, objects=OBJECTS)
+    start = sim.reset([0])["objects"][0].reshape(2, 3)
+    cube = start[0]
+    run(sim, [cube + [0, 0, 0.12]], OPEN, 2.0)  # above the cube
+    run(sim, [cube + [0, 0, 0.005]], OPEN, 1.5)  # fingertips 2 cm below the TCP: 1 cm above table
+    trace = run(sim, [cube + [0, 0, 0.005]], CLOSED, 0.75)
     assert 0.045 < trace[-1]["gripper_opening"][0] < 0.05  # closed on the 5 cm cube
-    run(sim, [block + [0, 0, 0.15]], CLOSED, 1.5)  # lift
-    hold = run(sim, [block + [0, 0, 0.15]], CLOSED, 2.0)
-    rise = np.array([o["blocks"][0, 0, 2] - block[2] for o in hold])
+    run(sim, [cube + [0, 0, 0.15]], CLOSED, 1.5)  # lift
+    hold = run(sim, [cube + [0, 0, 0.15]], CLOSED, 2.0)
+    rise = np.array([o["objects"][0, 2] - cube[2] for o in hold])
     assert rise.min() >= 0.04
-    assert np.linalg.norm(hold[-1]["blocks"][0, 0, :2] - hold[-1]["ee_pos"][0, :2]) < 0.01
-    assert np.linalg.norm(hold[-1]["blocks"][0, 1] - start[1]) < 0.01
+    assert np.linalg.norm(hold[-1]["objects"][0, :2] - hold[-1]["ee_pos"][0, :2]) < 0.01
+    assert np.linalg.norm(hold[-1]["objects"][0, 3:] - start[1]) < 0.01
 
 
-def test_scene_geometry_lists_the_blocks_and_the_arm_where_they_are():
-    sim = BlockReachSim(SCENE, n_envs=1)
+def test_scene_geometry_lists_the_objects_and_the_arm_where_they_are():
+    sim = SceneSim(SCENE, n_envs=1)
+    m = sim.model
+    first, second = (m.geom(m.body(name).geomadr[0]).name for name in OBJECTS)
     geoms = {g["name"]: g for g in sim.scene_geometry(sim.home_q())}
-    np.testing.assert_allclose(geoms["block_left"]["pos"], [0.55, 0.10, 0.025], atol=1e-12)
-    assert geoms["block_left"]["type"] == "box"
-    np.testing.assert_allclose(geoms["block_left"]["size"], [0.025, 0.025, 0.025])
+    np.testing.assert_allclose(geoms[first]["pos"], [0.55, 0.10, 0.025], atol=1e-12)
+    assert geoms[first]["type"] == "box"
+    np.testing.assert_allclose(geoms[first]["size"], [0.025, 0.025, 0.025])
     assert any(g["type"] == "capsule" and g["collides"] for g in geoms.values())
-    rotation = geoms["block_right"]["mat"].reshape(3, 3)
+    rotation = geoms[second]["mat"].reshape(3, 3)
     np.testing.assert_allclose(rotation @ rotation.T, np.eye(3), atol=1e-12)

@@ -12,13 +12,25 @@
 //!   "toward g*, away from g⁻";
 //! - **Diffusion Policy**, the same network without guidance.
 //!
-//! The crate's folders are the stages of the data flow (see `DESIGN.md` and `ARCHITECTURE.md`):
-//! [`engine`] (the bridge to Drake, MuJoCo and libtorch), [`legibility`] (pure maths: the
-//! observer model, the functional and the paper's scores), [`stats`] and [`settings`] (the
-//! study file) at the bottom; [`scene`] and the dataset format ([`engine::dataset`]) on the
-//! engine; [`demos`] (scripted demonstrations recorded in MuJoCo) on those; [`plot`] for
-//! figures; [`cli`] on top.
+//! The crate's folders are the stages of the data flow (`DESIGN.md`; one line per module in
+//! `ARCHITECTURE.md`), from the ground up — no lower layer imports a higher one:
+//!
+//! - [`engine`] (the bridge to Drake, MuJoCo and libtorch), [`legibility`] (pure maths: the
+//!   observer model, the functional and the paper's scores), [`stats`], [`settings`] (the study
+//!   file), [`files`] (atomic writes), [`run_dir`] (the run layout), [`arms`] (the registry of
+//!   arms, as data);
+//! - [`scene`] (both engines on one scene) and the dataset format ([`engine::dataset`]);
+//! - the machinery every task shares: [`demos`] (what scripted demonstrators are made of),
+//!   [`oracle`] (the optimizer), [`diffusion`] (the network, its training and guided sampling),
+//!   [`policy`] (the arms behind one `Policy` trait, the learned methods behind one
+//!   `LearnedMethod` trait), [`eval`] (any policy in any scene; the rollout line);
+//! - [`tasks`]: each task on the machinery, with its objects, targets, goals, success rule,
+//!   scores, demonstrator and oracle problem (block reach in `tasks::block_reach`);
+//! - [`study`] (the stages in order, keyed), [`sweep`] (the ablation grid), [`report`]
+//!   (results, figures, tables), [`plot`], [`bench`];
+//! - [`cli`] on top.
 
+pub mod arms;
 pub mod bench;
 pub mod cli;
 pub mod demos;
@@ -31,8 +43,10 @@ pub mod oracle;
 pub mod plot;
 pub mod policy;
 pub mod report;
+pub mod run_dir;
 pub mod scene;
 pub mod settings;
 pub mod stats;
 pub mod study;
 pub mod sweep;
+pub mod tasks;

@@ -6,6 +6,8 @@ use std::path::{Path, PathBuf};
 use legible::engine::dataset::{self, Dataset, Demonstration};
 use legible::engine::interpreter::with_python;
 use legible::settings::{DatasetKeys, Study};
+use legible::tasks::Task;
+use legible::tasks::block_reach::Blocks;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rand::{Rng, SeedableRng};
@@ -16,7 +18,7 @@ fn demo(steps: usize, seed: u64, target: &str) -> Demonstration {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut row = || -> [f64; 3] { std::array::from_fn(|_| rng.random_range(-1.0..1.0)) };
     let ee_position = (0..steps).map(|_| row()).collect();
-    let blocks = (0..steps).map(|_| [row(), row()]).collect();
+    let objects = (0..steps).map(|_| [row(), row()].concat()).collect();
     let actions = (0..steps)
         .map(|_| {
             let [x, y, z] = row();
@@ -28,7 +30,7 @@ fn demo(steps: usize, seed: u64, target: &str) -> Demonstration {
         mode: Some("toward".into()),
         ee_position,
         gripper_opening: (0..steps).map(|k| 0.08 - 0.001 * k as f64).collect(),
-        blocks,
+        objects,
         actions,
     }
 }
@@ -114,7 +116,7 @@ target_masks = ["red", "blue"]
     assert_eq!((demos[0].target.as_str(), demos[0].steps()), ("blue", 4));
     assert_eq!((demos[1].target.as_str(), demos[1].steps()), ("red", 3));
     assert_eq!(demos[1].ee_position[2], [106.0, 107.0, 108.0]);
-    assert_eq!(demos[1].blocks[0], [[1.0; 3], [1.0; 3]]);
+    assert_eq!(demos[1].objects[0], [1.0; 6]);
     assert_eq!(demos[0].gripper_opening, [0.05; 4]);
     assert_eq!(demos[0].mode, None);
     // The default mapping (robomimic's names) does not find these keys.
@@ -133,9 +135,9 @@ fn non_finite_values_are_refused_naming_demo_and_key_and_nothing_is_written() {
         let folder = folder();
         let path = folder.join("dataset.hdf5");
         let mut bad = dataset();
-        bad.demos[2].blocks[1][1][0] = value;
+        bad.demos[2].objects[1][3] = value;
         let error = dataset::write(&path, &bad).unwrap_err().to_string();
-        // blocks row 1 = [left xyz, right xyz]: right x is column 3.
+        // objects row 1 = [left xyz, right xyz]: right x is column 3.
         assert!(
             error.contains(&format!(
                 "data/demo_2/obs/object: {shown} at step 1, column 3"
@@ -177,14 +179,20 @@ fn missing_keys_and_shape_mismatches_name_the_demo_and_the_key() {
         error.contains("data/demo_0: no 'obs/robot0_gripper_width'; its obs/ holds ['object', 'robot0_eef_pos', 'robot0_gripper_qpos']"),
         "{error}"
     );
-    // The blocks key pointed at the (T, 3) end-effector positions: a (T, 6) was expected.
+    // The objects key pointed at the (T, 3) end-effector positions: the scene's two blocks
+    // need (T, 6).
     let keys = DatasetKeys {
-        blocks: "robot0_eef_pos".into(),
+        objects: "robot0_eef_pos".into(),
         ..DatasetKeys::default()
     };
-    let error = dataset::read(&path, &keys).unwrap_err().to_string();
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/scenes/block_reach.xml");
+    let task = Task::BlockReach(Blocks::from_scene(&scene).unwrap());
+    let error = task.read_dataset(&path, &keys).unwrap_err().to_string();
     assert!(
-        error.contains("data/demo_0/obs/robot0_eef_pos: shape (5, 3), expected (T, 6)"),
+        error.contains(
+            "data/demo_0/obs/robot0_eef_pos: 3 values a step, where the scene's objects \
+             (block_left, block_right) need 6"
+        ),
         "{error}"
     );
 }

@@ -6,9 +6,12 @@ mod common;
 use std::path::Path;
 
 use indicatif::ProgressBar;
-use legible::demos::{DemosError, Target, midway_lateral_deviation, record};
+use legible::demos::DemosError;
 use legible::engine::{Demonstration, dataset};
 use legible::settings::{DatasetKeys, Study};
+use legible::tasks::block_reach::record::record;
+use legible::tasks::block_reach::summary::{midway_lateral_deviation, target_of};
+use legible::tasks::block_reach::{Blocks, positions};
 
 /// The block-reach study with `count` demos on `environments` environments.
 fn study(count: usize, environments: usize, seed: u64) -> Study {
@@ -20,8 +23,14 @@ fn study(count: usize, environments: usize, seed: u64) -> Study {
     study
 }
 
+fn blocks(study: &Study) -> Blocks {
+    Blocks::of_study(study).unwrap()
+}
+
 fn demos(study: &Study) -> Vec<Demonstration> {
-    record(study, &ProgressBar::hidden()).unwrap().demos
+    record(study, &blocks(study), &ProgressBar::hidden())
+        .unwrap()
+        .demos
 }
 
 #[test]
@@ -35,7 +44,7 @@ fn the_same_seed_gives_the_same_arrays_whatever_the_batch() {
         assert_eq!(a.target, b.target, "targets alternate, whatever the seed");
         assert_ne!(a.actions, b.actions);
         assert_ne!(
-            a.blocks[0], b.blocks[0],
+            a.objects[0], b.objects[0],
             "the block jitter follows the seed"
         );
     }
@@ -48,12 +57,13 @@ fn every_kept_demo_lifts_its_target_and_leaves_the_other_block() {
     let targets: Vec<&str> = kept.iter().map(|demo| demo.target.as_str()).collect();
     assert_eq!(targets.iter().filter(|&&t| t == "block_left").count(), 3);
     for demo in &kept {
-        let target = Target::from_name(&demo.target).unwrap();
-        let (start, end) = (demo.blocks[0], *demo.blocks.last().unwrap());
+        let target = target_of(demo, &blocks(&study)).unwrap();
+        let start = positions(&demo.objects[0]);
+        let end = positions(demo.objects.last().unwrap());
         let rise = end[target.index()][2] - start[target.index()][2];
         assert!(rise >= 0.04, "{}: lifted {rise} m", demo.target);
-        let other = target.other().index();
-        for row in &demo.blocks {
+        let other = 1 - target.index();
+        for row in demo.objects.iter().map(|row| positions(row)) {
             let moved = (0..3)
                 .map(|i| (row[other][i] - start[other][i]).powi(2))
                 .sum::<f64>()
@@ -63,7 +73,7 @@ fn every_kept_demo_lifts_its_target_and_leaves_the_other_block() {
         // Recorded at 20 Hz: one row of every array per control step, gripper closing once.
         let steps = demo.steps();
         assert_eq!(demo.ee_position.len(), steps);
-        assert_eq!(demo.blocks.len(), steps);
+        assert_eq!(demo.objects.len(), steps);
         let closes = demo
             .actions
             .windows(2)
@@ -91,11 +101,12 @@ fn clusters(mut values: Vec<f64>, gap: f64) -> Vec<Vec<f64>> {
 
 #[test]
 fn the_modes_form_separate_clusters_at_mid_way() {
-    let kept = demos(&study(24, 12, 5));
+    let study = study(24, 12, 5);
+    let kept = demos(&study);
     let deviations: Vec<(f64, String)> = kept
         .iter()
         .map(|demo| {
-            let target = Target::from_name(&demo.target).unwrap();
+            let target = target_of(demo, &blocks(&study)).unwrap();
             let deviation = midway_lateral_deviation(demo, target).unwrap();
             (deviation, demo.mode.clone().unwrap())
         })
@@ -126,7 +137,7 @@ fn a_demonstrator_that_misses_the_block_fails_and_counts_its_failures() {
     // Closing 7 cm above the block's centre, the fingertips pass over its top face.
     let mut study = study(2, 2, 1);
     study.demos.grasp_height_m = 0.07;
-    let error = record(&study, &ProgressBar::hidden()).unwrap_err();
+    let error = record(&study, &blocks(&study), &ProgressBar::hidden()).unwrap_err();
     match &error {
         DemosError::TooManyFailures {
             target,
@@ -136,7 +147,7 @@ fn a_demonstrator_that_misses_the_block_fails_and_counts_its_failures() {
             failures,
         } => {
             assert_eq!(
-                (*target, *kept, *wanted, *attempts),
+                (target.as_str(), *kept, *wanted, *attempts),
                 ("block_left", 0, 1, 3)
             );
             // 3 attempts per demo: 3 for each target, all failed.

@@ -317,7 +317,7 @@ fn reach(index: usize, steps: usize) -> Demonstration {
         gripper_opening: (0..steps)
             .map(|t| if t > steps * 3 / 4 { 0.02 } else { 0.08 })
             .collect(),
-        blocks: vec![blocks; steps],
+        objects: vec![blocks.concat(); steps],
         actions,
     }
 }
@@ -362,7 +362,8 @@ fn run(
     out: &Path,
     options: TrainOptions,
 ) -> Result<legible::diffusion::TrainingReport, DiffusionError> {
-    train(study, dataset, out, options, &ProgressBar::hidden())
+    let demos = dataset::read(dataset, &study.dataset.with_masks_of(&[]))?;
+    train(study, &demos, dataset, out, options, &ProgressBar::hidden())
 }
 
 /// Every tensor of a checkpoint but its meta (which records the data path and the step), as
@@ -420,7 +421,7 @@ fn a_tiny_run_overfits_four_demos() {
     let demo = reach(0, 30);
     let observation = legible::diffusion::data::observations(&demo);
     let goal = legible::diffusion::data::goal(&demo);
-    let window: Vec<f64> = [observation[0], observation[0]].concat();
+    let window: Vec<f64> = [observation[0].clone(), observation[0].clone()].concat();
     let mut rng = ChaCha8Rng::seed_from_u64(0);
     let chunk = model
         .sample(

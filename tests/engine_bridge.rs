@@ -13,10 +13,15 @@ fn scene() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/scenes/block_reach.xml")
 }
 
+/// The scene's movable objects (its two blocks).
+fn objects() -> Vec<String> {
+    legible::engine::mjcf::free_bodies(&scene()).unwrap()
+}
+
 #[test]
 fn drake_and_mujoco_agree_on_kinematics_to_1e_9() {
-    let drake = DrakeArm::load(&scene()).unwrap();
-    let mujoco = MujocoSim::load(&scene(), 1, 20.0, 0.0).unwrap();
+    let drake = DrakeArm::load(&scene(), &objects()).unwrap();
+    let mujoco = MujocoSim::load(&scene(), &objects(), 1, 20.0, 0.0).unwrap();
     let agreement = compare_engines(&drake, &mujoco, 100, 7).unwrap();
     assert_eq!(agreement.configurations, 100);
     assert!(agreement.max_position_error <= 1e-9, "{agreement:?}");
@@ -52,7 +57,7 @@ fn central_difference<const D: usize>(
 
 #[test]
 fn the_drake_jacobian_is_the_derivative_of_forward_kinematics() {
-    let drake = DrakeArm::load(&scene()).unwrap();
+    let drake = DrakeArm::load(&scene(), &objects()).unwrap();
     for q in configurations(&drake, 10, 3) {
         let analytic = drake.fk_jacobian(&[q]).unwrap()[0].jacobian;
         let numeric = central_difference(&q, 1e-6, |batch| {
@@ -79,7 +84,7 @@ fn the_drake_jacobian_is_the_derivative_of_forward_kinematics() {
 
 #[test]
 fn signed_distance_gradients_match_finite_differences() {
-    let drake = DrakeArm::load(&scene()).unwrap();
+    let drake = DrakeArm::load(&scene(), &objects()).unwrap();
     let pairs = drake.pair_names().len();
     assert!(pairs > 0);
     assert!(drake.pair_names().iter().any(|name| name.contains("table")));
@@ -122,7 +127,7 @@ fn signed_distance_gradients_match_finite_differences() {
 
 #[test]
 fn home_is_clear_of_the_world() {
-    let drake = DrakeArm::load(&scene()).unwrap();
+    let drake = DrakeArm::load(&scene(), &objects()).unwrap();
     let home = drake.home().unwrap();
     let distances = drake.signed_distances(&[home]).unwrap();
     let (pair, phi) = distances.closest(0);
@@ -135,10 +140,10 @@ fn home_is_clear_of_the_world() {
 
 #[test]
 fn a_batch_steps_every_environment_and_seeds_repeat() {
-    let sim = MujocoSim::load(&scene(), 3, 20.0, 0.02).unwrap();
+    let sim = MujocoSim::load(&scene(), &objects(), 3, 20.0, 0.02).unwrap();
     let first = sim.reset(&[1, 2, 1]).unwrap();
-    assert_eq!(first.blocks[0], first.blocks[2]);
-    assert_ne!(first.blocks[0], first.blocks[1]);
+    assert_eq!(first.objects[0], first.objects[2]);
+    assert_ne!(first.objects[0], first.objects[1]);
     let start = first.ee_position[0];
     let target = [start[0], start[1] + 0.05, start[2]];
     let after = sim.step(&[target; 3], &[-1.0; 3]).unwrap();
@@ -165,14 +170,14 @@ fn write_scene(name: &str, text: &str) -> PathBuf {
 
 #[test]
 fn bad_scenes_are_errors_not_aborts() {
-    let missing = DrakeArm::load(Path::new("/no/such/scene.xml"))
+    let missing = DrakeArm::load(Path::new("/no/such/scene.xml"), &[])
         .err()
         .unwrap();
     assert!(
         matches!(missing, EngineError::Mjcf(MjcfError::Read { .. })),
         "{missing}"
     );
-    let malformed = DrakeArm::load(&write_scene("bad.xml", "<mujoco><worldbody>"))
+    let malformed = DrakeArm::load(&write_scene("bad.xml", "<mujoco><worldbody>"), &[])
         .err()
         .unwrap();
     assert!(
@@ -181,7 +186,7 @@ fn bad_scenes_are_errors_not_aborts() {
     );
     let text = std::fs::read_to_string(scene()).unwrap();
     let massless = zero_first_inertial_mass(&text);
-    let error = DrakeArm::load(&write_scene("massless.xml", &massless))
+    let error = DrakeArm::load(&write_scene("massless.xml", &massless), &[])
         .err()
         .unwrap();
     assert!(error.to_string().contains("must be positive"), "{error}");
@@ -190,7 +195,7 @@ fn bad_scenes_are_errors_not_aborts() {
         "<asset><mesh name=\"hand\" file=\"hand.stl\"/></asset><worldbody>",
         1,
     );
-    let error = MujocoSim::load(&write_scene("stl.xml", &stl), 1, 20.0, 0.0)
+    let error = MujocoSim::load(&write_scene("stl.xml", &stl), &[], 1, 20.0, 0.0)
         .err()
         .unwrap();
     assert!(

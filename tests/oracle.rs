@@ -23,8 +23,13 @@ fn scene() -> PathBuf {
 const BLOCKS: [[f64; 3]; 2] = [[0.55, 0.10, 0.025], [0.55, -0.10, 0.025]];
 const PREGRASP_HEIGHT_M: f64 = 0.10;
 
-fn goals(blocks: [[f64; 3]; 2]) -> [[f64; 3]; 2] {
-    blocks.map(|b| pregrasp(b, PREGRASP_HEIGHT_M))
+fn goals(blocks: [[f64; 3]; 2]) -> Vec<[f64; 3]> {
+    blocks.map(|b| pregrasp(b, PREGRASP_HEIGHT_M)).to_vec()
+}
+
+/// The scene's two blocks, the world side of the collision pairs with the table.
+fn objects() -> Vec<String> {
+    legible::engine::mjcf::free_bodies(&scene()).unwrap()
 }
 
 /// The left-block problem and its predictable trajectory.
@@ -62,7 +67,7 @@ fn left_problem(arm: &Arc<DrakeArm>, settings: &OracleSettings) -> (LegibleReach
 
 #[test]
 fn every_gradient_matches_central_differences() {
-    let arm = Arc::new(DrakeArm::load(&scene()).unwrap());
+    let arm = Arc::new(DrakeArm::load(&scene(), &objects()).unwrap());
     let settings = OracleSettings {
         waypoints: 12,
         ..OracleSettings::default()
@@ -132,9 +137,9 @@ fn every_gradient_matches_central_differences() {
 
 #[test]
 fn the_optimized_plan_is_more_legible_and_keeps_every_constraint() {
-    let arm = Arc::new(DrakeArm::load(&scene()).unwrap());
+    let arm = Arc::new(DrakeArm::load(&scene(), &objects()).unwrap());
     let settings = OracleSettings::default();
-    let plan = plan_reach(&arm, goals(BLOCKS), 0, &settings).unwrap();
+    let plan = plan_reach(&arm, &goals(BLOCKS), 0, &settings).unwrap();
     let outcome = &plan.outcome;
     eprintln!(
         "EXP status {:?} L {:.5} pred {:.5} iters {} secs {:.2}",
@@ -179,21 +184,21 @@ fn the_optimized_plan_is_more_legible_and_keeps_every_constraint() {
 
 #[test]
 fn a_budget_below_the_straight_path_is_infeasible() {
-    let arm = Arc::new(DrakeArm::load(&scene()).unwrap());
+    let arm = Arc::new(DrakeArm::load(&scene(), &objects()).unwrap());
     let settings = OracleSettings {
         budget: 0.9,
         ..OracleSettings::default()
     };
-    let plan = plan_reach(&arm, goals(BLOCKS), 1, &settings).unwrap();
+    let plan = plan_reach(&arm, &goals(BLOCKS), 1, &settings).unwrap();
     assert_eq!(plan.outcome.status, PlanStatus::Infeasible);
     assert!(plan.outcome.violations.budget > 0.0);
 }
 
 #[test]
 fn an_unreachable_target_is_a_status() {
-    let arm = Arc::new(DrakeArm::load(&scene()).unwrap());
+    let arm = Arc::new(DrakeArm::load(&scene(), &objects()).unwrap());
     let far = [[3.0, 0.1, 0.025], [3.0, -0.1, 0.025]];
-    let plan = plan_reach(&arm, goals(far), 0, &OracleSettings::default()).unwrap();
+    let plan = plan_reach(&arm, &goals(far), 0, &OracleSettings::default()).unwrap();
     assert_eq!(plan.outcome.status, PlanStatus::Unreachable);
 }
 
@@ -205,7 +210,7 @@ const SAVED_QP: &str = concat!(
 );
 
 fn first_qp() -> QpProblem {
-    let arm = Arc::new(DrakeArm::load(&scene()).unwrap());
+    let arm = Arc::new(DrakeArm::load(&scene(), &objects()).unwrap());
     let settings = OracleSettings::default();
     let (problem, initial) = left_problem(&arm, &settings);
     let evaluation = problem.evaluate(&initial).unwrap();

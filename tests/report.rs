@@ -349,6 +349,7 @@ fn the_observer_grows_sure_of_the_target_along_a_reach() {
     for index in [0, 1] {
         let belief = target_belief(
             &episode("oracle", index, Some(1.0), true),
+            &objects(),
             &observer,
             CONTROL_DT,
             PREGRASP_HEIGHT_M,
@@ -359,6 +360,11 @@ fn the_observer_grows_sure_of_the_target_along_a_reach() {
         assert!((belief[0] - 0.5).abs() < 1e-12);
         assert!(belief[40] > 0.9 && belief[20] > 0.5, "{:?}", &belief[..41]);
     }
+}
+
+/// The scene's blocks, in its order.
+fn objects() -> Vec<String> {
+    vec!["block_left".into(), "block_right".into()]
 }
 
 fn demos() -> Vec<Demonstration> {
@@ -375,7 +381,7 @@ fn demos() -> Vec<Demonstration> {
                 target: target.into(),
                 mode: Some("direct".into()),
                 gripper_opening: vec![0.04; steps],
-                blocks: vec![[LEFT, RIGHT]; steps],
+                objects: vec![[LEFT, RIGHT].concat(); steps],
                 actions: ee_position
                     .iter()
                     .map(|p| [p[0], p[1], p[2], -1.0])
@@ -421,12 +427,14 @@ fn every_figure_is_written_as_png_and_svg() {
     ]);
     let demos = demos();
     let observer = ObserverModel::uniform(2);
+    let objects = objects();
     let inputs = FigureInputs {
         episodes: &arms,
         results: &results,
         demos: &demos,
         oracle_paths: &plans,
-        blocks: [LEFT, RIGHT],
+        objects: &objects,
+        blocks: &[LEFT, RIGHT],
         control_dt: CONTROL_DT,
         observer: &observer,
         pregrasp_height_m: PREGRASP_HEIGHT_M,

@@ -82,6 +82,18 @@ fn an_unknown_key_names_file_line_and_key() {
 }
 
 #[test]
+fn an_unknown_task_names_the_key_and_the_tasks() {
+    let error = error_of("[scene]\ntask = \"kitchen_sink\"\n");
+    assert!(
+        error.starts_with(
+            "/studies/x.toml:2: scene.task: \"kitchen_sink\" is not a task; the tasks are \
+             block_reach"
+        ),
+        "{error}"
+    );
+}
+
+#[test]
 fn a_wrong_type_or_a_syntax_error_names_file_line_and_key() {
     let error = error_of("[demos]\nseed = 1\ncount = \"many\"\n");
     assert!(

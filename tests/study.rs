@@ -166,6 +166,70 @@ fn a_quick_study_writes_its_files_and_reuses_them() {
 }
 
 /// The stages a study's `--json` summary says it reused.
+/// The proof that block reach's objects come from the scene: a third block in the MJCF and
+/// nothing else changed gives a study whose demos, plans and episodes span the three blocks,
+/// each episode scored against the block nearest its target (g⁻).
+#[test]
+fn a_three_block_scene_runs_the_quick_study_end_to_end() {
+    let _serial = ONE_AT_A_TIME
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner());
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let study =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/three_blocks/three_blocks.toml");
+    run_quick(&out, &study);
+    let names = ["block_left", "block_middle", "block_right"];
+    for short in ["left", "middle", "right"] {
+        let plan = out.join("oracle").join(format!("plan_{short}.json"));
+        let plan: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&plan).unwrap()).unwrap();
+        assert_eq!(plan["target"], short);
+        assert_eq!(plan["goals"].as_object().unwrap().len(), 3, "{plan}");
+    }
+    let dataset = legible::engine::dataset::read(
+        &out.join("dataset.hdf5"),
+        &legible::settings::DatasetKeys::default(),
+    )
+    .unwrap();
+    // 8 demos, block i mod 3: 3, 3 and 2, each row holding the three blocks' centres.
+    let per_target: Vec<usize> = names
+        .iter()
+        .map(|name| dataset.demos.iter().filter(|d| d.target == *name).count())
+        .collect();
+    assert_eq!(per_target, [3, 3, 2]);
+    assert!(dataset.demos.iter().all(|d| d.objects[0].len() == 9));
+    for arm in [
+        "oracle",
+        "dataset-best",
+        "diffusion-policy",
+        "legibility-diffuser",
+    ] {
+        for episode in episodes(&out.join("rollouts").join(format!("{arm}.jsonl"))) {
+            assert!(
+                names.contains(&episode.target.as_str()),
+                "{arm}: {}",
+                episode.target
+            );
+            // g⁻ is the nearest other block: the middle one for an outer target, an outer one
+            // for the middle target (the blocks are 15 cm apart, jittered by 2 cm at most).
+            let across = (episode.goal[1] - episode.opposing_goal[1]).abs();
+            assert!((0.10..0.20).contains(&across), "{arm}: {across}");
+            if episode.target != "block_middle" {
+                assert!(
+                    episode.opposing_goal[1].abs() < 0.03,
+                    "{arm}: {:?}",
+                    episode.opposing_goal
+                );
+            }
+        }
+    }
+    let results: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
+    let normalization = results["normalization"].as_object().unwrap();
+    assert_eq!(normalization.len(), 3, "one Eq. 8 normalization per block");
+}
+
 fn reused(summary: &serde_json::Value) -> Vec<&str> {
     summary["reused"]
         .as_array()

@@ -22,7 +22,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 use tch::{Device, Kind, Reduction, Tensor};
 
-use crate::diffusion::data::{OBSERVATION_DIM, global_condition};
+use crate::diffusion::data::global_condition;
 use crate::diffusion::optim::AdamW;
 use crate::diffusion::random::gaussian;
 use crate::diffusion::train::network_config;
@@ -101,13 +101,15 @@ pub struct ChunkBench {
 }
 
 /// Times `repeats` of each side on the CPU, the sides taking turns after two untimed rounds.
+/// `observation_dim`: D_o of the study's task.
 pub fn bench_diffusion(
     settings: &TrainingSettings,
+    observation_dim: usize,
     batch: usize,
     environments: usize,
     repeats: usize,
 ) -> Result<DiffusionBench, DiffusionError> {
-    let config = network_config(settings);
+    let config = network_config(settings, observation_dim);
     let mut rng = ChaCha8Rng::seed_from_u64(0);
     let network = Network::new(&config, Device::Cpu, Kind::Float, &mut rng);
     let horizon = settings.horizon as i64;
@@ -127,19 +129,19 @@ pub fn bench_diffusion(
     let e = environments as i64;
     let observations = gaussian(
         &mut rng,
-        &[e, settings.observation_steps as i64, OBSERVATION_DIM as i64],
+        &[e, settings.observation_steps as i64, observation_dim as i64],
         Kind::Float,
         Device::Cpu,
     );
     let target = gaussian(
         &mut rng,
-        &[e, OBSERVATION_DIM as i64],
+        &[e, observation_dim as i64],
         Kind::Float,
         Device::Cpu,
     );
     let opposing = gaussian(
         &mut rng,
-        &[e, OBSERVATION_DIM as i64],
+        &[e, observation_dim as i64],
         Kind::Float,
         Device::Cpu,
     );
@@ -152,7 +154,7 @@ pub fn bench_diffusion(
     network.freeze();
     let chunk = |alpha: f64| -> Result<ChunkBench, DiffusionError> {
         let guidance = Guidance { weight: 1.0, alpha };
-        let pytorch = pytorch_chunk(&config, settings, environments, guidance)?;
+        let pytorch = pytorch_chunk(&config, settings, observation_dim, environments, guidance)?;
         let [batched, separate, pytorch] = in_turn(
             repeats,
             [
@@ -284,6 +286,7 @@ fn pytorch_training_step(
 fn pytorch_chunk(
     config: &UnetConfig,
     settings: &TrainingSettings,
+    observation_dim: usize,
     environments: usize,
     guidance: Guidance,
 ) -> Result<Py<PyAny>, DiffusionError> {
@@ -293,7 +296,7 @@ fn pytorch_chunk(
             environments,
             settings.horizon,
             settings.observation_steps,
-            OBSERVATION_DIM,
+            observation_dim,
             settings.diffusion_steps,
             guidance.weight,
             guidance.alpha,
@@ -381,16 +384,9 @@ fn in_turn<T, const N: usize>(
     Ok(measured)
 }
 
-fn median(mut values: Vec<f64>) -> f64 {
-    values.sort_by(f64::total_cmp);
-    let n = values.len();
-    if n == 0 {
-        f64::NAN
-    } else if n % 2 == 1 {
-        values[n / 2]
-    } else {
-        0.5 * (values[n / 2 - 1] + values[n / 2])
-    }
+/// The median of some timings (`stats::median`); NaN for none.
+fn median(values: Vec<f64>) -> f64 {
+    crate::stats::median(&values).unwrap_or(f64::NAN)
 }
 
 /// The comparisons as a table.

@@ -42,7 +42,7 @@ pub fn bench_oracle(
 ) -> Result<Vec<BenchRow>, EngineError> {
     let home = arm.home()?;
     let (lower, upper) = arm.joint_limits()?;
-    let blocks = arm.block_positions()?;
+    let blocks = arm.object_positions()?;
     let goals: Vec<_> = blocks
         .iter()
         .map(|b| pregrasp(*b, pregrasp_height_m))
@@ -102,7 +102,7 @@ pub fn bench_oracle(
             result.status,
         ));
     }
-    let mut table = vec![row(&rows, &mut times)];
+    let mut table = vec![row(&rows, &times)];
     for (backend, name) in [
         (QpBackend::Osqp, "oracle + OSQP"),
         (QpBackend::Clarabel, "oracle + Clarabel"),
@@ -124,7 +124,7 @@ pub fn bench_oracle(
                 format!("{:?}", outcome.status),
             ));
         }
-        table.push(row(&rows, &mut times));
+        table.push(row(&rows, &times));
     }
     let first = table[0].median_secs;
     for entry in &mut table {
@@ -135,8 +135,7 @@ pub fn bench_oracle(
 
 /// The repeats of one method as one row: the last run's numbers (every run is deterministic)
 /// and the median time.
-fn row(runs: &[(String, f64, f64, usize, String)], times: &mut [f64]) -> BenchRow {
-    times.sort_by(f64::total_cmp);
+fn row(runs: &[(String, f64, f64, usize, String)], times: &[f64]) -> BenchRow {
     let (method, legibility, max_violation, iterations, status) =
         runs.last().expect("at least one repeat").clone();
     BenchRow {
@@ -145,7 +144,7 @@ fn row(runs: &[(String, f64, f64, usize, String)], times: &mut [f64]) -> BenchRo
         max_violation,
         iterations,
         status,
-        median_secs: times[times.len() / 2],
+        median_secs: crate::stats::median(times).expect("at least one repeat"),
         speedup_vs_first: 1.0,
     }
 }

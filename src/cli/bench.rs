@@ -6,7 +6,8 @@ use std::sync::Arc;
 
 use crate::bench::oracle::{bench_oracle, format_table};
 use crate::engine::DrakeArm;
-use crate::oracle::{BLOCK_NAMES, OracleSettings};
+use crate::oracle::OracleSettings;
+use crate::tasks::Task;
 
 pub fn oracle(
     scene: &Path,
@@ -15,11 +16,14 @@ pub fn oracle(
     waypoints: Option<usize>,
     json: bool,
 ) -> anyhow::Result<ExitCode> {
-    let arm = Arc::new(DrakeArm::load(scene)?);
-    let target = BLOCK_NAMES
-        .iter()
-        .position(|name| *name == target)
-        .expect("clap checked the name");
+    // The oracle's problem is block reach's: a reach to one block, the others the goals to
+    // tell it from.
+    let task = Task::of_scene("block_reach", scene)?;
+    let target = task
+        .target_named(target)
+        .map_err(|error| anyhow::anyhow!("--target {error}"))?
+        .index();
+    let arm = Arc::new(DrakeArm::load(scene, task.objects())?);
     let defaults = OracleSettings::default();
     let settings = OracleSettings {
         waypoints: waypoints.unwrap_or(defaults.waypoints),

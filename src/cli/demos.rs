@@ -31,12 +31,14 @@ pub fn run(
                 .expect("a valid progress template"),
         )
     };
-    let report = crate::demos::run(&study, out, &progress)
+    let task = crate::tasks::Task::of_study(&study)?;
+    let report = task
+        .record_demos(&study, out, &progress)
         .with_context(|| format!("recording the demonstrations of {}", file.display()))?;
     if json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
+        println!("{}", serde_json::to_string_pretty(&report.json)?);
     } else {
-        println!("{report}");
+        println!("{}", report.text);
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -3,12 +3,12 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use crate::engine::dataset;
-use crate::eval::schedule::episode_specs;
-use crate::study::arms::{
-    LearnedArm, dataset_episodes, learned_rollouts, load_model, write_episodes,
-};
+use crate::arms::Source;
+use crate::eval::schedule::episode_rngs;
+use crate::eval::write_episodes;
+use crate::policy::{LearnedArm, method_of};
 use crate::study::load_study;
+use crate::tasks::Task;
 
 /// The guidance of `legible evaluate`: each `None` takes the study's `[guidance]` value.
 pub struct GuidanceFlags {
@@ -34,10 +34,14 @@ pub fn run(
     if let Some(seeds) = seeds {
         study.evaluation.seeds = seeds;
     }
-    if arm == "diffusion-policy" && flags.w.is_some_and(|w| w != 0.0) {
-        anyhow::bail!(
-            "--arm diffusion-policy samples with w = 0; pass --arm legibility-diffuser for w > 0"
-        );
+    let task = Task::of_study(&study)?;
+    let entry = crate::arms::arm(arm).expect("clap checked the arm");
+    if entry.source == (Source::Diffusion { guided: false }) && flags.w.is_some_and(|w| w != 0.0) {
+        let guided = crate::arms::ARMS
+            .iter()
+            .find(|arm| arm.source == Source::Diffusion { guided: true })
+            .map_or("", |arm| arm.name);
+        anyhow::bail!("--arm {arm} samples with w = 0; pass --arm {guided} for w > 0");
     }
     let guidance = &mut study.guidance;
     guidance.w = flags.w.unwrap_or(guidance.w);
@@ -49,20 +53,25 @@ pub fn run(
     if let Some(problem) = problems.first() {
         anyhow::bail!("--{}: {}", problem.key, problem.message);
     }
-    // The flags are in `[guidance]` now; `diffusion-policy` samples it with w = 0.
-    let learned = LearnedArm::of_study(&study, arm);
+    // The flags are in `[guidance]` now; the unguided arm samples it with w = 0.
+    let learned = LearnedArm::of_study(&study, entry);
     // Eq. 8's normalization comes from the demos the network was trained on.
     let dataset_path = dataset_path.unwrap_or_else(|| {
-        checkpoint
-            .parent()
-            .unwrap_or(Path::new("."))
-            .join("dataset.hdf5")
+        crate::run_dir::RunDir::new(checkpoint.parent().unwrap_or(Path::new("."))).dataset()
     });
-    let demos = dataset::read(&dataset_path, &study.dataset)
+    let demos = task
+        .read_dataset(&dataset_path, &study.dataset)
         .map_err(|error| anyhow::anyhow!("{error} (pass the training dataset with --dataset)"))?
         .demos;
-    let (_, normalization) = dataset_episodes(&demos, &study)?;
-    let model = load_model(&study, checkpoint)?;
+    let (_, normalization) = task.score_demos(&demos, &study)?;
+    let method = method_of(entry.source).expect("clap offers learned arms only");
+    let trained =
+        method
+            .load(&study, checkpoint)
+            .map_err(|source| crate::study::StudyError::Checkpoint {
+                path: checkpoint.to_path_buf(),
+                source,
+            })?;
     let progress = if quiet || json {
         indicatif::ProgressBar::hidden()
     } else {
@@ -74,18 +83,18 @@ pub fn run(
         )
     };
     progress.set_prefix(arm.to_string());
-    let specs = episode_specs(&study.evaluation);
-    let episodes = learned_rollouts(
+    let specs = task.episode_specs(&study.evaluation);
+    let mut policy = trained.policy(entry, &study, episode_rngs(&specs));
+    let episodes = task.policy_rollouts(
         &study,
-        &model,
-        &learned,
+        policy.as_mut(),
         &specs,
         &demos,
         &normalization,
         &progress,
     )?;
     progress.finish_and_clear();
-    let file = out.join("rollouts").join(format!("{arm}.jsonl"));
+    let file = crate::run_dir::RunDir::new(out).rollouts(arm);
     write_episodes(&file, &episodes)?;
     let scores = crate::report::results::normalized_scores(&episodes);
     let successes: Vec<bool> = episodes.iter().map(|e| e.success).collect();

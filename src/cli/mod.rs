@@ -64,7 +64,7 @@ pub enum Command {
         study: PathBuf,
         #[arg(long)]
         checkpoint: PathBuf,
-        #[arg(long, value_parser = ["legibility-diffuser", "diffusion-policy"])]
+        #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(crate::arms::diffusion_arms()))]
         arm: String,
         /// w_0 (default: the study's guidance.w).
         #[arg(long)]
@@ -110,7 +110,8 @@ pub enum Command {
     /// and the plan executed once in MuJoCo, DIR/rollouts/oracle.jsonl.
     Plan {
         study: PathBuf,
-        #[arg(long, value_parser = ["left", "right"])]
+        /// The target: its body name, or that name without a `block_` prefix.
+        #[arg(long)]
         target: String,
         #[arg(long)]
         out: PathBuf,
@@ -170,8 +171,8 @@ pub enum BenchCommand {
     Oracle {
         #[arg(long, default_value = "studies/scenes/block_reach.xml")]
         scene: PathBuf,
-        /// Target block.
-        #[arg(long, value_parser = ["left", "right"], default_value = "left")]
+        /// The target: its body name, or that name without a `block_` prefix.
+        #[arg(long, default_value = "left")]
         target: String,
         /// Runs of each method; the median time is reported.
         #[arg(long, default_value_t = 3)]

@@ -3,22 +3,21 @@
 use std::path::Path;
 use std::process::ExitCode;
 
-use crate::demos::task::Target;
-use crate::oracle::run::plan_study;
 use crate::settings::Study;
+use crate::tasks::Task;
 
 pub fn run(study_path: &Path, target: &str, out: &Path, json: bool) -> anyhow::Result<ExitCode> {
     let study = Study::load(study_path)?;
-    let target = Target::ALL
-        .into_iter()
-        .find(|t| t.name().ends_with(target))
-        .expect("clap checked the name");
-    let report = plan_study(&study, target, out)?;
+    let task = Task::of_study(&study)?;
+    let target = task
+        .target_named(target)
+        .map_err(|error| anyhow::anyhow!("--target {error}"))?;
+    let (report, names) = task.plan(&study, target, out)?;
     let (plan, episode) = (&report.plan, &report.episode);
     if json {
         println!(
             "{}",
-            serde_json::json!({ "plan": plan.file(), "episode": episode, "written": report.written })
+            serde_json::json!({ "plan": plan.file(&names), "episode": episode, "written": report.written })
         );
     } else {
         let outcome = &plan.outcome;
@@ -26,7 +25,7 @@ pub fn run(study_path: &Path, target: &str, out: &Path, json: bool) -> anyhow::R
             "plan to {}: {:?} after {} iterations in {:.2} s\n  legibility {:.4} (straight line {:.4})\n  \
              predictability cost {:.5} of budget {:.5} m²/s; worst violation {:.1e}\n  \
              executed in MuJoCo: {}, Eq. 8 raw {:.3}",
-            target.name(),
+            task.target_name(target),
             outcome.status,
             outcome.iterations.len(),
             outcome.seconds,

@@ -16,8 +16,9 @@ pub fn check(
     tolerance: f64,
     json: bool,
 ) -> anyhow::Result<ExitCode> {
-    let drake = DrakeArm::load(file)?;
-    let mujoco = MujocoSim::load(file, 1, 20.0, 0.0)?;
+    let objects = crate::engine::mjcf::free_bodies(file)?;
+    let drake = DrakeArm::load(file, &objects)?;
+    let mujoco = MujocoSim::load(file, &objects, 1, 20.0, 0.0)?;
     let agreement = compare_engines(&drake, &mujoco, configurations, seed)?;
     let pass = agreement.worst() <= tolerance;
     if json {
@@ -44,8 +45,9 @@ pub fn check(
 }
 
 pub fn show(file: &Path, out: &Path, json: bool) -> anyhow::Result<ExitCode> {
-    let drake = DrakeArm::load(file)?;
-    let mujoco = MujocoSim::load(file, 1, 20.0, 0.0)?;
+    let objects = crate::engine::mjcf::free_bodies(file)?;
+    let drake = DrakeArm::load(file, &objects)?;
+    let mujoco = MujocoSim::load(file, &objects, 1, 20.0, 0.0)?;
     let geometry = mujoco.scene_geometry(&drake.home()?)?;
     let name = file
         .file_stem()
@@ -55,6 +57,7 @@ pub fn show(file: &Path, out: &Path, json: bool) -> anyhow::Result<ExitCode> {
     for (view, label) in [(View::Top, "top"), (View::Side, "side")] {
         let figure = SceneView {
             geometry: &geometry,
+            objects: &objects,
             view,
             title: format!("{name}: {label} view, home pose"),
         };

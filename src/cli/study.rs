@@ -35,9 +35,10 @@ pub fn run(
 
 pub fn report(run_dir: &Path, publish_it: bool, json: bool) -> anyhow::Result<ExitCode> {
     let results = report_run(run_dir)?;
-    let mut written = vec![run_dir.join("results.json")];
+    let run = crate::run_dir::RunDir::new(run_dir);
+    let mut written = vec![run.results()];
     if publish_it {
-        let study = Study::load(&run_dir.join("config.toml"))?;
+        let study = Study::load(&run.config())?;
         written.extend(publish(
             run_dir,
             Path::new(env!("CARGO_MANIFEST_DIR")),

@@ -18,6 +18,8 @@ pub fn run(
     json: bool,
 ) -> anyhow::Result<ExitCode> {
     let study = Study::load(file)?;
+    let task = crate::tasks::Task::of_study(&study)?;
+    let demos = task.read_dataset(dataset, &study.dataset)?;
     let progress = if quiet || json {
         ProgressBar::hidden()
     } else {
@@ -30,7 +32,7 @@ pub fn run(
         resume,
         stop_after: None,
     };
-    let report = crate::diffusion::train(&study, dataset, out, options, &progress)
+    let report = crate::diffusion::train(&study, &demos, dataset, out, options, &progress)
         .with_context(|| format!("training on {}", dataset.display()))?;
     progress.finish_and_clear();
     if json {
@@ -78,8 +80,10 @@ pub fn bench(
     json: bool,
 ) -> anyhow::Result<ExitCode> {
     let study = Study::load(file)?;
+    let task = crate::tasks::Task::of_study(&study)?;
     let bench = crate::bench::diffusion::bench_diffusion(
         &study.training,
+        task.observation_dim(),
         batch.max(1),
         environments.max(1),
         repeats.max(1),

@@ -1,5 +1,6 @@
-//! Demonstrations: a scripted, multi-modal demonstrator for block reach, recorded in MuJoCo
-//! through the controller every rollout uses, written as a robomimic-layout dataset.
+//! Demonstrations: the task's scripted, multi-modal demonstrator (block reach's lives in
+//! `crate::tasks::block_reach`), recorded in MuJoCo through the controller every rollout
+//! uses, written as a robomimic-layout dataset.
 //!
 //! No public copy of the paper's teleoperated data exists, so the demos imitate a human's:
 //! for a target block, an end-effector path from the start to a pre-grasp pose above it,
@@ -7,27 +8,15 @@
 //! arc; weights in `[demos.modes]`) with a random via-point, duration, minimum-jerk timing
 //! and correlated noise; then descend, grasp and lift. Failed demos are dropped and counted.
 //!
-//! - [`task`]: targets and modes; [`timing`], [`noise`]; [`script`]: one demo's actions.
-//! - [`record`]: batches of demos in parallel environments; [`outcome`]: kept or why not.
-//! - [`summary`]: counts, lengths, Eq. 8 spread, mid-way deviation, of any dataset.
-//! - [`run`]: the `legible demos` stage: record, write, draw, summarize.
+//! - [`timing`] (minimum jerk), [`noise`] (Ornstein–Uhlenbeck): what scripts are made of.
+//! - The task records its demos in batches of parallel environments and keeps or drops each
+//!   by its own rule (block reach: `crate::tasks::block_reach::record`), then writes, draws and
+//!   summarizes them (`crate::tasks::block_reach::demos`).
 
 pub mod noise;
-pub mod outcome;
-pub mod record;
-pub mod run;
-pub mod script;
-pub mod summary;
-pub mod task;
 pub mod timing;
 
 use std::collections::BTreeMap;
-
-pub use outcome::{Criteria, Failure, judge};
-pub use record::{Recorded, record};
-pub use run::{DemosReport, run};
-pub use summary::{DatasetSummary, Spread, midway_lateral_deviation, summarize};
-pub use task::{Mode, Target};
 
 use crate::engine::EngineError;
 use crate::plot::PlotError;
@@ -40,20 +29,20 @@ pub enum DemosError {
     #[error(transparent)]
     Plot(#[from] PlotError),
     /// The demonstrator fails too often to fill a target's share within
-    /// [`record::MAX_ATTEMPTS_PER_DEMO`] attempts per demo.
+    /// `MAX_ATTEMPTS_PER_DEMO` attempts per demo.
     #[error(
         "only {kept} of the {wanted} demos for {target} succeeded in {attempts} attempts \
          (failures of both targets: {failures:?}): the scripted motions do not work in this \
          scene; check [demos] and [scene] in the study file"
     )]
     TooManyFailures {
-        target: &'static str,
+        target: String,
         kept: usize,
         wanted: usize,
         attempts: usize,
         failures: BTreeMap<&'static str, usize>,
     },
-    /// A dataset names a target that is not one of the scene's blocks.
-    #[error("a demo's target is {0:?}, not one of the scene's blocks (block_left, block_right)")]
-    UnknownTarget(String),
+    /// A dataset names a target that is not one of the scene's objects.
+    #[error("a demo's target is {target:?}, not one of the scene's objects ({})", known.join(", "))]
+    UnknownTarget { target: String, known: Vec<String> },
 }

@@ -1,8 +1,10 @@
 //! From demonstrations to what the network sees: observation vectors, the goal, the global
 //! condition and Diffusion Policy's padded training windows.
 //!
-//! Observation (D_o = 10): end-effector position (3, m), gripper opening (1, m), left then right
-//! block centre (6, m). Action (D_a = 4): end-effector position target (m), gripper command.
+//! Observation (D_o = 4 + D_obj, the task's layout, `crate::tasks`): end-effector position
+//! (3, m), gripper opening (1, m), then the task's objects' states (block reach: each block's
+//! centre, 3 m each; D_o = 10 for two blocks). Action (D_a = 4): end-effector position target
+//! (m), gripper command.
 //! Goal: a demo's final observation. The condition of a chunk (the paper, Sec. IV-B):
 //! `[s_{t−τ_s+1}, …, s_t, g, …, g]`, τ_s observations then τ_s repetitions of the goal, all
 //! normalized; the null token ∅ is the goal part set to zeros.
@@ -15,63 +17,51 @@
 use tch::{Device, Kind, Tensor};
 
 use super::normalizer::{MinMax, Normalizer};
-use crate::engine::{Demonstration, Vec3};
+use crate::engine::{ACTION_DIM, Action, Demonstration, Vec3};
 
-/// D_o.
-pub const OBSERVATION_DIM: usize = 10;
-/// D_a.
-pub const ACTION_DIM: usize = 4;
+/// One observation vector `(D_o)`, in the network's layout.
+pub fn observation(ee_position: Vec3, gripper_opening: f64, objects: &[f64]) -> Vec<f64> {
+    let mut row = Vec::with_capacity(4 + objects.len());
+    row.extend(ee_position);
+    row.push(gripper_opening);
+    row.extend_from_slice(objects);
+    row
+}
 
-/// One observation vector, in the network's layout.
-pub fn observation(
-    ee_position: Vec3,
-    gripper_opening: f64,
-    blocks: &[Vec3; 2],
-) -> [f64; OBSERVATION_DIM] {
-    let [left, right] = blocks;
-    [
-        ee_position[0],
-        ee_position[1],
-        ee_position[2],
-        gripper_opening,
-        left[0],
-        left[1],
-        left[2],
-        right[0],
-        right[1],
-        right[2],
-    ]
+/// D_o of a demo's observations.
+pub fn observation_dim(demo: &Demonstration) -> usize {
+    4 + demo.objects.first().map_or(0, Vec::len)
 }
 
 /// (T, D_o) observations of a demo.
-pub fn observations(demo: &Demonstration) -> Vec<[f64; OBSERVATION_DIM]> {
+pub fn observations(demo: &Demonstration) -> Vec<Vec<f64>> {
     (0..demo.steps())
         .map(|t| {
             observation(
                 demo.ee_position[t],
                 demo.gripper_opening[t],
-                &demo.blocks[t],
+                &demo.objects[t],
             )
         })
         .collect()
 }
 
 /// The goal of a demo: its final observation.
-pub fn goal(demo: &Demonstration) -> [f64; OBSERVATION_DIM] {
-    *observations(demo)
-        .last()
+pub fn goal(demo: &Demonstration) -> Vec<f64> {
+    observations(demo)
+        .pop()
         .expect("a demo has at least one step")
 }
 
-/// Fits observation, goal and action ranges on `demos`.
+/// Fits observation, goal and action ranges on `demos` (of one D_o).
 pub fn fit_normalizer(demos: &[&Demonstration]) -> Option<Normalizer> {
-    let observations: Vec<[f64; OBSERVATION_DIM]> =
-        demos.iter().flat_map(|demo| observations(demo)).collect();
-    let goals: Vec<[f64; OBSERVATION_DIM]> = demos.iter().map(|demo| goal(demo)).collect();
-    let actions: Vec<&[f64; ACTION_DIM]> = demos.iter().flat_map(|demo| &demo.actions).collect();
+    let dim = observation_dim(demos.first()?);
+    let observations: Vec<Vec<f64>> = demos.iter().flat_map(|demo| observations(demo)).collect();
+    let goals: Vec<Vec<f64>> = demos.iter().map(|demo| goal(demo)).collect();
+    let actions: Vec<&Action> = demos.iter().flat_map(|demo| &demo.actions).collect();
     Some(Normalizer {
-        observation: MinMax::fit(observations.iter().map(|r| r.as_slice()), OBSERVATION_DIM)?,
-        goal: MinMax::fit(goals.iter().map(|r| r.as_slice()), OBSERVATION_DIM)?,
+        observation: MinMax::fit(observations.iter().map(|r| r.as_slice()), dim)?,
+        goal: MinMax::fit(goals.iter().map(|r| r.as_slice()), dim)?,
         action: MinMax::fit(actions.iter().map(|r| r.as_slice()), ACTION_DIM)?,
     })
 }
@@ -136,7 +126,7 @@ impl Windows {
             let row = |i: isize| i.clamp(0, last) as usize;
             for start in shape.starts(demo.steps()) {
                 for offset in 0..shape.observation_steps as isize {
-                    observation_rows.extend(demo_observations[row(start + offset)]);
+                    observation_rows.extend_from_slice(&demo_observations[row(start + offset)]);
                 }
                 for offset in 0..shape.horizon as isize {
                     action_rows.extend(demo.actions[row(start + offset)]);
@@ -144,7 +134,8 @@ impl Windows {
                 goal_rows.extend(goal(demo));
             }
         }
-        let count = (goal_rows.len() / OBSERVATION_DIM) as i64;
+        let dim = demos.first().map_or(0, |demo| observation_dim(demo));
+        let count = (goal_rows.len() / dim.max(1)) as i64;
         let tensor = |values: &[f64], shape: &[i64], normalizer: &MinMax| {
             normalizer
                 .normalize(&Tensor::from_slice(values).reshape(shape))
@@ -155,7 +146,7 @@ impl Windows {
         Self {
             observations: tensor(
                 &observation_rows,
-                &[count, steps, OBSERVATION_DIM as i64],
+                &[count, steps, dim as i64],
                 &normalizer.observation,
             ),
             actions: tensor(
@@ -163,11 +154,7 @@ impl Windows {
                 &[count, horizon, ACTION_DIM as i64],
                 &normalizer.action,
             ),
-            goals: tensor(
-                &goal_rows,
-                &[count, OBSERVATION_DIM as i64],
-                &normalizer.goal,
-            ),
+            goals: tensor(&goal_rows, &[count, dim as i64], &normalizer.goal),
         }
     }
 
@@ -195,11 +182,11 @@ mod tests {
         // T = 5: starts −1 ..= 5 − 4 + 1 = 2.
         assert_eq!(shape.starts(5), -1..=2);
         let demo = Demonstration {
-            target: "block_left".into(),
+            target: "cube".into(),
             mode: None,
             ee_position: (0..5).map(|t| [t as f64, 0.0, 0.0]).collect(),
             gripper_opening: vec![0.04; 5],
-            blocks: vec![[[0.0; 3], [1.0; 3]]; 5],
+            objects: vec![vec![0.0, 0.0, 0.0, 1.0, 1.0, 1.0]; 5],
             actions: (0..5).map(|t| [t as f64, 0.0, 0.0, -1.0]).collect(),
         };
         let normalizer = fit_normalizer(&[&demo]).unwrap();

@@ -162,11 +162,6 @@ impl Sampler {
             .collect()
     }
 
-    /// Whether a step draws noise.
-    pub fn is_stochastic(&self) -> bool {
-        matches!(self, Sampler::Ddpm)
-    }
-
     /// One reverse step from k; `noise` is drawn only for a stochastic step with k > 0.
     pub fn step(
         &self,

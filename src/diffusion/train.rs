@@ -28,8 +28,7 @@ use super::checkpoint::{
     normalizer_tensors,
 };
 use super::data::{
-    ACTION_DIM, OBSERVATION_DIM, WindowShape, Windows, fit_normalizer, global_condition,
-    global_condition_dim,
+    WindowShape, Windows, fit_normalizer, global_condition, global_condition_dim, observation_dim,
 };
 use super::error::DiffusionError;
 use super::network::{Network, for_file};
@@ -38,7 +37,8 @@ use super::optim::{AdamW, cosine_with_warmup, ema_decay, ema_update};
 use super::random::{self, Stream, gaussian};
 use super::schedule::NoiseSchedule;
 use super::unet::UnetConfig;
-use crate::engine::{Demonstration, dataset};
+use crate::engine::ACTION_DIM;
+use crate::engine::{Dataset, Demonstration};
 use crate::settings::{Study, TrainingSettings};
 
 /// How to run the stage.
@@ -96,9 +96,12 @@ struct Batch {
     noise: Tensor,
 }
 
-/// Trains on `dataset_path` into `out/checkpoint.safetensors`, reporting progress on `progress`.
+/// Trains on `dataset` (read from `dataset_path`, checked against the study's task by
+/// `crate::tasks::Task::read_dataset`) into `out/checkpoint.safetensors`, reporting progress
+/// on `progress`.
 pub fn train(
     study: &Study,
+    dataset: &Dataset,
     dataset_path: &Path,
     out: &Path,
     options: TrainOptions,
@@ -107,10 +110,10 @@ pub fn train(
     let settings = &study.training;
     let action_steps = study.score.action_steps;
     let device = device(&settings.device)?;
-    let dataset = dataset::read(dataset_path, &study.dataset)?;
     let sha256 = file_sha256(dataset_path)?;
     let checkpoint_path = out.join(FILE_NAME);
-    let config = network_config(settings);
+    let observation_dim = dataset.demos.first().map_or(0, observation_dim);
+    let config = network_config(settings, observation_dim);
 
     let (mut state, normalizer, record, resumed_from) = if checkpoint_path.exists() {
         if !options.resume {
@@ -122,7 +125,7 @@ pub fn train(
         let file = TensorFile::open(&checkpoint_path)?;
         let meta = file.meta()?;
         check_same_run(&file, &meta, settings, action_steps, &sha256, dataset_path)?;
-        let normalizer = file.normalizer(OBSERVATION_DIM, ACTION_DIM)?;
+        let normalizer = file.normalizer(observation_dim, ACTION_DIM)?;
         let state = restore(&file, &meta, &config, device)?;
         let step = state.step;
         (state, normalizer, meta.dataset, Some(step))
@@ -187,7 +190,7 @@ pub fn train(
             training: settings.clone(),
             action_steps,
             network: config.clone(),
-            observation_dim: OBSERVATION_DIM,
+            observation_dim,
             action_dim: ACTION_DIM,
             step: state.step,
             dataset: record.clone(),
@@ -264,11 +267,12 @@ pub fn train(
     })
 }
 
-/// The U-Net of `settings` for D_a-wide chunks conditioned on τ_s observations and the goal.
-pub fn network_config(settings: &TrainingSettings) -> UnetConfig {
+/// The U-Net of `settings` for D_a-wide chunks conditioned on τ_s observations of D_o
+/// (`observation_dim`) and the goal.
+pub fn network_config(settings: &TrainingSettings, observation_dim: usize) -> UnetConfig {
     UnetConfig {
         input_dim: ACTION_DIM as i64,
-        global_cond_dim: global_condition_dim(settings.observation_steps, OBSERVATION_DIM) as i64,
+        global_cond_dim: global_condition_dim(settings.observation_steps, observation_dim) as i64,
         diffusion_step_embed_dim: settings.diffusion_step_embed_dim as i64,
         down_dims: settings.down_dims.iter().map(|&d| d as i64).collect(),
         kernel_size: settings.kernel_size as i64,

@@ -11,8 +11,17 @@ pub fn matrix<'py, const D: usize>(
     rows: &[[f64; D]],
 ) -> PyResult<Bound<'py, PyAny>> {
     let flat: Vec<f64> = rows.iter().flatten().copied().collect();
-    Ok(PyArray1::from_vec(py, flat)
-        .reshape([rows.len(), D])?
+    reshaped(py, &flat, &[rows.len(), D])
+}
+
+/// A numpy array of shape `shape` from row-major `values`.
+pub fn reshaped<'py>(
+    py: Python<'py>,
+    values: &[f64],
+    shape: &[usize],
+) -> PyResult<Bound<'py, PyAny>> {
+    Ok(PyArray1::from_slice(py, values)
+        .reshape(shape.to_vec())?
         .into_any())
 }
 

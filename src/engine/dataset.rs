@@ -6,7 +6,7 @@
 //!   demo_N/             attrs: num_samples (T), target, mode
 //!     obs/robot0_eef_pos       (T, 3)  end-effector position (m)
 //!     obs/robot0_gripper_qpos  (T, 1)  gripper opening (m)
-//!     obs/object               (T, 6)  left then right block centre (m)
+//!     obs/object               (T, D)  the task's scene objects' states, in its order
 //!     actions                  (T, 4)  end-effector position target (m), gripper command
 //! mask/<target>         names of the demos with that target
 //! ```
@@ -31,7 +31,7 @@ use crate::settings::DatasetKeys;
 /// One demonstration, T control steps.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Demonstration {
-    /// Name of the target block (`block_left`, `block_right`).
+    /// Name of the target object (a scene body).
     pub target: String,
     /// The path mode of a scripted demo (`direct`, `wide`, ...); `None` for recorded ones.
     pub mode: Option<String>,
@@ -39,8 +39,8 @@ pub struct Demonstration {
     pub ee_position: Vec<Vec3>,
     /// (T,) gripper openings (m).
     pub gripper_opening: Vec<f64>,
-    /// (T, 2, 3) left and right block centres (m).
-    pub blocks: Vec<[Vec3; 2]>,
+    /// (T, D_obj) the scene objects' states ([`super::Observation::objects`]).
+    pub objects: Vec<Vec<f64>>,
     /// (T, 4) actions: end-effector position target (m), gripper command (−1 open, +1 closed).
     pub actions: Vec<[f64; 4]>,
 }
@@ -53,7 +53,7 @@ impl Demonstration {
             mode: mode.map(str::to_string),
             ee_position: Vec::new(),
             gripper_opening: Vec::new(),
-            blocks: Vec::new(),
+            objects: Vec::new(),
             actions: Vec::new(),
         }
     }
@@ -61,6 +61,14 @@ impl Demonstration {
     /// T, the number of control steps.
     pub fn steps(&self) -> usize {
         self.actions.len()
+    }
+
+    /// Appends what environment `env` of a batch observes and the action it is about to take.
+    pub fn push(&mut self, observation: &super::Observation, env: usize, action: super::Action) {
+        self.ee_position.push(observation.ee_position[env]);
+        self.gripper_opening.push(observation.gripper_opening[env]);
+        self.objects.push(observation.objects[env].clone());
+        self.actions.push(action);
     }
 }
 
@@ -95,8 +103,7 @@ pub fn write(path: &Path, dataset: &Dataset) -> Result<(), EngineError> {
             obs.set_item(&keys.ee_position, arrays::matrix(py, &demo.ee_position)?)?;
             let opening: Vec<[f64; 1]> = demo.gripper_opening.iter().map(|&g| [g]).collect();
             obs.set_item(&keys.gripper_opening, arrays::matrix(py, &opening)?)?;
-            let blocks: Vec<[f64; 6]> = demo.blocks.iter().map(flatten_blocks).collect();
-            obs.set_item(&keys.blocks, arrays::matrix(py, &blocks)?)?;
+            obs.set_item(&keys.objects, object_matrix(py, &demo.objects)?)?;
             let attrs = PyDict::new(py);
             attrs.set_item(&keys.target_attribute, &demo.target)?;
             if let Some(mode) = &demo.mode {
@@ -129,7 +136,7 @@ pub fn read(path: &Path, keys: &DatasetKeys) -> Result<Dataset, EngineError> {
         let obs_keys = PyDict::new(py);
         obs_keys.set_item("ee_position", (&keys.ee_position, 3))?;
         obs_keys.set_item("gripper_opening", (&keys.gripper_opening, 1))?;
-        obs_keys.set_item("blocks", (&keys.blocks, 6))?;
+        obs_keys.set_item("objects", (&keys.objects, None::<usize>))?;
         let result = import(py, "dataset_hdf5")?.call_method1(
             "read_dataset",
             (
@@ -149,7 +156,7 @@ pub fn read(path: &Path, keys: &DatasetKeys) -> Result<Dataset, EngineError> {
                 mode: item.get_item("mode")?.extract()?,
                 ee_position: Array::extract(&obs.get_item("ee_position")?)?,
                 gripper_opening: Array::extract(&obs.get_item("gripper_opening")?)?,
-                blocks: Array::extract(&obs.get_item("blocks")?)?,
+                objects: Array::extract(&obs.get_item("objects")?)?,
                 actions: Array::extract(&item.get_item("actions")?)?,
             });
         }
@@ -179,39 +186,41 @@ struct RawDemo {
     mode: Option<String>,
     ee_position: Array,
     gripper_opening: Array,
-    blocks: Array,
+    objects: Array,
     actions: Array,
 }
 
 impl RawDemo {
     fn convert(self, call: &str) -> Result<Demonstration, EngineError> {
         let steps = self.actions.shape.first().copied().unwrap_or(0);
-        let blocks: Vec<[f64; 6]> = self.blocks.expect_rows(call, steps)?;
+        let width = self.objects.shape.get(1).copied().unwrap_or(0);
+        let objects = self.objects.expect(call, &[steps, width])?;
         Ok(Demonstration {
             target: self.target,
             mode: self.mode,
             ee_position: self.ee_position.expect_rows(call, steps)?,
             gripper_opening: self.gripper_opening.expect(call, &[steps, 1])?,
-            blocks: blocks.iter().map(unflatten_blocks).collect(),
+            objects: match width {
+                0 => vec![Vec::new(); steps],
+                _ => objects.chunks(width).map(<[f64]>::to_vec).collect(),
+            },
             actions: self.actions.expect_rows(call, steps)?,
         })
     }
 }
 
-fn flatten_blocks(blocks: &[Vec3; 2]) -> [f64; 6] {
-    let [left, right] = blocks;
-    [left[0], left[1], left[2], right[0], right[1], right[2]]
+/// `(T, D)` rows as a float64 numpy matrix (`(T, 0)` when there are no objects).
+fn object_matrix<'py>(py: Python<'py>, rows: &[Vec<f64>]) -> PyResult<Bound<'py, PyAny>> {
+    let width = rows.first().map_or(0, Vec::len);
+    let flat: Vec<f64> = rows.iter().flatten().copied().collect();
+    arrays::reshaped(py, &flat, &[rows.len(), width])
 }
 
-fn unflatten_blocks(row: &[f64; 6]) -> [Vec3; 2] {
-    [[row[0], row[1], row[2]], [row[3], row[4], row[5]]]
-}
-
-/// The constants of `mujoco_sim.BlockReachSim`'s task-space controller, for a dataset's
+/// The constants of `mujoco_sim.SceneSim`'s task-space controller, for a dataset's
 /// `env_args`.
 pub fn controller_settings() -> Result<serde_json::Value, EngineError> {
-    with_python("mujoco_sim.BlockReachSim (controller constants)", |py| {
-        let class = import(py, "mujoco_sim")?.getattr("BlockReachSim")?;
+    with_python("mujoco_sim.SceneSim (controller constants)", |py| {
+        let class = import(py, "mujoco_sim")?.getattr("SceneSim")?;
         let mut settings = serde_json::Map::new();
         settings.insert(
             "kind".into(),

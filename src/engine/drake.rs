@@ -8,7 +8,7 @@ use pyo3::prelude::*;
 
 use super::arrays::{self, Array, into_rows};
 use super::interpreter::{import, with_python};
-use super::{EngineError, Jacobian, Joints, Vec3, mjcf};
+use super::{ARM_JOINTS, EngineError, Jacobian, Joints, Vec3, mjcf};
 
 /// A scene loaded into a Drake `MultibodyPlant` with its `SceneGraph`.
 pub struct DrakeArm {
@@ -51,12 +51,17 @@ impl SignedDistances {
 }
 
 impl DrakeArm {
-    /// Validates the MJCF (Drake would abort on some errors) and loads it into Drake.
-    pub fn load(scene: &Path) -> Result<Self, EngineError> {
+    /// Validates the MJCF (Drake would abort on some errors) and loads it into Drake; the
+    /// bodies `objects` (a task's scene objects) join the world side of the collision pairs.
+    pub fn load(scene: &Path, objects: &[String]) -> Result<Self, EngineError> {
         mjcf::validate(scene)?;
         let path = scene.to_string_lossy().into_owned();
         with_python("drake_kinematics.DrakeArm", |py| {
-            let arm = import(py, "drake_kinematics")?.call_method1("DrakeArm", (path,))?;
+            let arguments = pyo3::types::PyDict::new(py);
+            arguments.set_item("objects", objects.to_vec())?;
+            let arm = import(py, "drake_kinematics")?
+                .getattr("DrakeArm")?
+                .call((path,), Some(&arguments))?;
             let pair_names: Vec<String> = arm.call_method0("collision_pairs")?.extract()?;
             Ok(Self {
                 arm: arm.unbind(),
@@ -94,7 +99,7 @@ impl DrakeArm {
             pairs,
             distance: distance.expect(call, &[n, pairs])?,
             normal: into_rows(normal.expect(call, &[n, pairs, 3])?),
-            gradient: into_rows(gradient.expect(call, &[n, pairs, 7])?),
+            gradient: into_rows(gradient.expect(call, &[n, pairs, ARM_JOINTS])?),
         })
     }
 
@@ -107,14 +112,14 @@ impl DrakeArm {
         .expect_vector(call)
     }
 
-    /// Left and right block centres as the scene places them (m).
-    pub fn block_positions(&self) -> Result<[Vec3; 2], EngineError> {
-        let call = "drake_kinematics.DrakeArm.block_positions";
-        let rows = with_python(call, |py| {
-            Array::extract(&self.arm.bind(py).call_method0("block_positions")?)
-        })?
-        .expect_rows::<3>(call, 2)?;
-        Ok([rows[0], rows[1]])
+    /// The free objects' centres as the scene places them (m), in the order they were named.
+    pub fn object_positions(&self) -> Result<Vec<Vec3>, EngineError> {
+        let call = "drake_kinematics.DrakeArm.object_positions";
+        let array = with_python(call, |py| {
+            Array::extract(&self.arm.bind(py).call_method0("object_positions")?)
+        })?;
+        let rows = array.shape.first().copied().unwrap_or(0);
+        array.expect_rows::<3>(call, rows)
     }
 
     /// Lower and upper joint limits (rad).
@@ -135,7 +140,7 @@ pub(super) fn read_kinematics(
     n: usize,
 ) -> Result<Vec<EndEffectorKinematics>, EngineError> {
     let position: Vec<Vec3> = position.expect_rows(call, n)?;
-    let jacobian: Vec<[f64; 7]> = into_rows(jacobian.expect(call, &[n, 3, 7])?);
+    let jacobian: Vec<Joints> = into_rows(jacobian.expect(call, &[n, 3, ARM_JOINTS])?);
     Ok(position
         .into_iter()
         .zip(jacobian.chunks_exact(3))

@@ -69,6 +69,54 @@ pub fn validate_text(path: &Path, text: &str) -> Result<(), MjcfError> {
     Ok(())
 }
 
+/// The names of the scene's free bodies (a `<freejoint>` or `<joint type="free">` child), in
+/// document order: the movable objects a task like block reach finds in its scene. A free
+/// body without a name is an error naming its line.
+pub fn free_bodies(path: &Path) -> Result<Vec<String>, MjcfError> {
+    let text = std::fs::read_to_string(path).map_err(|source| MjcfError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    free_bodies_text(path, &text)
+}
+
+/// [`free_bodies`] of text already read; `path` is only used in messages.
+pub fn free_bodies_text(path: &Path, text: &str) -> Result<Vec<String>, MjcfError> {
+    let document = roxmltree::Document::parse(text).map_err(|error| MjcfError::Malformed {
+        path: path.to_path_buf(),
+        message: error.to_string(),
+    })?;
+    let is_free = |node: &roxmltree::Node<'_, '_>| {
+        node.tag_name().name() == "freejoint"
+            || (node.tag_name().name() == "joint" && node.attribute("type") == Some("free"))
+    };
+    let mut names = Vec::new();
+    for body in document
+        .descendants()
+        .filter(|node| node.tag_name().name() == "body")
+    {
+        if !body
+            .children()
+            .any(|child| child.is_element() && is_free(&child))
+        {
+            continue;
+        }
+        match body.attribute("name") {
+            Some(name) => names.push(name.to_string()),
+            None => {
+                return Err(MjcfError::Element {
+                    path: path.to_path_buf(),
+                    line: document.text_pos_at(body.range().start).row,
+                    element: "body".into(),
+                    name: String::new(),
+                    reason: "a free body needs a name: tasks refer to their objects by name".into(),
+                });
+            }
+        }
+    }
+    Ok(names)
+}
+
 /// What is wrong with one element, if anything.
 fn problem(node: &roxmltree::Node<'_, '_>) -> Option<String> {
     match node.tag_name().name() {
@@ -146,5 +194,19 @@ mod tests {
             <worldbody><body><inertial pos="0 0 0" mass="0.5" diaginertia="1 1 1"/>
             <geom type="capsule" size="0.05 0.1"/></body></worldbody></mujoco>"#;
         check(text).unwrap();
+    }
+
+    #[test]
+    fn free_bodies_are_listed_in_document_order() {
+        let text = r#"<mujoco><worldbody>
+            <body name="arm"><joint name="j" type="hinge"/></body>
+            <body name="b"><freejoint/></body>
+            <body name="a"><joint type="free"/></body>
+            </worldbody></mujoco>"#;
+        let names = free_bodies_text(Path::new("scene.xml"), text).unwrap();
+        assert_eq!(names, ["b", "a"]);
+        let unnamed = "<mujoco><worldbody>\n<body><freejoint/></body></worldbody></mujoco>";
+        let error = free_bodies_text(Path::new("scene.xml"), unnamed).unwrap_err();
+        assert!(error.to_string().contains("line 2"), "{error}");
     }
 }

@@ -25,8 +25,14 @@ pub use mjcf::MjcfError;
 pub use mujoco::{MujocoSim, Observation, SceneGeometry};
 
 /// Joint angles of the arm's 7 revolute joints (radians), `joint1..joint7`.
-pub type Joints = [f64; 7];
+/// The arm's joint count (the Franka Panda's chain).
+pub const ARM_JOINTS: usize = 7;
+pub type Joints = [f64; ARM_JOINTS];
+/// D_a of the controller's action: the end-effector position target (m) and the gripper
+/// command (−1 open, +1 closed).
+pub const ACTION_DIM: usize = 4;
+pub type Action = [f64; ACTION_DIM];
 /// A point or vector in the world frame (metres).
 pub type Vec3 = [f64; 3];
 /// A 3×7 translational Jacobian, row-major: `jacobian[row][joint]`.
-pub type Jacobian = [[f64; 7]; 3];
+pub type Jacobian = [[f64; ARM_JOINTS]; 3];

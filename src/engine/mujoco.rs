@@ -16,10 +16,15 @@ use super::drake::{EndEffectorKinematics, read_kinematics};
 use super::interpreter::{import, with_python};
 use super::{EngineError, Joints, Vec3, mjcf};
 
+/// The Python class behind [`MujocoSim`], as calls are named in errors.
+pub const SIM: &str = "mujoco_sim.SceneSim";
+
 /// A batch of N MuJoCo environments.
 pub struct MujocoSim {
     sim: Py<PyAny>,
     environments: usize,
+    /// Width of each scene object's state, in the order the objects were named.
+    object_widths: Vec<usize>,
 }
 
 /// What every environment shows after a reset or a step; each field has N entries.
@@ -29,8 +34,9 @@ pub struct Observation {
     pub ee_position: Vec<Vec3>,
     /// Distance between the fingers (m).
     pub gripper_opening: Vec<f64>,
-    /// Left and right block centres (m).
-    pub blocks: Vec<[Vec3; 2]>,
+    /// The task's scene objects' states, concatenated in the order they were named
+    /// (`(N, D_obj)`): a free body's centre (3, m), a hinge's or slide's position (1, rad or m).
+    pub objects: Vec<Vec<f64>>,
     /// Arm joint angles (rad).
     pub arm_joints: Vec<Joints>,
     /// Simulation time (s).
@@ -55,23 +61,34 @@ pub struct SceneGeometry {
 
 impl MujocoSim {
     /// Validates the MJCF and loads `environments` copies of it, controlled at `control_hz`,
-    /// with block positions jittered by up to ±`jitter_m` in x and y at each reset.
+    /// observing the bodies `objects` (a task's scene objects, in its order), the free ones
+    /// jittered by up to ±`jitter_m` in x and y at each reset.
     pub fn load(
         scene: &Path,
+        objects: &[String],
         environments: usize,
         control_hz: f64,
         jitter_m: f64,
     ) -> Result<Self, EngineError> {
         mjcf::validate(scene)?;
         let path = scene.to_string_lossy().into_owned();
-        with_python("mujoco_sim.BlockReachSim", |py| {
-            let sim = import(py, "mujoco_sim")?
-                .call_method1("BlockReachSim", (path, environments, control_hz, jitter_m))?;
+        with_python(SIM, |py| {
+            let sim = import(py, "mujoco_sim")?.call_method1(
+                "SceneSim",
+                (path, environments, control_hz, objects.to_vec(), jitter_m),
+            )?;
+            let object_widths = sim.call_method0("object_widths")?.extract()?;
             Ok(Self {
                 sim: sim.unbind(),
                 environments,
+                object_widths,
             })
         })
+    }
+
+    /// The width of each object's state, in the order the objects were named.
+    pub fn object_widths(&self) -> &[usize] {
+        &self.object_widths
     }
 
     /// N, the number of environments.
@@ -79,7 +96,7 @@ impl MujocoSim {
         self.environments
     }
 
-    /// Resets every environment to the home keyframe, blocks jittered by each one's seed.
+    /// Resets every environment to the home keyframe, free objects jittered by each one's seed.
     pub fn reset(&self, seeds: &[u64]) -> Result<Observation, EngineError> {
         self.check_batch("reset", seeds.len())?;
         self.call_observing("reset", |py| {
@@ -129,7 +146,7 @@ impl MujocoSim {
     /// scratch state: the environments are untouched). The counterpart of
     /// [`super::DrakeArm::fk_jacobian`].
     pub fn fk_jacobian(&self, q: &[Joints]) -> Result<Vec<EndEffectorKinematics>, EngineError> {
-        let call = "mujoco_sim.BlockReachSim.fk_jacobian";
+        let call = &format!("{SIM}.fk_jacobian");
         let [position, jacobian] = with_python(call, |py| {
             let sim = self.sim.bind(py);
             Array::unpack(&sim.call_method1("fk_jacobian", (arrays::matrix(py, q)?,))?)
@@ -137,9 +154,9 @@ impl MujocoSim {
         read_kinematics(call, position, jacobian, q.len())
     }
 
-    /// Every geom at configuration `q` (blocks at their keyframe poses), world frame.
+    /// Every geom at configuration `q` (the objects at their keyframe poses), world frame.
     pub fn scene_geometry(&self, q: &Joints) -> Result<Vec<SceneGeometry>, EngineError> {
-        let call = "mujoco_sim.BlockReachSim.scene_geometry";
+        let call = &format!("{SIM}.scene_geometry");
         let rows = with_python(call, |py| {
             let list = self
                 .sim
@@ -182,7 +199,7 @@ impl MujocoSim {
             Ok(())
         } else {
             Err(EngineError::Input {
-                call: format!("mujoco_sim.BlockReachSim.{call}"),
+                call: format!("{SIM}.{call}"),
                 message: format!("{length} entries for {} environments", self.environments),
             })
         }
@@ -195,7 +212,7 @@ impl MujocoSim {
         method: &str,
         arguments: impl for<'py> FnOnce(Python<'py>) -> PyResult<Bound<'py, PyAny>>,
     ) -> Result<Observation, EngineError> {
-        let call = format!("mujoco_sim.BlockReachSim.{method}");
+        let call = format!("{SIM}.{method}");
         let fields = with_python(&call, |py| {
             let arguments = arguments(py)?;
             let arguments = arguments.cast_into::<pyo3::types::PyTuple>()?;
@@ -210,21 +227,22 @@ impl MujocoSim {
             Ok([
                 field("ee_pos")?,
                 field("gripper_opening")?,
-                field("blocks")?,
+                field("objects")?,
                 field("qpos_arm")?,
                 field("time")?,
             ])
         })?;
         let n = self.environments;
-        let [ee, gripper, blocks, joints, time] = fields;
-        let blocks: Vec<[f64; 6]> = arrays::into_rows(blocks.expect(&call, &[n, 2, 3])?);
+        let [ee, gripper, objects, joints, time] = fields;
+        let width: usize = self.object_widths.iter().sum();
+        let objects = objects.expect(&call, &[n, width])?;
         Ok(Observation {
             ee_position: ee.expect_rows(&call, n)?,
             gripper_opening: gripper.expect(&call, &[n])?,
-            blocks: blocks
-                .into_iter()
-                .map(|b| [[b[0], b[1], b[2]], [b[3], b[4], b[5]]])
-                .collect(),
+            objects: match width {
+                0 => vec![Vec::new(); n],
+                _ => objects.chunks(width).map(<[f64]>::to_vec).collect(),
+            },
             arm_joints: joints.expect_rows(&call, n)?,
             time: time.expect(&call, &[n])?,
         })

@@ -1,20 +1,21 @@
 //! One episode, as a line of `rollouts/<arm>.jsonl` (DESIGN.md "Files a run writes"; field
 //! names are the interface: metres, seconds, world frame).
 
+use std::path::Path;
+
 use serde::{Deserialize, Serialize};
 
-use crate::demos::outcome::{Criteria, judge};
-use crate::demos::task::Target;
-use crate::engine::{Demonstration, Vec3};
-use crate::legibility::{ScoreNormalization, block_reach_score};
+use crate::files::write_atomic;
+
+use crate::engine::Vec3;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Episode {
     pub arm: String,
     pub seed: u64,
-    /// Name of the target block (`block_left`, `block_right`).
+    /// Name of the target object (a body of the scene).
     pub target: String,
-    /// Centres of the g* and g⁻ blocks at the start.
+    /// Centres of the g* and g⁻ blocks at the start (g⁻ the block nearest the target).
     pub goal: Vec3,
     pub opposing_goal: Vec3,
     /// One end-effector position per control step, from the first.
@@ -32,48 +33,43 @@ pub struct Episode {
     pub settings: serde_json::Value,
 }
 
-/// What an episode needs besides its recording.
-pub struct EpisodeContext<'a> {
-    pub arm: &'a str,
-    pub seed: u64,
-    pub control_dt: f64,
-    pub criteria: &'a Criteria,
-    /// τ_a of Eq. 8.
-    pub action_steps: usize,
-    pub normalization: Option<&'a ScoreNormalization>,
-    pub settings: serde_json::Value,
+/// A rollouts file that cannot be written or read back.
+#[derive(Debug, thiserror::Error)]
+pub enum EpisodeFileError {
+    #[error(transparent)]
+    Write(#[from] crate::files::WriteError),
+    #[error("{path}: {message}")]
+    Corrupt {
+        path: std::path::PathBuf,
+        message: String,
+    },
 }
 
-impl Episode {
-    /// Judges and scores a recorded rollout: success by the same rule as the demos (the target
-    /// lifted in time and held, the other block left alone), Eq. 8 until the lift.
-    pub fn from_recording(
-        recording: &Demonstration,
-        target: Target,
-        context: EpisodeContext<'_>,
-    ) -> Self {
-        let start = recording.blocks.first().copied().unwrap_or_default();
-        let success_step = judge(recording, target, context.criteria).ok();
-        let opposing_goal = start[target.other().index()];
-        let legibility_raw = block_reach_score(
-            &recording.ee_position,
-            opposing_goal,
-            success_step,
-            context.action_steps,
-        );
-        Self {
-            arm: context.arm.to_string(),
-            seed: context.seed,
-            target: target.name().to_string(),
-            goal: start[target.index()],
-            opposing_goal,
-            ee_path: recording.ee_position.clone(),
-            control_dt: context.control_dt,
-            success: success_step.is_some(),
-            success_step,
-            legibility_raw,
-            legibility: context.normalization.map(|n| n.normalize(legibility_raw)),
-            settings: context.settings,
-        }
+/// `rollouts/<arm>.jsonl`: one episode a line, written atomically.
+pub fn write_episodes(path: &Path, episodes: &[Episode]) -> Result<(), EpisodeFileError> {
+    let mut text = String::new();
+    for episode in episodes {
+        text += &serde_json::to_string(episode).map_err(|error| EpisodeFileError::Corrupt {
+            path: path.to_path_buf(),
+            message: error.to_string(),
+        })?;
+        text.push('\n');
     }
+    Ok(write_atomic(path, text.as_bytes())?)
+}
+
+/// Reads `rollouts/<arm>.jsonl` back.
+pub fn read_episodes(path: &Path) -> Result<Vec<Episode>, EpisodeFileError> {
+    let corrupt = |message: String| EpisodeFileError::Corrupt {
+        path: path.to_path_buf(),
+        message,
+    };
+    let text = std::fs::read_to_string(path).map_err(|error| corrupt(error.to_string()))?;
+    text.lines()
+        .enumerate()
+        .map(|(line, json)| {
+            serde_json::from_str(json)
+                .map_err(|error| corrupt(format!("line {}: {error}", line + 1)))
+        })
+        .collect()
 }

@@ -1,9 +1,11 @@
-//! Rollouts in MuJoCo and the record every arm's episodes share, so demos, the oracle and the
-//! learned policies are all scored by the same Eq. 8 code (`legibility::block_reach_score`).
+//! Rollouts in MuJoCo and the record every arm's episodes share: any [`crate::policy::Policy`]
+//! run in a batch of environments (`policy_rollout`), the episodes every arm faces
+//! (`schedule`), and the rollout line (`episode`). The task judges and scores each recording
+//! (block reach: `crate::tasks::block_reach::episode`), so demos, the oracle and the learned
+//! policies are all scored by the same code.
 
 pub mod episode;
-pub mod open_loop;
 pub mod policy_rollout;
 pub mod schedule;
 
-pub use episode::Episode;
+pub use episode::{Episode, EpisodeFileError, read_episodes, write_episodes};

@@ -3,31 +3,25 @@
 
 use indicatif::ProgressBar;
 
-use super::schedule::EpisodeSpec;
-use crate::demos::task::Target;
-use crate::diffusion::data::observation;
-use crate::engine::{Demonstration, EngineError, MujocoSim, Observation, Vec3};
-use crate::policy::{Goals, OBSERVATION_DIM, Policy};
+use super::schedule::{EpisodeSpec, Target};
+use crate::engine::{Action, Demonstration, EngineError, MujocoSim, Observation, Vec3};
+use crate::policy::{Goals, Policy};
 use crate::settings::Study;
 
-/// g* for an episode that reaches for `target` with blocks `blocks` at the start: the final
-/// observation of a demo that lifted it — the end effector at the lift pose, the gripper closed
-/// on the block (`closed_opening_m`, the demos' mean), that block lifted, the other at rest.
-pub fn goal_observation(
-    blocks: &[Vec3; 2],
-    target: Target,
-    study: &Study,
-    closed_opening_m: f64,
-) -> [f64; OBSERVATION_DIM] {
-    let lifted = study.demos.grasp_height_m + study.demos.lift_height_m;
-    let mut moved = *blocks;
-    moved[target.index()][2] += study.demos.lift_height_m;
-    let block = blocks[target.index()];
-    observation(
-        [block[0], block[1], block[2] + lifted],
-        closed_opening_m,
-        &moved,
-    )
+/// A rollout that broke off: the simulator or the policy failed.
+#[derive(Debug, thiserror::Error)]
+pub enum RolloutError {
+    #[error(transparent)]
+    Engine(#[from] EngineError),
+    #[error(transparent)]
+    Policy(#[from] crate::policy::PolicyError),
+}
+
+/// What the task gives a rollout: an episode's target name, and its goal observations
+/// `[g*, g⁻]` (D_o each) from the observation of its environment `env` at reset.
+pub struct RolloutGoals<'a> {
+    pub target_name: &'a dyn Fn(Target) -> String,
+    pub goals: &'a dyn Fn(&Observation, usize, Target) -> [Vec<f64>; 2],
 }
 
 /// Runs `policy` in one environment per episode of `specs` (`sim` has exactly that many) and
@@ -35,39 +29,25 @@ pub fn goal_observation(
 pub fn rollout_policy(
     sim: &MujocoSim,
     policy: &mut dyn Policy,
+    task: &RolloutGoals<'_>,
     specs: &[EpisodeSpec],
     study: &Study,
-    closed_opening_m: f64,
     progress: &ProgressBar,
-) -> Result<Vec<Demonstration>, EngineError> {
+) -> Result<Vec<Demonstration>, RolloutError> {
     let n = specs.len();
     let seeds: Vec<u64> = specs.iter().map(|spec| spec.seed).collect();
     let mut observation = sim.reset(&seeds)?;
-    let targets: Vec<_> = (0..n)
+    let (targets, opposing): (Vec<Vec<f64>>, Vec<Vec<f64>>) = (0..n)
         .map(|env| {
-            goal_observation(
-                &observation.blocks[env],
-                specs[env].target,
-                study,
-                closed_opening_m,
-            )
+            let [target, opposing] = (task.goals)(&observation, env, specs[env].target);
+            (target, opposing)
         })
-        .collect();
-    let opposing: Vec<_> = (0..n)
-        .map(|env| {
-            goal_observation(
-                &observation.blocks[env],
-                specs[env].target.other(),
-                study,
-                closed_opening_m,
-            )
-        })
-        .collect();
+        .unzip();
     let mut recordings: Vec<Demonstration> = specs
         .iter()
-        .map(|spec| Demonstration::empty(spec.target.name(), None))
+        .map(|spec| Demonstration::empty(&(task.target_name)(spec.target), None))
         .collect();
-    let mut history: Vec<Vec<[f64; OBSERVATION_DIM]>> = vec![Vec::new(); n];
+    let mut history: Vec<Vec<Vec<f64>>> = vec![Vec::new(); n];
     let steps = study.scene.max_steps();
     progress.set_length(steps as u64);
     let mut step = 0;
@@ -75,7 +55,7 @@ pub fn rollout_policy(
         for (env, past) in history.iter_mut().enumerate() {
             past.push(observed(&observation, env));
         }
-        let windows: Vec<Vec<[f64; OBSERVATION_DIM]>> = history
+        let windows: Vec<Vec<Vec<f64>>> = history
             .iter()
             .map(|past| window(past, policy.observation_steps()))
             .collect();
@@ -95,9 +75,9 @@ pub fn rollout_policy(
                     past.push(observed(&observation, env));
                 }
             }
-            let actions: Vec<[f64; 4]> = chunk.iter().map(|actions| actions[offset]).collect();
+            let actions: Vec<Action> = chunk.iter().map(|actions| actions[offset]).collect();
             for (env, recording) in recordings.iter_mut().enumerate() {
-                crate::demos::record::push_row(recording, &observation, env, actions[env]);
+                recording.push(&observation, env, actions[env]);
             }
             let positions: Vec<Vec3> = actions.iter().map(|a| [a[0], a[1], a[2]]).collect();
             let grippers: Vec<f64> = actions.iter().map(|a| a[3]).collect();
@@ -109,21 +89,21 @@ pub fn rollout_policy(
     Ok(recordings)
 }
 
-fn observed(observation: &Observation, env: usize) -> [f64; OBSERVATION_DIM] {
+fn observed(observation: &Observation, env: usize) -> Vec<f64> {
     crate::diffusion::data::observation(
         observation.ee_position[env],
         observation.gripper_opening[env],
-        &observation.blocks[env],
+        &observation.objects[env],
     )
 }
 
 /// The last `steps` observations, oldest first, the first repeated before the start (as
 /// Diffusion Policy pads its windows).
-fn window(past: &[[f64; OBSERVATION_DIM]], steps: usize) -> Vec<[f64; OBSERVATION_DIM]> {
+fn window(past: &[Vec<f64>], steps: usize) -> Vec<Vec<f64>> {
     (0..steps)
         .map(|i| {
             let back = steps - 1 - i;
-            past[past.len().saturating_sub(1 + back)]
+            past[past.len().saturating_sub(1 + back)].clone()
         })
         .collect()
 }
@@ -134,8 +114,8 @@ mod tests {
 
     #[test]
     fn windows_pad_with_the_first_observation() {
-        let past = [[1.0; 10], [2.0; 10], [3.0; 10]];
-        assert_eq!(window(&past[..1], 2), vec![[1.0; 10], [1.0; 10]]);
-        assert_eq!(window(&past, 2), vec![[2.0; 10], [3.0; 10]]);
+        let past = [vec![1.0; 10], vec![2.0; 10], vec![3.0; 10]];
+        assert_eq!(window(&past[..1], 2), vec![vec![1.0; 10], vec![1.0; 10]]);
+        assert_eq!(window(&past, 2), vec![vec![2.0; 10], vec![3.0; 10]]);
     }
 }

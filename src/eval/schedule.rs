@@ -1,12 +1,20 @@
 //! Which episodes every arm runs: episode i resets MuJoCo with seed `first_seed + i` and
-//! reaches for a target drawn from a generator seeded with that seed, so all arms face the same
-//! targets and the same block jitter.
+//! reaches for the target the task draws from that seed (block reach:
+//! `Blocks::episode_target`), so all arms face the same targets and the same jitter.
 
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
-
-use crate::demos::task::Target;
 use crate::settings::EvaluationSettings;
+
+/// One of the targets a task's episodes draw, by index in the task's list (block reach: a
+/// block of the scene).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Target(pub usize);
+
+impl Target {
+    /// Its index in the task's list.
+    pub fn index(self) -> usize {
+        self.0
+    }
+}
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct EpisodeSpec {
@@ -14,15 +22,17 @@ pub struct EpisodeSpec {
     pub target: Target,
 }
 
-/// The study's episodes, in seed order.
-pub fn episode_specs(settings: &EvaluationSettings) -> Vec<EpisodeSpec> {
+/// The study's episodes, in seed order, each target drawn by `draw` from its seed.
+pub fn episode_specs(
+    settings: &EvaluationSettings,
+    draw: impl Fn(u64) -> Target,
+) -> Vec<EpisodeSpec> {
     (0..settings.seeds as u64)
         .map(|i| {
             let seed = settings.first_seed + i;
-            let left = ChaCha8Rng::seed_from_u64(seed).random_bool(0.5);
             EpisodeSpec {
                 seed,
-                target: if left { Target::Left } else { Target::Right },
+                target: draw(seed),
             }
         })
         .collect()
@@ -37,18 +47,12 @@ pub fn seeds_for(specs: &[EpisodeSpec], target: Target) -> Vec<u64> {
         .collect()
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn fifty_seeds_reach_for_both_blocks_repeatably() {
-        let settings = EvaluationSettings::default();
-        let specs = episode_specs(&settings);
-        assert_eq!(specs, episode_specs(&settings));
-        assert_eq!(specs.len(), 50);
-        let left = seeds_for(&specs, Target::Left).len();
-        assert!((15..=35).contains(&left), "{left} of 50 reach left");
-        assert_eq!(specs[3].seed, 3);
-    }
+/// One generator per episode, ChaCha8 seeded with its seed: the same for every arm, so learned
+/// arms differ only by their settings, and an episode's draws not by its batch mates.
+pub fn episode_rngs(specs: &[EpisodeSpec]) -> Vec<rand_chacha::ChaCha8Rng> {
+    use rand::SeedableRng;
+    specs
+        .iter()
+        .map(|spec| rand_chacha::ChaCha8Rng::seed_from_u64(spec.seed))
+        .collect()
 }

@@ -3,7 +3,7 @@
 //! (each waypoint warm-started from the previous one, with a pull toward the home posture in
 //! the null space so the hand keeps its home orientation).
 
-use crate::engine::{DrakeArm, EngineError, Joints, Vec3};
+use crate::engine::{ARM_JOINTS, DrakeArm, EngineError, Jacobian, Joints, Vec3};
 use crate::legibility::straight_line_path;
 
 /// Damping λ² of the least-squares step (m²): small, so the posture pull leaves no residual
@@ -35,7 +35,7 @@ pub fn inverse_kinematics(
                 break;
             }
             let step = damped_least_squares(&kinematics.jacobian, &error, &start, &q);
-            for joint in 0..7 {
+            for joint in 0..ARM_JOINTS {
                 q[joint] = (q[joint] + step[joint]).clamp(lower[joint], upper[joint]);
             }
         }
@@ -60,16 +60,13 @@ pub fn predictable_trajectory(
 }
 
 /// Δq = Jᵀ (J Jᵀ + λ² I)⁻¹ e + (I − J⁺J) k (q_home − q), with J⁺ the damped pseudo-inverse.
-fn damped_least_squares(
-    jacobian: &[[f64; 7]; 3],
-    error: &Vec3,
-    home: &Joints,
-    q: &Joints,
-) -> Joints {
+fn damped_least_squares(jacobian: &Jacobian, error: &Vec3, home: &Joints, q: &Joints) -> Joints {
     let mut jjt = [[0.0; 3]; 3];
     for (r, row) in jjt.iter_mut().enumerate() {
         for (c, entry) in row.iter_mut().enumerate() {
-            *entry = (0..7).map(|j| jacobian[r][j] * jacobian[c][j]).sum::<f64>()
+            *entry = (0..ARM_JOINTS)
+                .map(|j| jacobian[r][j] * jacobian[c][j])
+                .sum::<f64>()
                 + if r == c { DAMPING } else { 0.0 };
         }
     }
@@ -77,8 +74,12 @@ fn damped_least_squares(
     // y = (J Jᵀ + λ²I)⁻¹ (e − J p) and Δq = p + Jᵀ y with p the posture pull: the same as the
     // formula above, computed without forming J⁺J.
     let pull: Joints = std::array::from_fn(|j| POSTURE_GAIN * (home[j] - q[j]));
-    let residual: Vec3 =
-        std::array::from_fn(|r| error[r] - (0..7).map(|j| jacobian[r][j] * pull[j]).sum::<f64>());
+    let residual: Vec3 = std::array::from_fn(|r| {
+        error[r]
+            - (0..ARM_JOINTS)
+                .map(|j| jacobian[r][j] * pull[j])
+                .sum::<f64>()
+    });
     let y: Vec3 = std::array::from_fn(|r| (0..3).map(|c| inverse[r][c] * residual[c]).sum());
     std::array::from_fn(|j| pull[j] + (0..3).map(|r| jacobian[r][j] * y[r]).sum::<f64>())
 }

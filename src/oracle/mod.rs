@@ -14,8 +14,7 @@ pub mod plan;
 pub mod problem;
 pub mod qp;
 pub mod reference;
-pub mod run;
 
 pub use crate::settings::OracleSettings;
 pub use outcome::{PlanOutcome, PlanStatus};
-pub use plan::{BLOCK_NAMES, Plan, plan_reach, pregrasp};
+pub use plan::{OracleError, Plan, plan_reach, pregrasp};

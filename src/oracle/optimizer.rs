@@ -29,7 +29,7 @@ use std::time::Instant;
 use super::outcome::{IterationRecord, PlanOutcome, PlanStatus};
 use super::problem::{Evaluation, LegibleReach};
 use super::qp::{CscMatrix, QpProblem, QpSettings, QpSolver, QpStatus, chomp_metric};
-use crate::engine::{EngineError, Joints};
+use crate::engine::{ARM_JOINTS, EngineError, Joints};
 use crate::settings::OracleSettings;
 
 /// Weight κ of the home-posture pull (1/rad²).
@@ -55,7 +55,7 @@ pub fn optimize(
 ) -> Result<PlanOutcome, EngineError> {
     let started = Instant::now();
     let steps = initial.len() - 1;
-    let metric = chomp_metric(steps, 7, settings.metric);
+    let metric = chomp_metric(steps, ARM_JOINTS, settings.metric);
     let mut solver = QpSolver::new(settings.qp_solver, QpSettings::default());
     let mut trajectory = initial;
     let mut evaluation = problem.evaluate(&trajectory)?;
@@ -302,7 +302,7 @@ fn apply_step(trajectory: &[Joints], step: &[f64]) -> Vec<Joints> {
             if t == 0 {
                 *q
             } else {
-                std::array::from_fn(|j| q[j] + step[(t - 1) * 7 + j])
+                std::array::from_fn(|j| q[j] + step[(t - 1) * ARM_JOINTS + j])
             }
         })
         .collect()
@@ -326,7 +326,7 @@ pub fn posture_term(home: &Joints, trajectory: &[Joints]) -> f64 {
     0.5 * POSTURE_WEIGHT
         * trajectory[1..]
             .iter()
-            .flat_map(|q| (0..7).map(move |j| (q[j] - home[j]).powi(2)))
+            .flat_map(|q| (0..ARM_JOINTS).map(move |j| (q[j] - home[j]).powi(2)))
             .sum::<f64>()
 }
 
@@ -342,8 +342,8 @@ pub fn step_problem(
     step_cost: f64,
 ) -> QpProblem {
     let steps = trajectory.len() - 1;
-    let n = steps * 7;
-    let index = |t: usize, j: usize| (t - 1) * 7 + j;
+    let n = steps * ARM_JOINTS;
+    let index = |t: usize, j: usize| (t - 1) * ARM_JOINTS + j;
 
     // P = η A + κ I (upper triangle).
     let (mut rows, mut cols, mut values) = (Vec::new(), Vec::new(), Vec::new());
@@ -361,7 +361,7 @@ pub fn step_problem(
 
     let mut q = vec![0.0; n];
     for t in 1..=steps {
-        for j in 0..7 {
+        for j in 0..ARM_JOINTS {
             q[index(t, j)] = -evaluation.legibility_gradient[t][j]
                 + POSTURE_WEIGHT * (trajectory[t][j] - home[j]);
         }
@@ -370,7 +370,7 @@ pub fn step_problem(
     // Endpoint: J_T Δ_T = −(x(q_T) − G*).
     let (mut rows, mut cols, mut values) = (Vec::new(), Vec::new(), Vec::new());
     for axis in 0..3 {
-        for j in 0..7 {
+        for j in 0..ARM_JOINTS {
             rows.push(axis);
             cols.push(index(steps, j));
             values.push(evaluation.endpoint_jacobian[axis][j]);
@@ -383,7 +383,7 @@ pub fn step_problem(
     let (mut rows, mut cols, mut values) = (Vec::new(), Vec::new(), Vec::new());
     let mut b_ineq = vec![problem.budget - evaluation.cost];
     for t in 1..=steps {
-        for j in 0..7 {
+        for j in 0..ARM_JOINTS {
             rows.push(0);
             cols.push(index(t, j));
             values.push(evaluation.cost_gradient[t][j]);
@@ -397,7 +397,7 @@ pub fn step_problem(
                 continue;
             }
             let row = b_ineq.len();
-            for j in 0..7 {
+            for j in 0..ARM_JOINTS {
                 rows.push(row);
                 cols.push(index(t, j));
                 values.push(-distances.gradient[k][j]);
@@ -411,7 +411,7 @@ pub fn step_problem(
     let mut lower = vec![0.0; n];
     let mut upper = vec![0.0; n];
     for t in 1..=steps {
-        for j in 0..7 {
+        for j in 0..ARM_JOINTS {
             let q = trajectory[t][j];
             lower[index(t, j)] = (problem.lower[j] - q).max(-s).min(0.0);
             upper[index(t, j)] = (problem.upper[j] - q).min(s).max(0.0);

@@ -1,4 +1,4 @@
-//! A legible reach planned end to end: goals from the blocks, the predictable motion as the
+//! A legible reach planned end to end: goals from the task (block reach: above its blocks), the predictable motion as the
 //! first iterate, the optimizer, and the plan file `legible plan` writes (DESIGN.md).
 
 use std::collections::BTreeMap;
@@ -13,9 +13,6 @@ use super::problem::LegibleReach;
 use crate::engine::{DrakeArm, EngineError, Vec3};
 use crate::legibility::{ObserverModel, legibility, predictability_cost};
 use crate::settings::OracleSettings;
-
-/// The two blocks' names, in the order of the goal list.
-pub const BLOCK_NAMES: [&str; 2] = ["left", "right"];
 
 /// The pre-grasp pose above a block centre: the goal the observer reasons about.
 pub fn pregrasp(block: Vec3, height_m: f64) -> Vec3 {
@@ -34,26 +31,33 @@ pub struct Plan {
     pub outcome: PlanOutcome,
 }
 
-/// Plans the most legible reach to `goals[target]`, the goals being the blocks' pre-grasp
-/// poses (see [`pregrasp`]).
+/// Why no plan could be made (an infeasible or unreachable plan is a [`PlanStatus`], not this).
+#[derive(Debug, thiserror::Error)]
+pub enum OracleError {
+    #[error(transparent)]
+    Engine(#[from] EngineError),
+    /// Settings `validate` refuses, each `oracle.<key>: <why>`.
+    #[error("invalid oracle settings: {}", .0.join("; "))]
+    Settings(Vec<String>),
+}
+
+/// Plans the most legible reach to `goals[target]` among `goals` (any number; block reach's
+/// are its blocks' pre-grasp poses, see [`pregrasp`]), the observer's priors uniform.
 pub fn plan_reach(
     arm: &Arc<DrakeArm>,
-    goals: [Vec3; 2],
+    goals: &[Vec3],
     target: usize,
     settings: &OracleSettings,
-) -> Result<Plan, EngineError> {
+) -> Result<Plan, OracleError> {
     let mut problems = Vec::new();
     settings.validate(&mut crate::settings::Problems::new(&mut problems));
     if !problems.is_empty() {
-        let message = problems
-            .iter()
-            .map(|p| format!("oracle.{}: {}", p.key, p.message))
-            .collect::<Vec<_>>()
-            .join("; ");
-        return Err(EngineError::Input {
-            call: "plan".into(),
-            message,
-        });
+        return Err(OracleError::Settings(
+            problems
+                .iter()
+                .map(|p| format!("oracle.{}: {}", p.key, p.message))
+                .collect(),
+        ));
     }
     let home = arm.home()?;
     let (lower, upper) = arm.joint_limits()?;
@@ -153,7 +157,7 @@ fn unplanned(
 pub struct PlanFile<'a> {
     pub target: &'a str,
     pub goals: BTreeMap<&'a str, Vec3>,
-    pub joint_path: &'a [[f64; 7]],
+    pub joint_path: &'a [crate::engine::Joints],
     pub ee_path: &'a [Vec3],
     pub duration: f64,
     pub observer_rationality: f64,
@@ -171,12 +175,13 @@ pub struct PlanFile<'a> {
 }
 
 impl Plan {
-    pub fn file(&self) -> PlanFile<'_> {
+    /// The plan file, `goal_names` naming the goals in order.
+    pub fn file<'a>(&'a self, goal_names: &'a [String]) -> PlanFile<'a> {
         PlanFile {
-            target: BLOCK_NAMES[self.target],
-            goals: BLOCK_NAMES
+            target: &goal_names[self.target],
+            goals: goal_names
                 .iter()
-                .copied()
+                .map(String::as_str)
                 .zip(self.goals.iter().copied())
                 .collect(),
             joint_path: &self.outcome.joint_path,

@@ -14,7 +14,7 @@
 
 use std::sync::Arc;
 
-use crate::engine::{DrakeArm, EngineError, Joints, SignedDistances, Vec3};
+use crate::engine::{ARM_JOINTS, DrakeArm, EngineError, Jacobian, Joints, SignedDistances, Vec3};
 use crate::legibility::{
     ObserverModel, chain_through_jacobians, legibility, legibility_gradient, predictability_cost,
     predictability_cost_gradient,
@@ -48,7 +48,7 @@ pub struct Evaluation {
     pub cost_gradient: Vec<Joints>,
     /// x(q_T) − G* (m) and ∂x(q_T)/∂q_T (3 × 7).
     pub endpoint_error: Vec3,
-    pub endpoint_jacobian: [[f64; 7]; 3],
+    pub endpoint_jacobian: Jacobian,
     /// φ, n and ∂φ/∂q of every pair at every waypoint, `(T + 1, P)`.
     pub distances: SignedDistances,
 }
@@ -86,7 +86,7 @@ impl LegibleReach {
         let kinematics = self.arm.fk_jacobian(trajectory)?;
         let distances = self.arm.signed_distances(trajectory)?;
         let ee_path: Vec<Vec3> = kinematics.iter().map(|k| k.position).collect();
-        let jacobians: Vec<[[f64; 7]; 3]> = kinematics.iter().map(|k| k.jacobian).collect();
+        let jacobians: Vec<Jacobian> = kinematics.iter().map(|k| k.jacobian).collect();
         let legibility_ee = legibility_gradient(
             &self.observer,
             &self.goals,
@@ -119,7 +119,9 @@ impl LegibleReach {
     pub fn violations(&self, trajectory: &[Joints], evaluation: &Evaluation) -> Violations {
         let joint_limits_rad = trajectory
             .iter()
-            .flat_map(|q| (0..7).map(move |j| (self.lower[j] - q[j]).max(q[j] - self.upper[j])))
+            .flat_map(|q| {
+                (0..ARM_JOINTS).map(move |j| (self.lower[j] - q[j]).max(q[j] - self.upper[j]))
+            })
             .fold(0.0, f64::max);
         let collision_m = evaluation
             .distances

@@ -14,12 +14,15 @@ use std::sync::Arc;
 use super::optimizer::{POSTURE_WEIGHT, posture_term};
 use super::problem::LegibleReach;
 use crate::engine::drake_nlp::{NlpEvaluation, NlpProblem, NlpResult, solve_nlp};
-use crate::engine::{EngineError, Joints};
+use crate::engine::{ARM_JOINTS, EngineError, Joints};
 
 /// The trajectory from z, with `start` as waypoint 0.
 fn trajectory_of(start: &Joints, z: &[f64]) -> Vec<Joints> {
     std::iter::once(*start)
-        .chain(z.chunks_exact(7).map(|q| std::array::from_fn(|j| q[j])))
+        .chain(
+            z.chunks_exact(ARM_JOINTS)
+                .map(|q| std::array::from_fn(|j| q[j])),
+        )
         .collect()
 }
 
@@ -31,14 +34,14 @@ fn evaluate(
 ) -> Result<NlpEvaluation, EngineError> {
     let trajectory = trajectory_of(home, z);
     let steps = trajectory.len() - 1;
-    let n = steps * 7;
+    let n = steps * ARM_JOINTS;
     let evaluation = problem.evaluate(&trajectory)?;
     let pairs = evaluation.distances.pairs;
     let m = 1 + 3 + steps * pairs;
     let mut gradient = vec![0.0; n];
     for t in 1..=steps {
-        for j in 0..7 {
-            gradient[(t - 1) * 7 + j] = -evaluation.legibility_gradient[t][j]
+        for j in 0..ARM_JOINTS {
+            gradient[(t - 1) * ARM_JOINTS + j] = -evaluation.legibility_gradient[t][j]
                 + POSTURE_WEIGHT * (trajectory[t][j] - home[j]);
         }
     }
@@ -46,15 +49,16 @@ fn evaluate(
     let mut jacobian = vec![0.0; m * n];
     g.push(evaluation.cost - problem.budget);
     for t in 1..=steps {
-        for j in 0..7 {
-            jacobian[(t - 1) * 7 + j] = evaluation.cost_gradient[t][j];
+        for j in 0..ARM_JOINTS {
+            jacobian[(t - 1) * ARM_JOINTS + j] = evaluation.cost_gradient[t][j];
         }
     }
     for axis in 0..3 {
         g.push(evaluation.endpoint_error[axis]);
         let row = 1 + axis;
-        for j in 0..7 {
-            jacobian[row * n + (steps - 1) * 7 + j] = evaluation.endpoint_jacobian[axis][j];
+        for j in 0..ARM_JOINTS {
+            jacobian[row * n + (steps - 1) * ARM_JOINTS + j] =
+                evaluation.endpoint_jacobian[axis][j];
         }
     }
     for t in 1..=steps {
@@ -62,8 +66,8 @@ fn evaluate(
             let k = t * pairs + pair;
             let row = g.len();
             g.push(evaluation.distances.distance[k] - problem.collision_margin_m);
-            for j in 0..7 {
-                jacobian[row * n + (t - 1) * 7 + j] = evaluation.distances.gradient[k][j];
+            for j in 0..ARM_JOINTS {
+                jacobian[row * n + (t - 1) * ARM_JOINTS + j] = evaluation.distances.gradient[k][j];
             }
         }
     }

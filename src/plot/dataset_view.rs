@@ -6,27 +6,19 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::geometry::{View, convex_hull, equal_aspect_bounds, surface_points};
-use super::scene_view::{LEFT_BLOCK, RIGHT_BLOCK};
+use super::scene_view::{NO_OBJECT, named_colour, object_colour};
 use super::{FONT, Figure};
 use crate::engine::{Demonstration, SceneGeometry};
 
-const OTHER: RGBColor = RGBColor(90, 90, 100);
 const SIZE: (u32, u32) = (900, 800);
 
 pub struct DatasetView<'a> {
     pub demos: &'a [Demonstration],
-    /// The scene; its geoms named `block_*` are drawn.
+    /// The scene; the geoms of its objects are drawn.
     pub geometry: &'a [SceneGeometry],
+    /// The task's objects (the demos' targets), coloured by `object_colour`.
+    pub objects: &'a [String],
     pub title: String,
-}
-
-/// The colour of a block or of the demos reaching for it, by the block's name.
-fn colour_of(name: &str) -> RGBColor {
-    match name {
-        name if name.contains("block_left") => LEFT_BLOCK,
-        name if name.contains("block_right") => RIGHT_BLOCK,
-        _ => OTHER,
-    }
 }
 
 /// An axis label in metres, two decimals, without a minus sign on zero.
@@ -51,10 +43,10 @@ impl Figure for DatasetView<'_> {
         let blocks: Vec<(Vec<(f64, f64)>, RGBColor)> = self
             .geometry
             .iter()
-            .filter(|geom| geom.name.starts_with("block_"))
-            .map(|geom| {
+            .filter_map(|geom| {
+                let colour = named_colour(self.objects, &geom.name)?;
                 let outline = surface_points(geom).into_iter().map(|p| view.project(p));
-                (convex_hull(outline.collect()), colour_of(&geom.name))
+                Some((convex_hull(outline.collect()), colour))
             })
             .collect();
         let paths: Vec<(Vec<(f64, f64)>, RGBColor)> = self
@@ -62,7 +54,10 @@ impl Figure for DatasetView<'_> {
             .iter()
             .map(|demo| {
                 let path = demo.ee_position.iter().map(|p| view.project(*p)).collect();
-                (path, colour_of(&demo.target))
+                (
+                    path,
+                    named_colour(self.objects, &demo.target).unwrap_or(NO_OBJECT),
+                )
             })
             .collect();
         let points = blocks
@@ -106,8 +101,13 @@ impl Figure for DatasetView<'_> {
                 )))
                 .map_err(text)?;
         }
-        for (name, colour) in [("block_left", LEFT_BLOCK), ("block_right", RIGHT_BLOCK)] {
-            let count = self.demos.iter().filter(|demo| demo.target == name).count();
+        for (index, name) in self.objects.iter().enumerate() {
+            let colour = object_colour(index);
+            let count = self
+                .demos
+                .iter()
+                .filter(|demo| demo.target == *name)
+                .count();
             chart
                 .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
                 .map_err(text)?

@@ -1,10 +1,10 @@
 //! `plan.png|svg`: the optimized end-effector path beside the predictable one, from above and
-//! from the side, with both blocks and the goals the observer weighs.
+//! from the side, with the blocks and the goals the observer weighs.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::scene_view::{LEFT_BLOCK, RIGHT_BLOCK};
+use super::scene_view::object_colour;
 use super::{FONT, Figure};
 use crate::engine::Vec3;
 
@@ -14,8 +14,8 @@ const BLOCK_SIZE_M: f64 = 0.05;
 pub struct PlanView<'a> {
     pub optimized: &'a [Vec3],
     pub predictable: &'a [Vec3],
-    /// Left and right block centres.
-    pub blocks: [Vec3; 2],
+    /// The blocks' centres, in the task's order.
+    pub blocks: &'a [Vec3],
     /// Index of the target block.
     pub target: usize,
     pub title: String,
@@ -64,7 +64,7 @@ impl Figure for PlanView<'_> {
                 .draw()
                 .map_err(text)?;
             for (index, block) in self.blocks.iter().enumerate() {
-                let colour = if index == 0 { LEFT_BLOCK } else { RIGHT_BLOCK };
+                let colour = object_colour(index);
                 let half = BLOCK_SIZE_M / 2.0;
                 let (cx, cy) = (block[0], block[vertical]);
                 chart
@@ -76,11 +76,7 @@ impl Figure for PlanView<'_> {
                     )))
                     .map_err(text)?;
             }
-            let target_colour = if self.target == 0 {
-                LEFT_BLOCK
-            } else {
-                RIGHT_BLOCK
-            };
+            let target_colour = object_colour(self.target);
             let project =
                 |path: &[Vec3]| path.iter().map(|p| (p[0], p[vertical])).collect::<Vec<_>>();
             chart

@@ -6,7 +6,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::geometry::equal_aspect_bounds;
-use super::scene_view::{LEFT_BLOCK, RIGHT_BLOCK};
+use super::scene_view::{NO_OBJECT, named_colour, object_colour};
 use super::{FONT, Figure};
 use crate::engine::Vec3;
 
@@ -16,17 +16,12 @@ const BLOCK_SIZE_M: f64 = 0.05;
 const PANEL: (u32, u32) = (520, 480);
 /// Panels per row.
 const COLUMNS: usize = 3;
-const OTHER: RGBColor = RGBColor(90, 90, 100);
 /// The overlaid plan: dark, so it reads over either target's colour.
 const PLAN: RGBColor = RGBColor(20, 20, 20);
 
-/// The colour of the paths reaching for the block named `target`.
-pub fn target_colour(target: &str) -> RGBColor {
-    match target {
-        name if name.contains("block_left") => LEFT_BLOCK,
-        name if name.contains("block_right") => RIGHT_BLOCK,
-        _ => OTHER,
-    }
+/// The colour of the paths reaching for the object named `target`, one of `objects`.
+pub fn target_colour(objects: &[String], target: &str) -> RGBColor {
+    named_colour(objects, target).unwrap_or(NO_OBJECT)
 }
 
 /// One panel: its title and its paths (T × 3 each) with their colours.
@@ -37,8 +32,8 @@ pub struct PathPanel<'a> {
 
 pub struct RolloutsView<'a> {
     pub panels: Vec<PathPanel<'a>>,
-    /// Left and right block centres.
-    pub blocks: [Vec3; 2],
+    /// The blocks' centres, in the task's order (coloured by `object_colour`).
+    pub blocks: &'a [Vec3],
     /// Drawn dashed on every panel (the oracle's plan per target), with their colours.
     pub overlays: Vec<(&'a [Vec3], RGBColor)>,
     pub title: String,
@@ -94,7 +89,8 @@ impl Figure for RolloutsView<'_> {
                 .light_line_style(WHITE.mix(0.0))
                 .draw()
                 .map_err(text)?;
-            for (block, colour) in self.blocks.iter().zip([LEFT_BLOCK, RIGHT_BLOCK]) {
+            for (index, block) in self.blocks.iter().enumerate() {
+                let colour = object_colour(index);
                 let (x, y) = (block[0], block[1]);
                 let square = [(x - half, y - half), (x + half, y + half)];
                 chart

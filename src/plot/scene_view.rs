@@ -1,5 +1,5 @@
 //! A scene drawn to scale from above or from the side: every geom's projected outline, the
-//! arm at the configuration the geometry was taken at, blocks coloured by side.
+//! arm at the configuration the geometry was taken at, the task's objects each in its colour.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -8,15 +8,44 @@ use super::geometry::{View, convex_hull, equal_aspect_bounds, surface_points};
 use super::{FONT, Figure};
 use crate::engine::SceneGeometry;
 
-/// Colour of the left block in every figure (the right one is [`RIGHT_BLOCK`]).
-pub const LEFT_BLOCK: RGBColor = RGBColor(214, 39, 40);
-pub const RIGHT_BLOCK: RGBColor = RGBColor(31, 119, 180);
-const ARM: RGBColor = RGBColor(90, 90, 100);
+/// The colours of the scene's objects in every figure, by their index in the task's list
+/// (block reach: its first block red, its second blue); more objects reuse them in turn.
+const OBJECT_COLOURS: [RGBColor; 5] = [
+    RGBColor(214, 39, 40),
+    RGBColor(31, 119, 180),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+];
+/// Paths and shapes of no object of the task.
+pub const NO_OBJECT: RGBColor = RGBColor(90, 90, 100);
+const ARM: RGBColor = NO_OBJECT;
 const TABLE: RGBColor = RGBColor(205, 180, 140);
+
+/// The colour of the task's `index`-th object.
+pub fn object_colour(index: usize) -> RGBColor {
+    OBJECT_COLOURS[index % OBJECT_COLOURS.len()]
+}
+
+/// The colour of the object `name` names (an object's name, or a geom named after it), if it
+/// is one of `objects`.
+pub fn named_colour(objects: &[String], name: &str) -> Option<RGBColor> {
+    objects
+        .iter()
+        .position(|object| object == name)
+        .or_else(|| {
+            objects
+                .iter()
+                .position(|object| name.contains(object.as_str()))
+        })
+        .map(object_colour)
+}
 
 /// One view of a scene.
 pub struct SceneView<'a> {
     pub geometry: &'a [SceneGeometry],
+    /// The task's objects, coloured by [`object_colour`].
+    pub objects: &'a [String],
     pub view: View,
     pub title: String,
 }
@@ -25,7 +54,7 @@ pub struct SceneView<'a> {
 type Outline = (Vec<(f64, f64)>, RGBColor, f64);
 
 /// Outlines in the view plane, far to near.
-fn outlines(geometry: &[SceneGeometry], view: View) -> Vec<Outline> {
+fn outlines(geometry: &[SceneGeometry], objects: &[String], view: View) -> Vec<Outline> {
     let mut shapes: Vec<(f64, Outline)> = geometry
         .iter()
         .filter_map(|geom| {
@@ -39,8 +68,9 @@ fn outlines(geometry: &[SceneGeometry], view: View) -> Vec<Outline> {
                 .fold(f64::MIN, f64::max);
             let hull = convex_hull(points.iter().map(|p| view.project(*p)).collect());
             let (colour, opacity) = match geom.name.as_str() {
-                name if name.contains("block_left") => (LEFT_BLOCK, 1.0),
-                name if name.contains("block_right") => (RIGHT_BLOCK, 1.0),
+                name if named_colour(objects, name).is_some() => {
+                    (named_colour(objects, name).expect("just found"), 1.0)
+                }
                 name if name.contains("table") => (TABLE, 1.0),
                 _ if geom.collides => (ARM, 0.55),
                 _ => (ARM, 0.25),
@@ -60,7 +90,7 @@ impl Figure for SceneView<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
         let text = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
         root.fill(&WHITE).map_err(text)?;
-        let shapes = outlines(self.geometry, self.view);
+        let shapes = outlines(self.geometry, self.objects, self.view);
         // Plot area ≈ figure minus margins and label areas.
         let points = shapes.iter().flat_map(|(hull, _, _)| hull.iter().copied());
         let (x_range, y_range) = equal_aspect_bounds(points, 900.0 - 100.0, 700.0 - 100.0);

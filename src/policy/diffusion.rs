@@ -5,10 +5,12 @@
 
 use rand_chacha::ChaCha8Rng;
 
-use super::{ACTION_DIM, Goals, OBSERVATION_DIM, Policy};
+use super::{Goals, Policy, PolicyError};
+use crate::arms::{Arm, Source};
 use crate::diffusion::guidance::Noise;
 use crate::diffusion::{Guidance, Sampler, TrainedModel};
-use crate::engine::EngineError;
+use crate::engine::Action;
+use crate::settings::Study;
 
 /// w, α, γ of the paper (Eq. 6, 7).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -61,10 +63,9 @@ impl Policy for GuidedDiffusion<'_> {
 
     fn act(
         &mut self,
-        observations: &[Vec<[f64; OBSERVATION_DIM]>],
+        observations: &[Vec<Vec<f64>>],
         goals: &Goals<'_>,
-    ) -> Result<Vec<Vec<[f64; ACTION_DIM]>>, EngineError> {
-        let torch = |error: crate::diffusion::DiffusionError| EngineError::Torch(error.to_string());
+    ) -> Result<Vec<Vec<Action>>, PolicyError> {
         let flat: Vec<f64> = observations.iter().flatten().flatten().copied().collect();
         let target: Vec<f64> = goals.target.iter().flatten().copied().collect();
         let opposing: Vec<f64> = goals.opposing.iter().flatten().copied().collect();
@@ -72,17 +73,14 @@ impl Policy for GuidedDiffusion<'_> {
             weight: self.weight,
             alpha: self.schedule.alpha,
         };
-        let chunk = self
-            .model
-            .sample(
-                &flat,
-                &target,
-                Some(&opposing),
-                guidance,
-                self.sampler,
-                Noise::PerRow(&mut self.rngs),
-            )
-            .map_err(torch)?;
+        let chunk = self.model.sample(
+            &flat,
+            &target,
+            Some(&opposing),
+            guidance,
+            self.sampler,
+            Noise::PerRow(&mut self.rngs),
+        )?;
         // Eq. 7: decay once per executed chunk.
         self.weight *= self.schedule.gamma;
         let (steps, executed) = (self.model.observation_steps(), self.model.action_steps());
@@ -109,5 +107,49 @@ impl Policy for GuidedDiffusion<'_> {
             "scheduler": sampler,
             "diffusion_steps": self.model.meta().training.diffusion_steps,
         })
+    }
+}
+
+/// A learned arm: the trained network sampled with one guidance schedule and sampler.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LearnedArm<'a> {
+    /// The `arm` field of its episodes.
+    pub name: &'a str,
+    pub schedule: GuidanceSchedule,
+    pub sampler: Sampler,
+}
+
+impl<'a> LearnedArm<'a> {
+    /// `arm` as `study` runs it: unguided (Diffusion Policy) is w = 0 (one conditioning, no
+    /// decay), guided the study's `[guidance]`.
+    pub fn of_study(study: &Study, arm: &'a Arm) -> Self {
+        let guidance = &study.guidance;
+        let guided = matches!(arm.source, Source::Diffusion { guided: true });
+        let schedule = if guided {
+            GuidanceSchedule {
+                w: guidance.w,
+                alpha: guidance.alpha,
+                gamma: guidance.gamma,
+            }
+        } else {
+            GuidanceSchedule {
+                w: 0.0,
+                alpha: guidance.alpha,
+                gamma: 1.0,
+            }
+        };
+        Self {
+            name: arm.name,
+            schedule,
+            sampler: sampler_of(guidance.ddim_steps),
+        }
+    }
+}
+
+/// The sampler of `ddim_steps` (0: DDPM over every training step; k: DDIM with k steps).
+pub fn sampler_of(ddim_steps: usize) -> Sampler {
+    match ddim_steps {
+        0 => Sampler::Ddpm,
+        steps => Sampler::Ddim { steps },
     }
 }

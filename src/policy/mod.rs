@@ -3,18 +3,25 @@
 //! (B, τ_a, D_a)`). A new arm implements [`Policy`]; `eval::policy_rollout` runs any of them.
 
 pub mod diffusion;
+pub mod method;
 
-use crate::engine::EngineError;
+use crate::engine::Action;
 
-pub use diffusion::{GuidanceSchedule, GuidedDiffusion};
+/// An arm that could not act.
+#[derive(Debug, thiserror::Error)]
+pub enum PolicyError {
+    #[error(transparent)]
+    Diffusion(#[from] crate::diffusion::DiffusionError),
+}
 
-/// D_o and D_a of the block-reach task (see `diffusion::data`).
-pub use crate::diffusion::data::{ACTION_DIM, OBSERVATION_DIM};
+pub use diffusion::{GuidanceSchedule, GuidedDiffusion, LearnedArm, sampler_of};
+pub use method::{LearnedMethod, MethodError, TrainedMethod, method_of};
 
-/// The goals of a batch: g* and g⁻ per environment, each a final observation (D_o).
+/// The goals of a batch: g* and g⁻ per environment, each a final observation (D_o, the task's
+/// `crate::tasks::Task::observation_dim`).
 pub struct Goals<'a> {
-    pub target: &'a [[f64; OBSERVATION_DIM]],
-    pub opposing: &'a [[f64; OBSERVATION_DIM]],
+    pub target: &'a [Vec<f64>],
+    pub opposing: &'a [Vec<f64>],
 }
 
 /// An arm that acts in chunks.
@@ -23,12 +30,13 @@ pub trait Policy {
     fn name(&self) -> &str;
     /// τ_s: how many recent observations each call sees.
     fn observation_steps(&self) -> usize;
-    /// The next actions `(B, τ_a, D_a)` for observation windows `(B, τ_s, D_o)`, oldest first.
+    /// The next actions `(B, τ_a, D_a)` for observation windows `(B, τ_s, D_o)`, oldest first
+    /// (D_o and D_a the task's).
     fn act(
         &mut self,
-        observations: &[Vec<[f64; OBSERVATION_DIM]>],
+        observations: &[Vec<Vec<f64>>],
         goals: &Goals<'_>,
-    ) -> Result<Vec<Vec<[f64; ACTION_DIM]>>, EngineError>;
+    ) -> Result<Vec<Vec<Action>>, PolicyError>;
     /// Its settings, as written to each episode.
     fn settings(&self) -> serde_json::Value;
 }

@@ -22,11 +22,7 @@ use statrs::statistics::{Data, OrderStatistics};
 
 use super::distance::{densify, discrete_frechet};
 use super::results::Results;
-use super::{
-    C_BET, DATASET, DATASET_BEST, DIFFUSION_POLICY, IBC, LEGIBILITY_DIFFUSER, ORACLE,
-    display_order, is_learned,
-};
-use crate::demos::Target;
+use super::{DATASET, display_order, is_learned};
 use crate::engine::{Demonstration, Vec3};
 use crate::eval::Episode;
 use crate::legibility::{ObserverModel, goal_probability_series};
@@ -53,14 +49,16 @@ pub struct FigureInputs<'a> {
     pub results: &'a Results,
     /// The training demonstrations, with their target names.
     pub demos: &'a [Demonstration],
-    /// Target name (`block_left`, `block_right`, as in `Episode::target`) → the oracle's
-    /// planned end-effector path, (T + 1) × 3, ending at the target's pre-grasp pose.
+    /// Target name (a scene object, as in `Episode::target`) → the oracle's planned
+    /// end-effector path, (T + 1) × 3, ending at the target's pre-grasp pose.
     pub oracle_paths: &'a BTreeMap<String, Vec<Vec3>>,
-    /// Nominal left and right block centres (m).
-    pub blocks: [Vec3; 2],
+    /// The task's objects (the targets), in its order: their colours.
+    pub objects: &'a [String],
+    /// Their nominal centres (m), in the same order.
+    pub blocks: &'a [Vec3],
     /// The control step (s): dt of the observer model.
     pub control_dt: f64,
-    /// The observer (λ, one prior per goal: left block, right block).
+    /// The observer (λ, one prior per goal: g* and g⁻).
     pub observer: &'a ObserverModel,
     /// Height of the pre-grasp pose above a block centre (m): the observer's goals.
     pub pregrasp_height_m: f64,
@@ -70,7 +68,7 @@ pub struct FigureInputs<'a> {
 /// returns the paths written. Figures without data (no learned arm or no oracle plan for
 /// `learned_vs_optimized`, no arms for the others) are skipped.
 pub fn write_figures(out_dir: &Path, inputs: &FigureInputs<'_>) -> Result<Vec<PathBuf>, PlotError> {
-    let folder = out_dir.join("figures");
+    let folder = crate::run_dir::RunDir::new(out_dir).figures();
     let mut written = Vec::new();
     let rollouts = rollouts_view(inputs);
     if !rollouts.panels.is_empty() {
@@ -94,19 +92,11 @@ pub fn write_figures(out_dir: &Path, inputs: &FigureInputs<'_>) -> Result<Vec<Pa
     Ok(written)
 }
 
-/// The colour of an arm in every figure but `rollouts` (where colour means the target);
-/// red and blue are left to the blocks.
+/// The colour of an arm in every figure but `rollouts` (where colour means the target): the
+/// registry's (`crate::arms`).
 pub fn arm_colour(arm: &str) -> RGBColor {
-    match arm {
-        ORACLE => RGBColor(40, 40, 40),
-        LEGIBILITY_DIFFUSER => RGBColor(44, 160, 44),
-        DIFFUSION_POLICY => RGBColor(255, 127, 14),
-        DATASET_BEST => RGBColor(148, 103, 189),
-        DATASET => RGBColor(127, 127, 127),
-        IBC => RGBColor(140, 86, 75),
-        C_BET => RGBColor(227, 119, 194),
-        _ => RGBColor(188, 189, 34),
-    }
+    let (r, g, b) = crate::arms::arm(arm).map_or(crate::arms::UNKNOWN_COLOUR, |arm| arm.colour);
+    RGBColor(r, g, b)
 }
 
 /// `ee_path[0..=success_step]`, or the whole path without a lift.
@@ -152,24 +142,26 @@ pub fn distance_to_plan(
 }
 
 /// P(g* | ξ_{0→t}) of `episode` for t = 0..T−1 over its path up to the lift (T + 1 points),
-/// the goals the pre-grasp poses over the left and right blocks at the start; `None` for an
-/// unknown target or a path of fewer than 2 points.
+/// the two goals the pre-grasp poses over the g* and g⁻ blocks at the start, in the order of
+/// `objects` when g* is its first object, else g⁻ first; `None` for a target not in `objects`
+/// or a path of fewer than 2 points.
 pub fn target_belief(
     episode: &Episode,
+    objects: &[String],
     observer: &ObserverModel,
     control_dt: f64,
     pregrasp_height_m: f64,
 ) -> Option<Vec<f64>> {
-    let target = Target::from_name(&episode.target)?;
+    let index = objects.iter().position(|name| *name == episode.target)?;
     let path = path_until_lift(episode);
     if path.len() < 2 {
         return None;
     }
-    let mut blocks = [episode.goal; 2];
-    blocks[target.other().index()] = episode.opposing_goal;
-    let goals = blocks.map(|block| pregrasp(block, pregrasp_height_m));
+    let slot = index.min(1);
+    let mut goals = vec![pregrasp(episode.opposing_goal, pregrasp_height_m)];
+    goals.insert(slot, pregrasp(episode.goal, pregrasp_height_m));
     let series = goal_probability_series(observer, &goals, path, control_dt);
-    Some(series.iter().map(|row| row[target.index()]).collect())
+    Some(series.iter().map(|row| row[slot]).collect())
 }
 
 /// `series` (values at t = 0..T−1 of a path of T steps) at the fractions `k / samples`,
@@ -199,7 +191,12 @@ fn rollouts_view<'a>(inputs: &FigureInputs<'a>) -> RolloutsView<'a> {
                 title: format!("{arm} ({successes}/{} lifted)", episodes.len()),
                 paths: episodes
                     .iter()
-                    .map(|episode| (episode.ee_path.as_slice(), target_colour(&episode.target)))
+                    .map(|episode| {
+                        (
+                            episode.ee_path.as_slice(),
+                            target_colour(inputs.objects, &episode.target),
+                        )
+                    })
                     .collect(),
             }
         })
@@ -210,7 +207,12 @@ fn rollouts_view<'a>(inputs: &FigureInputs<'a>) -> RolloutsView<'a> {
             paths: inputs
                 .demos
                 .iter()
-                .map(|demo| (demo.ee_position.as_slice(), target_colour(&demo.target)))
+                .map(|demo| {
+                    (
+                        demo.ee_position.as_slice(),
+                        target_colour(inputs.objects, &demo.target),
+                    )
+                })
                 .collect(),
         });
     }
@@ -220,7 +222,7 @@ fn rollouts_view<'a>(inputs: &FigureInputs<'a>) -> RolloutsView<'a> {
         overlays: inputs
             .oracle_paths
             .iter()
-            .map(|(target, path)| (path.as_slice(), target_colour(target)))
+            .map(|(target, path)| (path.as_slice(), target_colour(inputs.objects, target)))
             .collect(),
         title: "Block reach rollouts from above (dashed: the oracle's plan)".into(),
     }
@@ -293,6 +295,7 @@ fn observer_view(inputs: &FigureInputs<'_>, folder: &Path) -> Result<BandView, P
                 .filter_map(|episode| {
                     target_belief(
                         episode,
+                        inputs.objects,
                         inputs.observer,
                         inputs.control_dt,
                         inputs.pregrasp_height_m,

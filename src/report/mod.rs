@@ -11,9 +11,9 @@
 //!   corresponds to.
 //! - [`tables`]: `tables/table1_legibility.{md,tex}` and `tables/table2_success.{md,tex}`.
 //!
-//! Arms are keyed by name (the `arm` of `rollouts/<arm>.jsonl`); the names this stage knows are
-//! the constants below. The dataset's own scores enter as the arm [`DATASET`]: one episode per
-//! demonstration, scored by the same Eq. 8 code (`Episode::from_recording`).
+//! Arms are keyed by name (the `arm` of `rollouts/<arm>.jsonl`), as the registry
+//! (`crate::arms`) names them. The dataset's own scores enter as the arm [`DATASET`]: one episode per
+//! demonstration, scored by the same Eq. 8 code (`tasks::block_reach::episode`).
 
 pub mod distance;
 pub mod figures;
@@ -27,46 +27,12 @@ pub use figures::{FigureInputs, write_figures};
 pub use results::{ArmResult, Results, TTestRow, compute_results, write_results};
 pub use tables::write_tables;
 
-/// The legibility optimizer (no counterpart in the paper).
-pub const ORACLE: &str = "oracle";
-/// The guided diffusion policy (the paper's method).
-pub const LEGIBILITY_DIFFUSER: &str = "legibility-diffuser";
-/// The same network without guidance (w = 0).
-pub const DIFFUSION_POLICY: &str = "diffusion-policy";
-/// A replay of the most legible demo (the paper's "Classical Legibility (Oracle)").
-pub const DATASET_BEST: &str = "dataset-best";
-/// The demonstrations themselves, scored as episodes (the paper's "Dataset" row).
-pub const DATASET: &str = "dataset";
-/// Later arms behind the same `Policy` trait (the paper's other baselines).
-pub const IBC: &str = "ibc";
-pub const C_BET: &str = "c-bet";
+pub use crate::arms::{
+    C_BET, DATASET, DATASET_BEST, DIFFUSION_POLICY, IBC, LEGIBILITY_DIFFUSER, ORACLE, display_order,
+};
 
 /// Whether `arm` was learned from the demonstrations (what `learned_vs_optimized` compares
-/// with the oracle): every arm but the oracle, the demo replay and the dataset itself.
+/// with the oracle): as the registry says, and any arm it does not know (a sweep's, say).
 pub fn is_learned(arm: &str) -> bool {
-    ![ORACLE, DATASET_BEST, DATASET].contains(&arm)
-}
-
-/// `arms` in reading order: the paper's rows first (IBC, c-BeT, Diffusion Policy, Legibility
-/// Diffuser, the demo replay, the dataset), then the optimizer, then any other arm by name.
-pub fn display_order<'a>(arms: impl IntoIterator<Item = &'a str>) -> Vec<&'a str> {
-    const ORDER: [&str; 7] = [
-        IBC,
-        C_BET,
-        DIFFUSION_POLICY,
-        LEGIBILITY_DIFFUSER,
-        DATASET_BEST,
-        DATASET,
-        ORACLE,
-    ];
-    let rank = |arm: &str| {
-        ORDER
-            .iter()
-            .position(|known| *known == arm)
-            .unwrap_or(ORDER.len())
-    };
-    let mut arms: Vec<&str> = arms.into_iter().collect();
-    arms.sort_by(|a, b| rank(a).cmp(&rank(b)).then(a.cmp(b)));
-    arms.dedup();
-    arms
+    crate::arms::arm(arm).is_none_or(|known| known.is_learned())
 }

@@ -41,8 +41,10 @@ pub fn publish(
             written.push(target);
         }
     }
-    let read =
-        |name: &str| std::fs::read_to_string(run_dir.join("tables").join(name)).unwrap_or_default();
+    let read = |name: &str| {
+        std::fs::read_to_string(crate::run_dir::RunDir::new(run_dir).tables().join(name))
+            .unwrap_or_default()
+    };
     let readme = repository.join("paper").join("README.md");
     write_atomic(
         &readme,

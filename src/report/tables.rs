@@ -12,7 +12,7 @@ use crate::files::{self, WriteError};
 
 /// Writes both tables, Markdown and LaTeX, under `out_dir/tables/`; returns the four paths.
 pub fn write_tables(out_dir: &Path, results: &Results) -> Result<Vec<PathBuf>, WriteError> {
-    let folder = out_dir.join("tables");
+    let folder = crate::run_dir::RunDir::new(out_dir).tables();
     let mut written = Vec::new();
     for (name, table) in [
         ("table1_legibility", legibility_table(results)),

@@ -4,7 +4,7 @@
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use crate::engine::{DrakeArm, EngineError, Joints, MujocoSim};
+use crate::engine::{ARM_JOINTS, DrakeArm, EngineError, Joints, MujocoSim};
 
 /// Largest deviations between the two engines over `configurations` random configurations.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -56,7 +56,7 @@ pub fn compare_engines(
         for axis in 0..3 {
             let position = (d.position[axis] - m.position[axis]).abs();
             agreement.max_position_error = agreement.max_position_error.max(position);
-            for joint in 0..7 {
+            for joint in 0..ARM_JOINTS {
                 let entry = (d.jacobian[axis][joint] - m.jacobian[axis][joint]).abs();
                 agreement.max_jacobian_error = agreement.max_jacobian_error.max(entry);
             }

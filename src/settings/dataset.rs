@@ -12,14 +12,16 @@ pub struct DatasetKeys {
     pub ee_position: String,
     /// `obs/<key>`: gripper opening, (T, 1) (m).
     pub gripper_opening: String,
-    /// `obs/<key>`: both block positions, left then right, (T, 6) (m).
-    pub blocks: String,
+    /// `obs/<key>`: the task's scene objects' states in its order, (T, D_obj) (block reach:
+    /// each block's centre, m). Also read as `blocks`, its name before tasks.
+    #[serde(alias = "blocks")]
+    pub objects: String,
     /// `<key>`: actions, end-effector position target and gripper command, (T, 4).
     pub actions: String,
     /// The attribute of `data/demo_N` naming its target block.
     pub target_attribute: String,
     /// For demos without that attribute: `mask/<name>` groups listing the demos of each target
-    /// (the name is the target).
+    /// (the name is the target); empty: the task's objects.
     pub target_masks: Vec<String>,
 }
 
@@ -28,20 +30,29 @@ impl Default for DatasetKeys {
         Self {
             ee_position: "robot0_eef_pos".into(),
             gripper_opening: "robot0_gripper_qpos".into(),
-            blocks: "object".into(),
+            objects: "object".into(),
             actions: "actions".into(),
             target_attribute: "target".into(),
-            target_masks: vec!["block_left".into(), "block_right".into()],
+            target_masks: Vec::new(),
         }
     }
 }
 
 impl DatasetKeys {
+    /// These keys, the masks defaulting to the names `objects` (the task's).
+    pub fn with_masks_of(&self, objects: &[String]) -> Self {
+        let mut keys = self.clone();
+        if keys.target_masks.is_empty() {
+            keys.target_masks = objects.to_vec();
+        }
+        keys
+    }
+
     pub fn validate(&self, problems: &mut Problems) {
         for (key, value) in [
             ("ee_position", &self.ee_position),
             ("gripper_opening", &self.gripper_opening),
-            ("blocks", &self.blocks),
+            ("objects", &self.objects),
             ("actions", &self.actions),
             ("target_attribute", &self.target_attribute),
         ] {

@@ -28,7 +28,7 @@ pub use evaluation::EvaluationSettings;
 pub use guidance::GuidanceSettings;
 pub use oracle::{FiniteDifference, OracleSettings, QpBackend};
 pub use problems::{Problem, Problems};
-pub use scene::SceneSettings;
+pub use scene::{SceneSettings, TASKS};
 pub use score::ScoreSettings;
 pub use sweep::{FAMILIES, SweepSettings};
 pub use training::TrainingSettings;

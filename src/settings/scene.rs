@@ -4,16 +4,22 @@ use std::path::PathBuf;
 
 use super::Problems;
 
+/// The tasks a study file may name in `[scene] task` (`crate::tasks` builds each).
+pub const TASKS: [&str; 1] = ["block_reach"];
+
 /// The scene and its episode settings.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SceneSettings {
+    /// The task (one of [`TASKS`]): `block_reach` when left out.
+    pub task: String,
     /// The MJCF file, relative to the study file (resolved to a full path on load).
     pub mjcf: PathBuf,
     /// Control rate (Hz): one end-effector target per control step; the rate demos are
     /// recorded at and policies act at.
     pub control_hz: f64,
-    /// Block positions are jittered by up to ± this in x and y at each reset (m).
+    /// The free objects (block reach's blocks) are jittered by up to ± this in x and y at each
+    /// reset (m).
     pub jitter_m: f64,
     /// Episode time limit (s): a lift after it is a failure.
     pub t_max_s: f64,
@@ -24,6 +30,7 @@ pub struct SceneSettings {
 impl Default for SceneSettings {
     fn default() -> Self {
         Self {
+            task: "block_reach".into(),
             mjcf: PathBuf::from("scenes/block_reach.xml"),
             control_hz: 20.0,
             jitter_m: 0.02,
@@ -57,6 +64,16 @@ impl SceneSettings {
             problems.invalid(
                 "jitter_m",
                 format!("must be below {MAX_JITTER_M} m, or the blocks can overlap"),
+            );
+        }
+        if !TASKS.contains(&self.task.as_str()) {
+            problems.invalid(
+                "task",
+                format!(
+                    "{:?} is not a task; the tasks are {}",
+                    self.task,
+                    TASKS.join(", ")
+                ),
             );
         }
         if self.mjcf.as_os_str().is_empty() {

@@ -8,5 +8,7 @@
 pub mod summary;
 pub mod welch;
 
-pub use summary::{Summary, bootstrap_mean_ci95, mean, sample_std, success_rate, summarize};
+pub use summary::{
+    Summary, bootstrap_mean_ci95, mean, median, sample_std, success_rate, summarize,
+};
 pub use welch::{TTest, welch_t_test};

@@ -20,6 +20,19 @@ pub fn mean(values: &[f64]) -> Option<f64> {
     (!values.is_empty()).then(|| values.mean())
 }
 
+/// The median: the middle value, or the mean of the middle two for an even count; `None` for
+/// no values.
+pub fn median(values: &[f64]) -> Option<f64> {
+    let mut sorted = values.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let n = sorted.len();
+    match n {
+        0 => None,
+        _ if n % 2 == 1 => Some(sorted[n / 2]),
+        _ => Some(0.5 * (sorted[n / 2 - 1] + sorted[n / 2])),
+    }
+}
+
 /// The sample standard deviation, √(Σ (v − mean)² / (n − 1)); `None` for n < 2.
 pub fn sample_std(values: &[f64]) -> Option<f64> {
     (values.len() >= 2).then(|| values.std_dev())
@@ -77,6 +90,13 @@ mod tests {
 
     fn uniform_sample(rng: &mut ChaCha8Rng, n: usize) -> Vec<f64> {
         (0..n).map(|_| rng.random::<f64>()).collect()
+    }
+
+    #[test]
+    fn the_median_of_an_even_count_is_the_mean_of_the_middle_two() {
+        assert_eq!(median(&[3.0, 1.0, 2.0]), Some(2.0));
+        assert_eq!(median(&[4.0, 1.0, 2.0, 3.0]), Some(2.5));
+        assert_eq!(median(&[]), None);
     }
 
     #[test]

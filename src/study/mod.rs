@@ -13,16 +13,19 @@ use std::time::Instant;
 
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 
-use self::stage::{Stage, key_of};
+use self::stage::{Stage, StageKeys};
+use crate::arms::Source;
 use crate::demos::DemosError;
-use crate::demos::task::Target;
-use crate::engine::Vec3;
-use crate::engine::{EngineError, dataset};
-use crate::eval::Episode;
+use crate::engine::EngineError;
+use crate::eval::schedule::episode_rngs;
+use crate::eval::{Episode, EpisodeFileError, read_episodes, write_episodes};
 use crate::files::{WriteError, write_atomic};
-use crate::legibility::{ObserverModel, ScoreNormalization};
+use crate::legibility::ObserverModel;
+use crate::policy::{TrainedMethod, method_of};
 use crate::report::{FigureInputs, compute_results, write_figures, write_results, write_tables};
+use crate::run_dir::RunDir;
 use crate::settings::{SettingsError, Study};
+use crate::tasks::{Normalization, Task, TaskError};
 
 /// A study that could not run to the end.
 #[derive(Debug, thiserror::Error)]
@@ -36,9 +39,20 @@ pub enum StudyError {
     #[error(transparent)]
     Write(#[from] WriteError),
     #[error(transparent)]
-    Plan(#[from] crate::oracle::run::PlanError),
-    #[error(transparent)]
     Plot(#[from] crate::plot::PlotError),
+    #[error(transparent)]
+    Task(#[from] TaskError),
+    #[error(transparent)]
+    Episodes(#[from] EpisodeFileError),
+    #[error(transparent)]
+    Diffusion(#[from] crate::diffusion::DiffusionError),
+    #[error("checkpoint {path}: {source}")]
+    Checkpoint {
+        path: PathBuf,
+        source: crate::policy::MethodError,
+    },
+    #[error(transparent)]
+    Method(#[from] crate::policy::MethodError),
     #[error("{path}: {message}")]
     Corrupt { path: PathBuf, message: String },
 }
@@ -106,19 +120,16 @@ pub fn default_run_dir(name: &str, quick: bool) -> PathBuf {
         .join(if quick { "quick" } else { "full" })
 }
 
-/// The key of the scene: its settings and the MJCF file's content, not its path (the same
-/// scene moved elsewhere is the same scene; an edited MJCF reruns everything).
-pub fn scene_key(study: &Study) -> Result<String, StudyError> {
+/// The keys of the study's stages ([`StageKeys`]): the scene by its settings and the MJCF
+/// file's content, not its path (the same scene moved elsewhere is the same scene; an edited
+/// MJCF reruns everything).
+pub fn stage_keys(study: &Study) -> Result<StageKeys, StudyError> {
     let scene_text =
         std::fs::read_to_string(&study.scene.mjcf).map_err(|error| StudyError::Corrupt {
             path: study.scene.mjcf.clone(),
             message: format!("cannot read the scene: {error}"),
         })?;
-    let scene_settings = crate::settings::SceneSettings {
-        mjcf: PathBuf::new(),
-        ..study.scene.clone()
-    };
-    Ok(key_of(&(&scene_settings, scene_text)))
+    Ok(StageKeys::of(study, &scene_text))
 }
 
 /// Runs the study at `path`.
@@ -133,7 +144,7 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
         source,
     })?;
     write_atomic(
-        &run_dir.join("config.toml"),
+        &RunDir::new(&run_dir).config(),
         resolved_config(&study).as_bytes(),
     )?;
 
@@ -142,7 +153,7 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
         bars.set_draw_target(indicatif::ProgressDrawTarget::hidden());
     }
     let overall = bars.add(
-        ProgressBar::new(arms::STAGES.len() as u64)
+        ProgressBar::new(arms::stage_count() as u64)
             .with_style(style("study {bar:30} {pos}/{len} stages {elapsed} {msg}")),
     );
     let mut run = StudyRun {
@@ -152,11 +163,12 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
         reused: Vec::new(),
     };
 
-    let scene_key = scene_key(&study)?;
+    let keys = stage_keys(&study)?;
+    let task = Task::of_study(&study)?;
 
     // Demonstrations.
-    let demos_key = key_of(&(&scene_key, &study.demos));
-    let dataset_path = run_dir.join("dataset.hdf5");
+    let demos_key = keys.demos.clone();
+    let dataset_path = RunDir::new(&run_dir).dataset();
     let demos_stage = Stage::new(
         &run_dir,
         "demos",
@@ -167,125 +179,134 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
         let bar = bars.add(ProgressBar::new(0).with_style(style(
             "  demos {bar:30} {pos}/{len} {elapsed} (eta {eta}) {msg}",
         )));
-        crate::demos::run(&study, &run_dir, &bar)?;
+        task.record_demos(&study, &run_dir, &bar)?;
         Ok(())
     })?;
-    let dataset = dataset::read(&dataset_path, &study.dataset)?;
-    let (dataset_episodes, normalization) = arms::dataset_episodes(&dataset.demos, &study)?;
+    let dataset = task.read_dataset(&dataset_path, &study.dataset)?;
+    let (dataset_episodes, normalization) = task.score_demos(&dataset.demos, &study)?;
 
     // Training: the network both learned arms share. An interrupted run resumes from its last
     // checkpoint; a checkpoint left by other training settings is removed and training starts
     // over.
-    let train_key = key_of(&(&demos_key, &study.training, study.score.action_steps));
-    let checkpoint = run_dir.join("checkpoint.safetensors");
-    let train_stage = Stage::new(
-        &run_dir,
-        "train",
-        train_key.clone(),
-        vec![checkpoint.clone()],
-    );
-    timed(&mut run, &overall, &train_stage, || {
-        let bar = bars.add(ProgressBar::new(0).with_style(style(
-            "  train {bar:30} {pos}/{len} {elapsed} (eta {eta}) {msg}",
-        )));
-        if !train_stage.begin()? && checkpoint.exists() {
-            std::fs::remove_file(&checkpoint).map_err(|source| WriteError {
-                path: checkpoint.clone(),
-                source,
-            })?;
+    // One training per learned method the arms sample (the diffusion network: `train`).
+    let mut trainings: BTreeMap<&str, (String, PathBuf)> = BTreeMap::new();
+    for method in crate::arms::run_order()
+        .into_iter()
+        .filter_map(|arm| method_of(arm.source))
+    {
+        if trainings.contains_key(method.name()) {
+            continue;
         }
-        let resume = crate::diffusion::TrainOptions {
-            resume: true,
-            stop_after: None,
-        };
-        crate::diffusion::train(&study, &dataset_path, &run_dir, resume, &bar).map_err(
-            |error| StudyError::Corrupt {
-                path: checkpoint.clone(),
-                message: error.to_string(),
-            },
-        )?;
-        bar.finish_and_clear();
-        Ok(())
-    })?;
+        let train_key = keys.train(&method.training_settings(&study));
+        let checkpoint = RunDir::new(&run_dir).checkpoint(method.checkpoint_file());
+        let train_stage = Stage::new(
+            &run_dir,
+            method.stage(),
+            train_key.clone(),
+            vec![checkpoint.clone()],
+        );
+        timed(&mut run, &overall, &train_stage, || {
+            let bar = bars.add(ProgressBar::new(0).with_style(style(
+                "  train {bar:30} {pos}/{len} {elapsed} (eta {eta}) {msg}",
+            )));
+            if !train_stage.begin()? && checkpoint.exists() {
+                std::fs::remove_file(&checkpoint).map_err(|source| WriteError {
+                    path: checkpoint.clone(),
+                    source,
+                })?;
+            }
+            let resume = crate::diffusion::TrainOptions {
+                resume: true,
+                stop_after: None,
+            };
+            method.train(&study, &dataset, &dataset_path, &run_dir, resume, &bar)?;
+            bar.finish_and_clear();
+            Ok(())
+        })?;
+        trainings.insert(method.name(), (train_key, checkpoint));
+    }
 
     // Oracle plans, one per target.
-    let oracle_key = key_of(&(&scene_key, study.demos.pregrasp_height_m, &study.oracle));
-    let plan_paths = arms::plan_paths(&run_dir);
-    let oracle_stage = Stage::new(&run_dir, "oracle", oracle_key.clone(), plan_paths.to_vec());
+    let oracle_key = keys.oracle.clone();
+    let plan_paths = task.plan_paths(&run_dir);
+    let oracle_stage = Stage::new(&run_dir, "oracle", oracle_key.clone(), plan_paths.clone());
     timed(&mut run, &overall, &oracle_stage, || {
         let bar = bars.add(
-            ProgressBar::new(2)
+            ProgressBar::new(plan_paths.len() as u64)
                 .with_style(style("  oracle plans {bar:30} {pos}/{len} {elapsed} {msg}")),
         );
-        arms::plan_both(&study, &run_dir, &bar)
+        Ok(task.plan_all(&study, &run_dir, &bar)?)
     })?;
 
     // Rollouts of every arm over the same episodes.
-    let rollout_key = |upstream: &str| {
-        key_of(&(
-            upstream,
-            &scene_key,
-            &study.demos,
-            &study.evaluation,
-            &study.score,
-        ))
-    };
-    for (arm, upstream) in [("oracle", &oracle_key), ("dataset-best", &demos_key)] {
-        let file = run_dir.join("rollouts").join(format!("{arm}.jsonl"));
-        let stage = Stage::new(
-            &run_dir,
-            arms::rollout_stage(arm),
-            rollout_key(upstream),
-            vec![file.clone()],
-        );
+    let specs = task.episode_specs(&study.evaluation);
+    let mut loaded: BTreeMap<&str, Box<dyn TrainedMethod>> = BTreeMap::new();
+    for arm in crate::arms::run_order() {
+        let stage_name = arm.stage.expect("the arms the study runs have a stage");
+        let file = RunDir::new(&run_dir).rollouts(arm.name);
+        let method = method_of(arm.source);
+        let key = match (arm.source, method) {
+            (Source::Optimizer, _) => keys.rollouts(&study, &oracle_key, None),
+            (Source::DemoReplay, _) => keys.rollouts(&study, &demos_key, None),
+            (_, Some(method)) => keys.rollouts(&study, &trainings[method.name()].0, Some(arm.name)),
+            (source, None) => unreachable!("{source:?} has no rollouts"),
+        };
+        let stage = Stage::new(&run_dir, stage_name, key, vec![file.clone()]);
+        if let Some(method) = method
+            && !loaded.contains_key(method.name())
+        {
+            let checkpoint = &trainings[method.name()].1;
+            let trained =
+                method
+                    .load(&study, checkpoint)
+                    .map_err(|source| StudyError::Checkpoint {
+                        path: checkpoint.clone(),
+                        source,
+                    })?;
+            loaded.insert(method.name(), trained);
+        }
         timed(&mut run, &overall, &stage, || {
-            let bar = bars.add(
-                ProgressBar::new(study.evaluation.seeds as u64).with_style(style(
-                    "  rollouts {prefix} {bar:30} {pos}/{len} {elapsed} {msg}",
-                )),
-            );
-            bar.set_prefix(arm);
-            let episodes = match arm {
-                "oracle" => arms::oracle_rollouts(&study, &plan_paths, &normalization)?,
-                _ => arms::dataset_best_rollouts(
-                    &study,
-                    &dataset.demos,
-                    &dataset_episodes,
-                    &normalization,
-                )?,
+            let template = match method {
+                Some(_) => {
+                    "  rollouts {prefix} {bar:30} {pos}/{len} control steps {elapsed} (eta {eta})"
+                }
+                None => "  rollouts {prefix} {bar:30} {pos}/{len} {elapsed} {msg}",
+            };
+            let bar = bars.add(ProgressBar::new(0).with_style(style(template)));
+            bar.set_prefix(arm.name);
+            let episodes = match method {
+                Some(method) => {
+                    let trained = &loaded[method.name()];
+                    let mut policy = trained.policy(arm, &study, episode_rngs(&specs));
+                    task.policy_rollouts(
+                        &study,
+                        policy.as_mut(),
+                        &specs,
+                        &dataset.demos,
+                        &normalization,
+                        &bar,
+                    )?
+                }
+                None => {
+                    bar.set_length(study.evaluation.seeds as u64);
+                    task.open_loop_rollouts(
+                        arm,
+                        &study,
+                        &run_dir,
+                        &dataset.demos,
+                        &dataset_episodes,
+                        &normalization,
+                    )?
+                }
             };
             bar.finish_and_clear();
-            arms::write_episodes(&file, &episodes)
+            Ok(write_episodes(&file, &episodes)?)
         })?;
         run.episodes
-            .insert(arm.to_string(), arms::read_episodes(&file)?);
+            .insert(arm.name.to_string(), read_episodes(&file)?);
     }
-    let model = arms::load_model(&study, &checkpoint)?;
-    for arm in ["diffusion-policy", "legibility-diffuser"] {
-        let file = run_dir.join("rollouts").join(format!("{arm}.jsonl"));
-        let key = key_of(&(rollout_key(&train_key), &study.guidance, arm));
-        let stage = Stage::new(&run_dir, arms::rollout_stage(arm), key, vec![file.clone()]);
-        timed(&mut run, &overall, &stage, || {
-            let bar = bars.add(ProgressBar::new(0).with_style(style(
-                "  rollouts {prefix} {bar:30} {pos}/{len} control steps {elapsed} (eta {eta})",
-            )));
-            bar.set_prefix(arm);
-            let episodes = arms::learned_rollouts(
-                &study,
-                &model,
-                &arms::LearnedArm::of_study(&study, arm),
-                &crate::eval::schedule::episode_specs(&study.evaluation),
-                &dataset.demos,
-                &normalization,
-                &bar,
-            )?;
-            bar.finish_and_clear();
-            arms::write_episodes(&file, &episodes)
-        })?;
-        run.episodes
-            .insert(arm.to_string(), arms::read_episodes(&file)?);
-    }
-    run.episodes.insert("dataset".into(), dataset_episodes);
+    run.episodes
+        .insert(crate::arms::DATASET.into(), dataset_episodes);
 
     // Metrics, statistics, figures, tables: always redone (seconds), from the files above.
     overall.set_message("report");
@@ -293,6 +314,7 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
     report(
         &run_dir,
         &study,
+        &task,
         &run.episodes,
         &normalization,
         &dataset.demos,
@@ -310,8 +332,9 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
 pub fn report(
     run_dir: &Path,
     study: &Study,
+    task: &Task,
     episodes: &BTreeMap<String, Vec<Episode>>,
-    normalization: &BTreeMap<String, ScoreNormalization>,
+    normalization: &Normalization,
     demos: &[crate::engine::Demonstration],
     seconds_per_stage: BTreeMap<String, f64>,
 ) -> Result<crate::report::Results, StudyError> {
@@ -324,25 +347,20 @@ pub fn report(
         study.evaluation.bootstrap_resamples,
         &mut rng,
     );
-    write_results(&run_dir.join("results.json"), &results)?;
-    let mut oracle_paths = BTreeMap::new();
-    for (target, path) in Target::ALL.into_iter().zip(arms::plan_paths(run_dir)) {
-        oracle_paths.insert(
-            target.name().to_string(),
-            arms::read_plan_field::<Vec<Vec3>>(&path, "ee_path")?,
-        );
-    }
-    let blocks = crate::engine::DrakeArm::load(&study.scene.mjcf)?.block_positions()?;
+    write_results(&RunDir::new(run_dir).results(), &results)?;
+    let (oracle_paths, positions) = task.figure_scene(study, run_dir)?;
+    // The figures' observer weighs two goals, g* and g⁻.
     let observer = ObserverModel {
         rationality: study.oracle.observer_rationality,
-        priors: vec![1.0, 1.0],
+        priors: vec![1.0; 2],
     };
     let inputs = FigureInputs {
         episodes,
         results: &results,
         demos,
         oracle_paths: &oracle_paths,
-        blocks,
+        objects: task.objects(),
+        blocks: &positions,
         control_dt: study.scene.control_dt(),
         observer: &observer,
         pregrasp_height_m: study.demos.pregrasp_height_m,
@@ -439,11 +457,13 @@ pub fn summary_table(run: &StudyRun) -> String {
 /// `config.toml`, `dataset.hdf5`, `oracle/` and every `rollouts/*.jsonl`); the time per stage is
 /// kept from the run's `results.json`.
 pub fn report_run(run_dir: &Path) -> Result<crate::report::Results, StudyError> {
-    let study = Study::load(&run_dir.join("config.toml"))?;
-    let dataset = dataset::read(&run_dir.join("dataset.hdf5"), &study.dataset)?;
-    let (dataset_episodes, normalization) = arms::dataset_episodes(&dataset.demos, &study)?;
-    let mut episodes = BTreeMap::from([("dataset".to_string(), dataset_episodes)]);
-    let rollouts = run_dir.join("rollouts");
+    let run = RunDir::new(run_dir);
+    let study = Study::load(&run.config())?;
+    let task = Task::of_study(&study)?;
+    let dataset = task.read_dataset(&run.dataset(), &study.dataset)?;
+    let (dataset_episodes, normalization) = task.score_demos(&dataset.demos, &study)?;
+    let mut episodes = BTreeMap::from([(crate::arms::DATASET.to_string(), dataset_episodes)]);
+    let rollouts = run.rollouts_dir();
     let entries = std::fs::read_dir(&rollouts).map_err(|error| StudyError::Corrupt {
         path: rollouts.clone(),
         message: error.to_string(),
@@ -458,9 +478,9 @@ pub fn report_run(run_dir: &Path) -> Result<crate::report::Results, StudyError> 
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default();
-        episodes.insert(arm, arms::read_episodes(&file)?);
+        episodes.insert(arm, read_episodes(&file)?);
     }
-    let seconds_per_stage = std::fs::read_to_string(run_dir.join("results.json"))
+    let seconds_per_stage = std::fs::read_to_string(run.results())
         .ok()
         .and_then(|text| serde_json::from_str::<crate::report::Results>(&text).ok())
         .map(|results| results.seconds_per_stage)
@@ -468,6 +488,7 @@ pub fn report_run(run_dir: &Path) -> Result<crate::report::Results, StudyError> 
     report(
         run_dir,
         &study,
+        &task,
         &episodes,
         &normalization,
         &dataset.demos,

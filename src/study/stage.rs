@@ -16,6 +16,80 @@ pub fn key_of(inputs: &impl Serialize) -> String {
     crate::files::sha256_hex(json.as_bytes())
 }
 
+/// The keys of a study's stages, all assembled here: each hashes the settings its stage
+/// depends on and the keys of the stages it reads (the scene by its content, not its path).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct StageKeys {
+    pub scene: String,
+    /// The demos (and the dataset they make).
+    pub demos: String,
+    /// The oracle's plans.
+    pub oracle: String,
+}
+
+impl StageKeys {
+    /// The keys of `study` whose scene file holds `scene_text`.
+    pub fn of(study: &crate::settings::Study, scene_text: &str) -> Self {
+        let scene_settings = crate::settings::SceneSettings {
+            mjcf: PathBuf::new(),
+            ..study.scene.clone()
+        };
+        let scene = key_of(&(&scene_settings, scene_text));
+        let demos = key_of(&(&scene, &study.demos));
+        let oracle = key_of(&(&scene, study.demos.pregrasp_height_m, &study.oracle));
+        Self {
+            scene,
+            demos,
+            oracle,
+        }
+    }
+
+    /// A learned method's training (`settings`: what it depends on in the study).
+    pub fn train(&self, settings: &serde_json::Value) -> String {
+        key_of(&(&self.demos, settings))
+    }
+
+    /// An arm's rollouts: `upstream` the key of what made its motion (the oracle's, the
+    /// demos', a training's), and for a learned arm its guidance and name.
+    pub fn rollouts(
+        &self,
+        study: &crate::settings::Study,
+        upstream: &str,
+        learned: Option<&str>,
+    ) -> String {
+        let common = key_of(&(
+            upstream,
+            &self.scene,
+            &study.demos,
+            &study.evaluation,
+            &study.score,
+        ));
+        match learned {
+            None => common,
+            Some(arm) => key_of(&(common, &study.guidance, arm)),
+        }
+    }
+
+    /// Everything a sweep's numbers depend on but the checkpoint itself and the device (shards
+    /// may run on different machines): the manifest's `settings_key`.
+    pub fn sweep(&self, study: &crate::settings::Study) -> String {
+        let training = crate::settings::TrainingSettings {
+            device: String::new(),
+            ..study.training.clone()
+        };
+        key_of(&(
+            &self.scene,
+            &study.demos,
+            &study.dataset,
+            &study.score,
+            &study.evaluation,
+            &study.guidance,
+            &study.sweep,
+            training,
+        ))
+    }
+}
+
 /// One stage of a run: its name, key and the files it writes.
 pub struct Stage {
     pub name: &'static str,
@@ -26,7 +100,9 @@ pub struct Stage {
 
 impl Stage {
     pub fn new(run_dir: &Path, name: &'static str, key: String, outputs: Vec<PathBuf>) -> Self {
-        let stamp = run_dir.join(".stages").join(format!("{name}.key"));
+        let stamp = crate::run_dir::RunDir::new(run_dir)
+            .stages()
+            .join(format!("{name}.key"));
         Self {
             name,
             key,

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use plotters::chart::SeriesLabelPosition;
 use plotters::style::RGBColor;
 
-use super::merge::{PointResult, SweepResults};
+use super::results::{PointResult, SweepResults};
 use crate::plot::band_view::{BandSeries, BandView};
 use crate::plot::{self, PlotError};
 
@@ -57,9 +57,8 @@ pub fn write_sweep_figures(
             Measure::Legibility => "legibility",
             Measure::Success => "success",
         };
-        let base = out_dir
-            .join("figures")
-            .join(format!("fig{number}_{family}_{name}"));
+        let base =
+            crate::run_dir::RunDir::new(out_dir).figure(&format!("fig{number}_{family}_{name}"));
         written.extend(plot::save(&view, &base)?);
     }
     Ok(written)

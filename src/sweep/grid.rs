@@ -3,8 +3,8 @@
 
 use crate::diffusion::Sampler;
 use crate::policy::GuidanceSchedule;
+use crate::policy::sampler_of;
 use crate::settings::Study;
-use crate::study::arms::sampler_of;
 
 /// One point of the grid: Eq. 6's w and α, Eq. 7's γ, and the sampler.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]

@@ -15,13 +15,15 @@ pub mod figures;
 pub mod grid;
 pub mod merge;
 pub mod publish;
+pub mod results;
 pub mod run;
 pub mod tuned;
 
 use std::path::{Path, PathBuf};
 
 pub use grid::{GridPoint, Shard, grid};
-pub use merge::{SweepResults, merge};
+pub use merge::merge;
+pub use results::SweepResults;
 pub use run::{SweepOptions, run_shard};
 
 use crate::files::{WriteError, write_atomic};
@@ -40,6 +42,10 @@ pub enum SweepError {
     Write(#[from] WriteError),
     #[error(transparent)]
     Plot(#[from] crate::plot::PlotError),
+    #[error(transparent)]
+    Task(#[from] crate::tasks::TaskError),
+    #[error(transparent)]
+    Episodes(#[from] crate::eval::EpisodeFileError),
     #[error("{path}: {message}")]
     Read { path: PathBuf, message: String },
     #[error("{checkpoint} does not exist: run `legible study` (its train stage) first")]

@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use super::SweepError;
-use super::merge::{PointResult, SweepResults};
+use super::results::{PointResult, SweepResults};
 use super::{number, percent};
 use crate::files::write_atomic;
 use crate::stats::mean;

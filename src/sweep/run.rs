@@ -18,15 +18,30 @@ use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 
 use super::SweepError;
 use super::grid::{GridPoint, Shard, grid};
-use crate::engine::dataset;
-use crate::eval::schedule::episode_specs;
+use crate::eval::schedule::episode_rngs;
+use crate::eval::write_episodes;
 use crate::files::write_atomic;
+use crate::policy::method::DIFFUSION;
+use crate::policy::{GuidedDiffusion, LearnedMethod};
+use crate::run_dir::RunDir;
 use crate::settings::Study;
-use crate::study::arms::{
-    LearnedArm, dataset_episodes, learned_rollouts, load_model, write_episodes,
-};
-use crate::study::stage::key_of;
-use crate::study::{default_run_dir, load_study, scene_key};
+use crate::study::{default_run_dir, load_study, stage_keys};
+
+/// The trained network of `checkpoint` on the study's `training.device` (the sweep samples
+/// Legibility Diffuser at settings of its own, so it needs the network itself).
+fn load_model(
+    study: &Study,
+    checkpoint: &Path,
+) -> Result<crate::diffusion::TrainedModel, SweepError> {
+    let checkpoint_error =
+        |source: crate::diffusion::DiffusionError| crate::study::StudyError::Checkpoint {
+            path: checkpoint.to_path_buf(),
+            source: source.into(),
+        };
+    let device =
+        crate::diffusion::train::device(&study.training.device).map_err(checkpoint_error)?;
+    Ok(crate::diffusion::TrainedModel::load(checkpoint, device).map_err(checkpoint_error)?)
+}
 
 /// The format tag of `manifest.json`.
 pub const MANIFEST_FORMAT: &str = "legible-sweep-shard/1";
@@ -77,9 +92,7 @@ pub struct ShardRun {
 
 /// `rollouts/<id>.jsonl` of `point` in `shard_dir`.
 pub fn point_file(shard_dir: &Path, point: &GridPoint) -> PathBuf {
-    shard_dir
-        .join("rollouts")
-        .join(format!("{}.jsonl", point.id()))
+    RunDir::new(shard_dir).rollouts(&point.id())
 }
 
 /// Runs the slice `options.shard` of the sweep of the study at `path`.
@@ -92,11 +105,11 @@ pub fn run_shard(path: &Path, options: &SweepOptions) -> Result<ShardRun, SweepE
         .unwrap_or_else(|| default_run_dir(&name, options.quick));
     let shard = options.shard;
     let shard_dir = options.out.clone().unwrap_or_else(|| {
-        run_dir
-            .join("sweep")
+        RunDir::new(&run_dir)
+            .sweep()
             .join(format!("shard-{}-of-{}", shard.index, shard.count))
     });
-    let checkpoint = run_dir.join("checkpoint.safetensors");
+    let checkpoint = RunDir::new(&run_dir).checkpoint(DIFFUSION.checkpoint_file());
     if !checkpoint.exists() {
         return Err(SweepError::NoCheckpoint { checkpoint });
     }
@@ -132,13 +145,14 @@ pub fn run_shard(path: &Path, options: &SweepOptions) -> Result<ShardRun, SweepE
             .as_bytes(),
     )?;
     write_atomic(
-        &shard_dir.join("config.toml"),
+        &RunDir::new(&shard_dir).config(),
         toml::to_string(&study).unwrap_or_default().as_bytes(),
     )?;
 
-    let dataset = dataset::read(&run_dir.join("dataset.hdf5"), &study.dataset)?;
-    let (_, normalization) = dataset_episodes(&dataset.demos, &study)?;
-    let specs = episode_specs(&study.evaluation);
+    let task = crate::tasks::Task::of_study(&study)?;
+    let dataset = task.read_dataset(&RunDir::new(&run_dir).dataset(), &study.dataset)?;
+    let (_, normalization) = task.score_demos(&dataset.demos, &study)?;
+    let specs = task.episode_specs(&study.evaluation);
 
     let bars = MultiProgress::new();
     if options.quiet {
@@ -161,15 +175,16 @@ pub fn run_shard(path: &Path, options: &SweepOptions) -> Result<ShardRun, SweepE
                 "  {prefix} {bar:30} {pos}/{len} control steps {elapsed} (eta {eta})",
             )));
             bar.set_prefix(point.id());
-            let arm = LearnedArm {
-                name: "legibility-diffuser",
-                schedule: point.schedule(),
-                sampler: point.sampler(),
-            };
-            let episodes = learned_rollouts(
-                &study,
+            let mut policy = GuidedDiffusion::new(
+                crate::arms::LEGIBILITY_DIFFUSER,
                 &model,
-                &arm,
+                point.schedule(),
+                point.sampler(),
+                episode_rngs(&specs),
+            );
+            let episodes = task.policy_rollouts(
+                &study,
+                &mut policy,
                 &specs,
                 &dataset.demos,
                 &normalization,
@@ -218,23 +233,9 @@ fn check_trained_with(
     Ok(())
 }
 
-/// The key of everything a sweep's numbers depend on, except the checkpoint itself (and the
-/// device: shards may run on different machines).
+/// The key of everything a sweep's numbers depend on ([`crate::study::stage::StageKeys::sweep`]).
 fn settings_key(study: &Study) -> Result<String, SweepError> {
-    let training = crate::settings::TrainingSettings {
-        device: String::new(),
-        ..study.training.clone()
-    };
-    Ok(key_of(&(
-        scene_key(study)?,
-        &study.demos,
-        &study.dataset,
-        &study.score,
-        &study.evaluation,
-        &study.guidance,
-        &study.sweep,
-        training,
-    )))
+    Ok(stage_keys(study)?.sweep(study))
 }
 
 fn file_sha256(path: &Path) -> Result<String, SweepError> {

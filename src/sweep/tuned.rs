@@ -6,7 +6,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::merge::{PointResult, SweepResults};
+use super::results::{PointResult, SweepResults};
 use crate::files::{WriteError, write_atomic};
 
 /// Diffusion Policy: the first w = 0 point of the ablation families.
@@ -54,7 +54,7 @@ const PAPER_SIM: (f64, f64, f64) = (7.5, 1.0, 0.5);
 
 /// `tables/table3_tuned.md` and `.tex`.
 pub fn write_table3(out_dir: &Path, results: &SweepResults) -> Result<Vec<PathBuf>, WriteError> {
-    let tables = out_dir.join("tables");
+    let tables = crate::run_dir::RunDir::new(out_dir).tables();
     let sampler = results
         .diffusion_policy
         .map(|index| match results.points[index].point.ddim_steps {

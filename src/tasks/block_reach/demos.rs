@@ -1,4 +1,4 @@
-//! The `legible demos` stage: record the demos, write `dataset.hdf5`, draw
+//! Block reach's `legible demos` stage: record the demos, write `dataset.hdf5`, draw
 //! `figures/dataset.png|svg`, and summarize.
 
 use std::collections::BTreeMap;
@@ -7,11 +7,11 @@ use std::time::Instant;
 
 use indicatif::ProgressBar;
 
-use super::outcome::Criteria;
 use super::record::{failure_counts, record};
 use super::summary::{DatasetSummary, Spread, summarize};
-use super::{DemosError, Mode};
-use crate::engine::{Dataset, MujocoSim, dataset};
+use super::{Blocks, Criteria, Mode};
+use crate::demos::DemosError;
+use crate::engine::{ARM_JOINTS, Dataset, MujocoSim, dataset};
 use crate::plot::{self, dataset_view::DatasetView};
 use crate::settings::Study;
 
@@ -42,9 +42,14 @@ impl DemosReport {
 
 /// Records `study.demos.count` demos into `out/dataset.hdf5` and draws them into
 /// `out/figures/dataset.png|svg`.
-pub fn run(study: &Study, out: &Path, progress: &ProgressBar) -> Result<DemosReport, DemosError> {
+pub fn run(
+    study: &Study,
+    blocks: &Blocks,
+    out: &Path,
+    progress: &ProgressBar,
+) -> Result<DemosReport, DemosError> {
     let started = Instant::now();
-    let recorded = record(study, progress)?;
+    let recorded = record(study, blocks, progress)?;
     let recording_seconds = started.elapsed().as_secs_f64();
     progress.finish_and_clear();
 
@@ -52,17 +57,25 @@ pub fn run(study: &Study, out: &Path, progress: &ProgressBar) -> Result<DemosRep
         demos: recorded.demos,
         env_args: env_args(study)?,
     };
-    let dataset_path = out.join("dataset.hdf5");
+    let run = crate::run_dir::RunDir::new(out);
+    let dataset_path = run.dataset();
     dataset::write(&dataset_path, &dataset)?;
 
-    let geometry = MujocoSim::load(&study.scene.mjcf, 1, study.scene.control_hz, 0.0)?
-        .scene_geometry(&[0.0; 7])?;
+    let geometry = MujocoSim::load(
+        &study.scene.mjcf,
+        blocks.names(),
+        1,
+        study.scene.control_hz,
+        0.0,
+    )?
+    .scene_geometry(&[0.0; ARM_JOINTS])?;
     let figure = DatasetView {
         demos: &dataset.demos,
         geometry: &geometry,
+        objects: blocks.names(),
         title: format!("demonstrations from above: {} demos", dataset.demos.len()),
     };
-    let figures = plot::save(&figure, &out.join("figures").join("dataset"))?;
+    let figures = plot::save(&figure, &run.figure("dataset"))?;
 
     let criteria = Criteria::of(study);
     let mut failures_by_mode = BTreeMap::new();
@@ -76,7 +89,7 @@ pub fn run(study: &Study, out: &Path, progress: &ProgressBar) -> Result<DemosRep
         failures: failure_counts(&recorded.failures),
         failures_by_mode,
         recording_seconds,
-        summary: summarize(&dataset, &criteria, study.score.action_steps)?,
+        summary: summarize(&dataset, blocks, &criteria, study.score.action_steps)?,
     })
 }
 
@@ -84,7 +97,7 @@ pub fn run(study: &Study, out: &Path, progress: &ProgressBar) -> Result<DemosRep
 /// recreate it (scene and controller settings), plus the demonstrator's settings.
 fn env_args(study: &Study) -> Result<serde_json::Value, DemosError> {
     Ok(serde_json::json!({
-        "env_name": "block_reach",
+        "env_name": study.scene.task,
         "type": "legible.mujoco",
         "env_kwargs": {
             "scene": study.scene,

@@ -3,7 +3,7 @@
 //! step for the whole batch), recorded at the control rate.
 //!
 //! Attempt i has its own generator, ChaCha8 seeded with the study's seed on stream i: its
-//! target (left for even i), mode, block jitter, via-point, duration and noise depend on the
+//! target (block i mod K), mode, block jitter, via-point, duration and noise depend on the
 //! seed and i alone, not on the batch size. Attempts run in index order, skipping targets that
 //! already have their share; the first successes of each target are kept, so the dataset does
 //! not depend on the batch size either.
@@ -14,11 +14,10 @@ use indicatif::ProgressBar;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::DemosError;
-use super::outcome::{Criteria, Failure, judge};
 use super::script::{GRIPPER_OPEN, Start, script};
-use super::task::{Mode, Target};
-use crate::engine::{Demonstration, EngineError, MujocoSim, Observation};
+use super::{Blocks, Criteria, Failure, Mode, Target, judge, positions};
+use crate::demos::DemosError;
+use crate::engine::{Action, Demonstration, EngineError, MujocoSim};
 use crate::settings::Study;
 
 /// At most this many attempts per requested demo before giving up.
@@ -44,57 +43,62 @@ pub struct FailedAttempt {
     pub failure: Failure,
 }
 
-/// Demos each target gets: half the count each, the odd one to the left block.
-pub fn shares(count: usize) -> [usize; 2] {
-    [count - count / 2, count / 2]
-}
-
 /// Records `study.demos.count` successful demos (fewer only on error), updating `progress`
 /// (length: the count; position: demos kept).
-pub fn record(study: &Study, progress: &ProgressBar) -> Result<Recorded, DemosError> {
+pub fn record(
+    study: &Study,
+    blocks: &Blocks,
+    progress: &ProgressBar,
+) -> Result<Recorded, DemosError> {
     let settings = &study.demos;
     let scene = &study.scene;
     let sim = MujocoSim::load(
         &scene.mjcf,
+        blocks.names(),
         settings.environments,
         scene.control_hz,
         scene.jitter_m,
     )?;
     let criteria = Criteria::of(study);
-    let shares = shares(settings.count);
+    let shares = blocks.shares(settings.count);
     let limit = MAX_ATTEMPTS_PER_DEMO * settings.count;
-    let mut kept: [Vec<(usize, Demonstration)>; 2] = Default::default();
+    let mut kept: Vec<Vec<(usize, Demonstration)>> = vec![Vec::new(); blocks.len()];
     let mut failures: Vec<FailedAttempt> = Vec::new();
     let mut attempts = 0;
     let mut next = 0;
     progress.set_length(settings.count as u64);
-    let missing = |kept: &[Vec<(usize, Demonstration)>; 2], target: Target| {
+    let missing = |kept: &[Vec<(usize, Demonstration)>], target: Target| {
         kept[target.index()].len() < shares[target.index()]
     };
-    while Target::ALL.iter().any(|&target| missing(&kept, target)) {
+    while blocks.targets().any(|target| missing(&kept, target)) {
         let mut batch = Vec::new();
         while batch.len() < settings.environments && next < limit {
-            if missing(&kept, target_of(next)) {
-                batch.push(Attempt::new(settings.seed, next, study));
+            if missing(&kept, blocks.demo_target(next)) {
+                batch.push(Attempt::new(
+                    settings.seed,
+                    next,
+                    blocks.demo_target(next),
+                    study,
+                ));
             }
             next += 1;
         }
         if batch.is_empty() {
-            let target = Target::ALL
-                .into_iter()
+            let target = blocks
+                .targets()
                 .find(|&target| missing(&kept, target))
                 .expect("the loop runs while a target is missing demos");
             let kept = kept[target.index()].len();
             let failed = failures.iter().filter(|f| f.target == target).count();
             return Err(DemosError::TooManyFailures {
-                target: target.name(),
+                target: blocks.name(target).to_string(),
                 kept,
                 wanted: shares[target.index()],
                 attempts: kept + failed,
                 failures: failure_counts(&failures),
             });
         }
-        let demos = run_batch(&sim, &mut batch, study)?;
+        let demos = run_batch(&sim, blocks, &mut batch, study)?;
         for (attempt, demo) in batch.iter().zip(demos) {
             if !missing(&kept, attempt.target) {
                 continue; // a surplus success or failure past the target's share
@@ -110,11 +114,10 @@ pub fn record(study: &Study, progress: &ProgressBar) -> Result<Recorded, DemosEr
                 }),
             }
         }
-        progress.set_position((kept[0].len() + kept[1].len()) as u64);
+        progress.set_position(kept.iter().map(Vec::len).sum::<usize>() as u64);
         progress.set_message(format!("{attempts} attempts, {} failed", failures.len()));
     }
-    let [left, right] = kept;
-    let mut demos: Vec<(usize, Demonstration)> = left.into_iter().chain(right).collect();
+    let mut demos: Vec<(usize, Demonstration)> = kept.into_iter().flatten().collect();
     demos.sort_by_key(|(index, _)| *index);
     Ok(Recorded {
         demos: demos.into_iter().map(|(_, demo)| demo).collect(),
@@ -132,10 +135,6 @@ pub fn failure_counts(failures: &[FailedAttempt]) -> BTreeMap<&'static str, usiz
     counts
 }
 
-fn target_of(index: usize) -> Target {
-    Target::ALL[index % 2]
-}
-
 /// One try at a demo, with the generator of everything random about it.
 struct Attempt {
     index: usize,
@@ -146,13 +145,13 @@ struct Attempt {
 }
 
 impl Attempt {
-    fn new(seed: u64, index: usize, study: &Study) -> Self {
+    fn new(seed: u64, index: usize, target: Target, study: &Study) -> Self {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         rng.set_stream(index as u64);
         let mode = Mode::draw(&study.demos.modes, &mut rng);
         Self {
             index,
-            target: target_of(index),
+            target,
             mode,
             reset_seed: rng.random(),
             rng,
@@ -164,6 +163,7 @@ impl Attempt {
 /// and records each until its script ends.
 fn run_batch(
     sim: &MujocoSim,
+    blocks: &Blocks,
     batch: &mut [Attempt],
     study: &Study,
 ) -> Result<Vec<Demonstration>, EngineError> {
@@ -173,11 +173,11 @@ fn run_batch(
         .collect();
     let mut observation = sim.reset(&seeds)?;
     let dt = study.scene.control_dt();
-    let scripts: Vec<Vec<[f64; 4]>> = (0..environments)
+    let scripts: Vec<Vec<Action>> = (0..environments)
         .map(|env| {
             let start = Start {
                 ee_position: observation.ee_position[env],
-                blocks: observation.blocks[env],
+                blocks: positions(&observation.objects[env]),
             };
             match batch.get_mut(env) {
                 Some(attempt) => script(
@@ -197,7 +197,7 @@ fn run_batch(
         .collect();
     let mut demos: Vec<Demonstration> = batch
         .iter()
-        .map(|attempt| Demonstration::empty(attempt.target.name(), Some(attempt.mode.name())))
+        .map(|attempt| Demonstration::empty(blocks.name(attempt.target), Some(attempt.mode.name())))
         .collect();
     let longest = scripts[..batch.len()]
         .iter()
@@ -207,10 +207,10 @@ fn run_batch(
     for step in 0..longest {
         for (env, demo) in demos.iter_mut().enumerate() {
             if let Some(&action) = scripts[env].get(step) {
-                push_row(demo, &observation, env, action);
+                demo.push(&observation, env, action);
             }
         }
-        let actions: Vec<[f64; 4]> = scripts
+        let actions: Vec<Action> = scripts
             .iter()
             .map(|script| script[step.min(script.len() - 1)])
             .collect();
@@ -219,12 +219,4 @@ fn run_batch(
         observation = sim.step(&targets, &grippers)?;
     }
     Ok(demos)
-}
-
-/// Appends what environment `env` observes and the action it is about to take.
-pub fn push_row(demo: &mut Demonstration, observation: &Observation, env: usize, action: [f64; 4]) {
-    demo.ee_position.push(observation.ee_position[env]);
-    demo.gripper_opening.push(observation.gripper_opening[env]);
-    demo.blocks.push(observation.blocks[env]);
-    demo.actions.push(action);
 }

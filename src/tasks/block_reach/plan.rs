@@ -1,15 +1,16 @@
-//! `legible plan`: plan the legible reach of a study's scene, write `plan.json` and the
-//! figure, execute the plan once in MuJoCo and write that episode beside it.
+//! Block reach's oracle: the legible reach to one block planned by the optimizer (`crate::oracle`)
+//! against the other blocks, `plan.json` and its figure written, and for `legible plan` the
+//! plan executed once in MuJoCo with that episode beside it.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use super::plan::{Plan, plan_reach, pregrasp};
-use crate::demos::task::Target;
+use super::open_loop::{Reach, episodes, execute_reach};
+use super::{Blocks, Target};
 use crate::engine::{DrakeArm, EngineError, MujocoSim};
 use crate::eval::Episode;
-use crate::eval::open_loop::{Reach, episodes, execute_reach};
 use crate::files::{WriteError, write_atomic};
+use crate::oracle::{Plan, plan_reach, pregrasp};
 use crate::plot::{self, PlotError, plan_view::PlanView};
 use crate::settings::Study;
 
@@ -25,6 +26,8 @@ pub enum PlanError {
     #[error(transparent)]
     Engine(#[from] EngineError),
     #[error(transparent)]
+    Oracle(#[from] crate::oracle::OracleError),
+    #[error(transparent)]
     Write(#[from] WriteError),
     #[error(transparent)]
     Plot(#[from] PlotError),
@@ -39,27 +42,33 @@ pub enum PlanError {
 /// `plan_path` and its figure to `figure_base`.png|svg; returns the plan and the paths written.
 pub fn write_plan(
     study: &Study,
+    blocks: &Blocks,
     target: Target,
     plan_path: &Path,
     figure_base: &Path,
 ) -> Result<(Plan, Vec<PathBuf>), PlanError> {
-    let arm = Arc::new(DrakeArm::load(&study.scene.mjcf)?);
-    let blocks = arm.block_positions()?;
-    let goals = blocks.map(|block| pregrasp(block, study.demos.pregrasp_height_m));
-    let plan = plan_reach(&arm, goals, target.index(), &study.oracle)?;
-    let text = serde_json::to_string_pretty(&plan.file()).map_err(|source| PlanError::Json {
-        what: "plan.json",
-        source,
-    })?;
+    let arm = Arc::new(DrakeArm::load(&study.scene.mjcf, blocks.names())?);
+    let positions = arm.object_positions()?;
+    let goals: Vec<_> = positions
+        .iter()
+        .map(|&block| pregrasp(block, study.demos.pregrasp_height_m))
+        .collect();
+    let plan = plan_reach(&arm, &goals, target.index(), &study.oracle)?;
+    let names = goal_names(blocks);
+    let text =
+        serde_json::to_string_pretty(&plan.file(&names)).map_err(|source| PlanError::Json {
+            what: "plan.json",
+            source,
+        })?;
     write_atomic(plan_path, text.as_bytes())?;
     let figure = PlanView {
         optimized: &plan.outcome.ee_path,
         predictable: &plan.predictable_ee_path,
-        blocks,
+        blocks: &positions,
         target: target.index(),
         title: format!(
             "legible reach to the {} block: legibility {:.3} (straight line {:.3}), {:?}",
-            super::BLOCK_NAMES[target.index()],
+            blocks.short_name(target),
             plan.outcome.legibility,
             plan.predictable_legibility,
             plan.outcome.status
@@ -70,20 +79,56 @@ pub fn write_plan(
     Ok((plan, written))
 }
 
+/// The names of block reach's goals in plan files: the blocks' short names (`left`, `right`).
+pub fn goal_names(blocks: &Blocks) -> Vec<String> {
+    blocks
+        .targets()
+        .map(|target| blocks.short_name(target).to_string())
+        .collect()
+}
+
 /// `legible plan`: [`write_plan`] into `out`, then the plan executed once in MuJoCo.
-pub fn plan_study(study: &Study, target: Target, out: &Path) -> Result<PlanReport, PlanError> {
-    let (plan, mut written) = write_plan(study, target, &out.join("plan.json"), &out.join("plan"))?;
-    let sim = MujocoSim::load(&study.scene.mjcf, 1, study.scene.control_hz, 0.0)?;
+pub fn plan_study(
+    study: &Study,
+    blocks: &Blocks,
+    target: Target,
+    out: &Path,
+) -> Result<PlanReport, PlanError> {
+    let (plan, mut written) = write_plan(
+        study,
+        blocks,
+        target,
+        &out.join("plan.json"),
+        &out.join("plan"),
+    )?;
+    let sim = MujocoSim::load(
+        &study.scene.mjcf,
+        blocks.names(),
+        1,
+        study.scene.control_hz,
+        0.0,
+    )?;
     let recordings = execute_reach(
         &sim,
         Reach::Joints(&plan.outcome.joint_path[1..]),
+        blocks,
         target,
         &[0],
         study,
     )?;
     let settings = serde_json::to_value(&study.oracle).unwrap_or_default();
-    let episode = episodes("oracle", &recordings, target, &[0], study, None, &settings).remove(0);
-    let rollout_path = out.join("rollouts").join("oracle.jsonl");
+    let episode = episodes(
+        crate::arms::ORACLE,
+        &recordings,
+        blocks,
+        target,
+        &[0],
+        study,
+        None,
+        &settings,
+    )
+    .remove(0);
+    let rollout_path = crate::run_dir::RunDir::new(out).rollouts(crate::arms::ORACLE);
     let line = serde_json::to_string(&episode).map_err(|source| PlanError::Json {
         what: "the oracle episode",
         source,

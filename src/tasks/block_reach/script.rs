@@ -4,7 +4,7 @@
 //!
 //! 1. **transit** from the start x₀ to the pre-grasp pose x₁ above the target block, along
 //!    `x(u) = x₀ + u (x₁ − x₀) + b(u) (ℓ n + r ẑ)`, where n is the unit vector across the
-//!    straight line in the table plane pointing away from the other block, ℓ and r the mode's
+//!    straight line in the table plane pointing away from the other block (g⁻, the nearest), ℓ and r the mode's
 //!    sideways and upward via-point offsets, and `b(u) = sin(π u^κ)` a bump that peaks at the
 //!    via-point's fraction u_v (κ = ln ½ / ln u_v) and vanishes at both ends; plus correlated
 //!    noise faded in and out by sin(π k / K);
@@ -18,21 +18,21 @@
 
 use rand::Rng;
 
-use super::noise::correlated_noise;
-use super::task::{Mode, Target};
-use super::timing::minimum_jerk_steps;
-use crate::engine::Vec3;
+use super::{Mode, Target, opposing};
+use crate::demos::noise::correlated_noise;
+use crate::demos::timing::minimum_jerk_steps;
+use crate::engine::{Action, Vec3};
 use crate::settings::DemoSettings;
 
 /// Gripper commands (robomimic's convention).
 pub const GRIPPER_OPEN: f64 = -1.0;
 pub const GRIPPER_CLOSED: f64 = 1.0;
 
-/// Where a demo starts: the end effector and both blocks (left, right), as observed at reset.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// Where a demo starts: the end effector and every block, as observed at reset.
+#[derive(Debug, Clone, PartialEq)]
 pub struct Start {
     pub ee_position: Vec3,
-    pub blocks: [Vec3; 2],
+    pub blocks: Vec<Vec3>,
 }
 
 /// The random draws that shape one transit.
@@ -77,7 +77,7 @@ pub fn script(
     settings: &DemoSettings,
     control_dt: f64,
     rng: &mut impl Rng,
-) -> Vec<[f64; 4]> {
+) -> Vec<Action> {
     let transit = Transit::draw(mode, settings, control_dt, rng);
     let noise = correlated_noise(
         transit.steps,
@@ -91,7 +91,7 @@ pub fn script(
     let across = away_from(
         start.ee_position,
         block,
-        start.blocks[target.other().index()],
+        start.blocks[opposing(target, &start.blocks).index()],
     );
 
     let mut actions = Vec::new();
@@ -116,7 +116,7 @@ pub fn script(
 
 /// The actions `(T, 4)` that follow the reach, for demos and the oracle alike: from the
 /// pre-grasp pose above `block` descend to the grasp pose, close, lift, hold.
-pub fn grasp_and_lift(block: Vec3, settings: &DemoSettings, control_dt: f64) -> Vec<[f64; 4]> {
+pub fn grasp_and_lift(block: Vec3, settings: &DemoSettings, control_dt: f64) -> Vec<Action> {
     let above = |height: f64| [block[0], block[1], block[2] + height];
     let pregrasp = above(settings.pregrasp_height_m);
     let grasp = above(settings.grasp_height_m);
@@ -182,7 +182,7 @@ mod tests {
     fn start() -> Start {
         Start {
             ee_position: [0.307, 0.0, 0.487],
-            blocks: [[0.55, 0.10, 0.025], [0.55, -0.10, 0.025]],
+            blocks: vec![[0.55, 0.10, 0.025], [0.55, -0.10, 0.025]],
         }
     }
 
@@ -218,7 +218,7 @@ mod tests {
         let settings = DemoSettings::default();
         let dt = 0.05;
         let mut rng = ChaCha8Rng::seed_from_u64(3);
-        let actions = script(Target::Right, Mode::Wide, &start(), &settings, dt, &mut rng);
+        let actions = script(Target(1), Mode::Wide, &start(), &settings, dt, &mut rng);
         // transit 32..60 + descend 20 + close 12 + lift 20 + hold 6 steps
         assert!((90..=118).contains(&actions.len()), "{}", actions.len());
         let gripper: Vec<f64> = actions.iter().map(|a| a[3]).collect();
@@ -253,7 +253,7 @@ mod tests {
         let run = |seed| {
             let mut rng = ChaCha8Rng::seed_from_u64(seed);
             script(
-                Target::Left,
+                Target(0),
                 Mode::HighArc,
                 &start(),
                 &settings,

@@ -3,16 +3,14 @@
 //! the same descend–close–lift as every demo at the block's actual position, each recorded and
 //! scored as an [`Episode`] like any policy rollout.
 
-use crate::demos::outcome::Criteria;
-use crate::demos::record::push_row;
-use crate::demos::script::{GRIPPER_OPEN, grasp_and_lift};
-use crate::demos::task::Target;
-use crate::engine::{Demonstration, EngineError, Joints, MujocoSim};
+use super::script::{GRIPPER_OPEN, grasp_and_lift};
+use super::{Blocks, Criteria, Target, positions};
+use crate::engine::{Action, Demonstration, EngineError, Joints, MujocoSim};
 use crate::legibility::ScoreNormalization;
 use crate::settings::Study;
 
-use super::Episode;
-use super::episode::EpisodeContext;
+use super::episode::{EpisodeContext, episode};
+use crate::eval::Episode;
 
 /// The reach before the grasp.
 #[derive(Debug, Clone, Copy)]
@@ -21,7 +19,7 @@ pub enum Reach<'a> {
     /// first waypoint, the home pose the environments reset to).
     Joints(&'a [Joints]),
     /// End-effector targets and gripper commands, one per control step (a demo's transit).
-    Actions(&'a [[f64; 4]]),
+    Actions(&'a [Action]),
 }
 
 /// Executes `reach` in every environment of `sim`, one reset seed each (block jitter), then
@@ -30,6 +28,7 @@ pub enum Reach<'a> {
 pub fn execute_reach(
     sim: &MujocoSim,
     reach: Reach<'_>,
+    blocks: &Blocks,
     target: Target,
     seeds: &[u64],
     study: &Study,
@@ -37,7 +36,7 @@ pub fn execute_reach(
     let n = sim.environments();
     let mut observation = sim.reset(seeds)?;
     let mut recordings: Vec<Demonstration> = (0..n)
-        .map(|_| Demonstration::empty(target.name(), None))
+        .map(|_| Demonstration::empty(blocks.name(target), None))
         .collect();
     let steps = match reach {
         Reach::Joints(path) => path.len(),
@@ -45,7 +44,7 @@ pub fn execute_reach(
     };
     for step in 0..steps {
         let before = observation.clone();
-        let actions: Vec<[f64; 4]> = match reach {
+        let actions: Vec<Action> = match reach {
             Reach::Joints(path) => {
                 observation = sim.step_joints(&vec![path[step]; n], &vec![GRIPPER_OPEN; n])?;
                 // The recorded action: where the end effector was sent, read off after the step.
@@ -65,17 +64,20 @@ pub fn execute_reach(
             }
         };
         for (env, recording) in recordings.iter_mut().enumerate() {
-            push_row(recording, &before, env, actions[env]);
+            recording.push(&before, env, actions[env]);
         }
     }
     let dt = study.scene.control_dt();
-    let scripts: Vec<Vec<[f64; 4]>> = (0..n)
-        .map(|env| grasp_and_lift(observation.blocks[env][target.index()], &study.demos, dt))
+    let scripts: Vec<Vec<Action>> = (0..n)
+        .map(|env| {
+            let block = positions(&observation.objects[env])[target.index()];
+            grasp_and_lift(block, &study.demos, dt)
+        })
         .collect();
     for step in 0..scripts[0].len() {
-        let actions: Vec<[f64; 4]> = scripts.iter().map(|script| script[step]).collect();
+        let actions: Vec<Action> = scripts.iter().map(|script| script[step]).collect();
         for (env, recording) in recordings.iter_mut().enumerate() {
-            push_row(recording, &observation, env, actions[env]);
+            recording.push(&observation, env, actions[env]);
         }
         let targets: Vec<[f64; 3]> = actions.iter().map(|a| [a[0], a[1], a[2]]).collect();
         let grippers: Vec<f64> = actions.iter().map(|a| a[3]).collect();
@@ -88,6 +90,7 @@ pub fn execute_reach(
 pub fn episodes(
     arm: &str,
     recordings: &[Demonstration],
+    blocks: &Blocks,
     target: Target,
     seeds: &[u64],
     study: &Study,
@@ -99,12 +102,13 @@ pub fn episodes(
         .iter()
         .zip(seeds)
         .map(|(recording, &seed)| {
-            Episode::from_recording(
+            episode(
                 recording,
                 target,
                 EpisodeContext {
                     arm,
                     seed,
+                    blocks,
                     control_dt: study.scene.control_dt(),
                     criteria: &criteria,
                     action_steps: study.score.action_steps,

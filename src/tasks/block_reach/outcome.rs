@@ -1,7 +1,7 @@
 //! Whether a recorded demo did its task, judged from its own arrays (so the same judgement
-//! applies to any dataset): the target block lifted, held up to the end, the other left alone.
+//! applies to any dataset): the target block lifted, held up to the end, the others left alone.
 
-use super::task::Target;
+use super::{Target, positions};
 use crate::engine::Demonstration;
 
 /// Thresholds of a kept demo.
@@ -11,7 +11,7 @@ pub struct Criteria {
     pub lift_m: f64,
     /// ... no later than this control step (t_max).
     pub max_lift_step: usize,
-    /// The other block may move at most this far from its start (m).
+    /// Every other block may move at most this far from its start (m).
     pub other_block_shift_m: f64,
 }
 
@@ -36,7 +36,7 @@ pub enum Failure {
     TooLate { lift_step: usize },
     /// Lifted, then dropped: its height above the start at the end (m).
     Dropped { final_m: f64 },
-    /// The other block was pushed this far (m).
+    /// Another block was pushed this far (m).
     OtherBlockMoved { shift_m: f64 },
 }
 
@@ -55,34 +55,34 @@ impl Failure {
 /// Judges `demo` reaching for `target`: `Ok(lift step)` — the first control step at which the
 /// target is `lift_m` above its start — or why it failed.
 pub fn judge(demo: &Demonstration, target: Target, criteria: &Criteria) -> Result<usize, Failure> {
-    let first = &demo.blocks[0];
-    let rise = |row: &[[f64; 3]; 2]| row[target.index()][2] - first[target.index()][2];
-    let shift = demo
-        .blocks
+    let rows: Vec<Vec<[f64; 3]>> = demo.objects.iter().map(|row| positions(row)).collect();
+    let first = &rows[0];
+    let rise = |row: &Vec<[f64; 3]>| row[target.index()][2] - first[target.index()][2];
+    let shift = rows
         .iter()
-        .map(|row| {
-            let (now, then) = (row[target.other().index()], first[target.other().index()]);
-            (0..3)
-                .map(|i| (now[i] - then[i]).powi(2))
-                .sum::<f64>()
-                .sqrt()
+        .flat_map(|row| {
+            (0..row.len())
+                .filter(|&block| block != target.index())
+                .map(move |block| {
+                    let (now, then) = (row[block], first[block]);
+                    (0..3)
+                        .map(|i| (now[i] - then[i]).powi(2))
+                        .sum::<f64>()
+                        .sqrt()
+                })
         })
         .fold(0.0, f64::max);
     if shift > criteria.other_block_shift_m {
         return Err(Failure::OtherBlockMoved { shift_m: shift });
     }
-    let Some(lift_step) = demo
-        .blocks
-        .iter()
-        .position(|row| rise(row) >= criteria.lift_m)
-    else {
-        let highest_m = demo.blocks.iter().map(rise).fold(f64::MIN, f64::max);
+    let Some(lift_step) = rows.iter().position(|row| rise(row) >= criteria.lift_m) else {
+        let highest_m = rows.iter().map(rise).fold(f64::MIN, f64::max);
         return Err(Failure::NotLifted { highest_m });
     };
     if lift_step > criteria.max_lift_step {
         return Err(Failure::TooLate { lift_step });
     }
-    let final_m = rise(demo.blocks.last().expect("a demo has a first row"));
+    let final_m = rise(rows.last().expect("a demo has a first row"));
     if final_m < criteria.lift_m {
         return Err(Failure::Dropped { final_m });
     }
@@ -95,18 +95,18 @@ mod tests {
 
     /// A demo whose left block follows `left_z` and whose right block sits at x = `right_x`.
     fn demo(left_z: &[f64], right_x: &[f64]) -> Demonstration {
-        let blocks: Vec<[[f64; 3]; 2]> = left_z
+        let objects: Vec<Vec<f64>> = left_z
             .iter()
             .zip(right_x)
-            .map(|(&z, &x)| [[0.55, 0.1, z], [x, -0.1, 0.025]])
+            .map(|(&z, &x)| vec![0.55, 0.1, z, x, -0.1, 0.025])
             .collect();
-        let steps = blocks.len();
+        let steps = objects.len();
         Demonstration {
             target: "block_left".into(),
             mode: None,
             ee_position: vec![[0.0; 3]; steps],
             gripper_opening: vec![0.08; steps],
-            blocks,
+            objects,
             actions: vec![[0.0; 4]; steps],
         }
     }
@@ -122,20 +122,20 @@ mod tests {
         let still = [0.55; 5];
         let lifted = demo(&[0.025, 0.03, 0.066, 0.08, 0.09], &still);
         // 0.066 − 0.025 = 0.041 ≥ 0.04 first at step 2.
-        assert_eq!(judge(&lifted, Target::Left, &CRITERIA), Ok(2));
+        assert_eq!(judge(&lifted, Target(0), &CRITERIA), Ok(2));
         let low = demo(&[0.025, 0.03, 0.06, 0.064, 0.05], &still);
         assert!(matches!(
-            judge(&low, Target::Left, &CRITERIA),
+            judge(&low, Target(0), &CRITERIA),
             Err(Failure::NotLifted { highest_m }) if (highest_m - 0.039).abs() < 1e-12
         ));
         let dropped = demo(&[0.025, 0.07, 0.08, 0.04, 0.03], &still);
         assert!(matches!(
-            judge(&dropped, Target::Left, &CRITERIA),
+            judge(&dropped, Target(0), &CRITERIA),
             Err(Failure::Dropped { .. })
         ));
         let late = demo(&[0.025, 0.025, 0.025, 0.025, 0.07], &still);
         assert_eq!(
-            judge(&late, Target::Left, &CRITERIA),
+            judge(&late, Target(0), &CRITERIA),
             Err(Failure::TooLate { lift_step: 4 })
         );
     }
@@ -144,10 +144,10 @@ mod tests {
     fn pushing_the_other_block_more_than_a_centimetre_fails() {
         let lift = [0.025, 0.03, 0.066, 0.08, 0.09];
         let nudged = demo(&lift, &[0.55, 0.55, 0.559, 0.559, 0.559]);
-        assert_eq!(judge(&nudged, Target::Left, &CRITERIA), Ok(2));
+        assert_eq!(judge(&nudged, Target(0), &CRITERIA), Ok(2));
         let pushed = demo(&lift, &[0.55, 0.55, 0.58, 0.58, 0.58]);
         assert!(matches!(
-            judge(&pushed, Target::Left, &CRITERIA),
+            judge(&pushed, Target(0), &CRITERIA),
             Err(Failure::OtherBlockMoved { shift_m }) if (shift_m - 0.03).abs() < 1e-12
         ));
     }

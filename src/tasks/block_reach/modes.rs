@@ -1,47 +1,10 @@
-//! What one demonstration is asked to do: reach for which block, along which path mode.
+//! The path modes of block reach's demonstrator, and how one is drawn.
 
 use rand::Rng;
 use rand::distr::Distribution;
 use rand::distr::weighted::WeightedIndex;
 
 use crate::settings::{DemoModes, ModeSettings};
-
-/// The block a demo reaches for and lifts.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Target {
-    Left,
-    Right,
-}
-
-impl Target {
-    pub const ALL: [Target; 2] = [Target::Left, Target::Right];
-
-    /// The block's body name in the MJCF, stored as the demo's `target` attribute.
-    pub fn name(self) -> &'static str {
-        match self {
-            Target::Left => "block_left",
-            Target::Right => "block_right",
-        }
-    }
-
-    /// The target named `name` in a dataset, if it is one of the scene's blocks.
-    pub fn from_name(name: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|target| target.name() == name)
-    }
-
-    /// Its index into an observation's `blocks` (left, right).
-    pub fn index(self) -> usize {
-        self as usize
-    }
-
-    /// The opposing block, g⁻.
-    pub fn other(self) -> Self {
-        match self {
-            Target::Left => Target::Right,
-            Target::Right => Target::Left,
-        }
-    }
-}
 
 /// The path modes of the demonstrator's mixture.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -111,14 +74,5 @@ mod tests {
                 .iter()
                 .all(|mode| matches!(mode, Mode::Direct | Mode::Wide))
         );
-    }
-
-    #[test]
-    fn targets_round_trip_through_their_names() {
-        for target in Target::ALL {
-            assert_eq!(Target::from_name(target.name()), Some(target));
-            assert_ne!(target.other(), target);
-        }
-        assert_eq!(Target::from_name("block_middle"), None);
     }
 }

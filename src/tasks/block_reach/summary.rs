@@ -4,9 +4,8 @@
 
 use std::collections::BTreeMap;
 
-use super::DemosError;
-use super::outcome::{Criteria, judge};
-use super::task::Target;
+use super::{Blocks, Criteria, Target, judge, opposing, positions};
+use crate::demos::DemosError;
 use crate::engine::{Dataset, Demonstration};
 use crate::legibility::block_reach_score;
 
@@ -21,18 +20,11 @@ pub struct Spread {
 impl Spread {
     /// `None` for no values; the median of an even count is the mean of the middle two.
     pub fn of(values: &[f64]) -> Option<Self> {
-        let mut sorted = values.to_vec();
-        sorted.sort_by(f64::total_cmp);
-        let n = sorted.len();
-        let median = match n {
-            0 => return None,
-            _ if n % 2 == 1 => sorted[n / 2],
-            _ => (sorted[n / 2 - 1] + sorted[n / 2]) / 2.0,
-        };
+        let median = crate::stats::median(values)?;
         Some(Self {
-            min: sorted[0],
+            min: values.iter().copied().fold(f64::INFINITY, f64::min),
             median,
-            max: sorted[n - 1],
+            max: values.iter().copied().fold(f64::NEG_INFINITY, f64::max),
         })
     }
 }
@@ -43,7 +35,7 @@ pub struct TargetSummary {
     pub demos: usize,
     /// Length T in control steps.
     pub steps: Spread,
-    /// Eq. 8 before normalization, g⁻ the other block's start.
+    /// Eq. 8 before normalization, g⁻ the nearest other block's start.
     pub legibility_raw: Spread,
 }
 
@@ -70,15 +62,17 @@ pub struct DatasetSummary {
 /// (by `criteria`; to the end of the demo when there is none).
 pub fn summarize(
     dataset: &Dataset,
+    blocks: &Blocks,
     criteria: &Criteria,
     action_steps: usize,
 ) -> Result<DatasetSummary, DemosError> {
     let mut per_target: BTreeMap<String, (Vec<f64>, Vec<f64>)> = BTreeMap::new();
     let mut per_mode: BTreeMap<String, (BTreeMap<String, usize>, Vec<f64>)> = BTreeMap::new();
     for demo in &dataset.demos {
-        let target = target_of(demo)?;
+        let target = target_of(demo, blocks)?;
         let lift_step = judge(demo, target, criteria).ok();
-        let opposing_goal = demo.blocks[0][target.other().index()];
+        let start = positions(&demo.objects[0]);
+        let opposing_goal = start[opposing(target, &start).index()];
         let score = block_reach_score(&demo.ee_position, opposing_goal, lift_step, action_steps);
         let (steps, scores) = per_target.entry(demo.target.clone()).or_default();
         steps.push(demo.steps() as f64);
@@ -115,9 +109,15 @@ pub fn summarize(
     })
 }
 
-/// The demo's target, if it is one of the scene's blocks.
-pub fn target_of(demo: &Demonstration) -> Result<Target, DemosError> {
-    Target::from_name(&demo.target).ok_or_else(|| DemosError::UnknownTarget(demo.target.clone()))
+/// The demo's target, if it is one of the scene's blocks (by its body name).
+pub fn target_of(demo: &Demonstration, blocks: &Blocks) -> Result<Target, DemosError> {
+    blocks
+        .targets()
+        .find(|&target| blocks.name(target) == demo.target)
+        .ok_or_else(|| DemosError::UnknownTarget {
+            target: demo.target.clone(),
+            known: blocks.names().to_vec(),
+        })
 }
 
 /// How far the end-effector path swings sideways, at mid-way: in the table plane, with the
@@ -128,8 +128,9 @@ pub fn target_of(demo: &Demonstration) -> Result<Target, DemosError> {
 /// the other block < 0.
 pub fn midway_lateral_deviation(demo: &Demonstration, target: Target) -> Option<f64> {
     let start = demo.ee_position[0];
-    let goal = demo.blocks[0][target.index()];
-    let other = demo.blocks[0][target.other().index()];
+    let blocks = positions(&demo.objects[0]);
+    let goal = blocks[target.index()];
+    let other = blocks[opposing(target, &blocks).index()];
     let across = super::script::away_from(start, goal, other);
     let (dx, dy) = (goal[0] - start[0], goal[1] - start[1]);
     let length = dx.hypot(dy);
@@ -173,19 +174,19 @@ mod tests {
             mode: None,
             ee_position: path.to_vec(),
             gripper_opening: vec![0.08; 4],
-            blocks: vec![[[0.4, 0.0, 0.025], [0.4, -0.2, 0.025]]; 4],
+            objects: vec![vec![0.4, 0.0, 0.025, 0.4, -0.2, 0.025]; 4],
             actions: vec![[0.0; 4]; 4],
         };
-        let deviation = midway_lateral_deviation(&demo, Target::Left).unwrap();
+        let deviation = midway_lateral_deviation(&demo, Target(0)).unwrap();
         assert!((deviation - 0.10).abs() < 1e-12, "{deviation}");
         // Seen as reaching for the right block, "away" flips.
         let mut mirrored = demo.clone();
-        mirrored.blocks = vec![[[0.4, 0.2, 0.025], [0.4, 0.0, 0.025]]; 4];
-        let deviation = midway_lateral_deviation(&mirrored, Target::Right).unwrap();
+        mirrored.objects = vec![vec![0.4, 0.2, 0.025, 0.4, 0.0, 0.025]; 4];
+        let deviation = midway_lateral_deviation(&mirrored, Target(1)).unwrap();
         assert!((deviation + 0.10).abs() < 1e-12, "{deviation}");
         // A path that stops short never gets half-way.
         let mut short = demo;
         short.ee_position = vec![[0.0, 0.0, 0.5], [0.1, 0.0, 0.5]];
-        assert_eq!(midway_lateral_deviation(&short, Target::Left), None);
+        assert_eq!(midway_lateral_deviation(&short, Target(0)), None);
     }
 }

@@ -1,0 +1,182 @@
+//! The arms, as data: one registry ([`ARMS`]) that the study, the sweep, the CLI's value lists
+//! and the report read. An arm is its name (the `arm` of `rollouts/<name>.jsonl`), its colour
+//! in the figures, where its motion comes from ([`Source`], which says whether it is trained,
+//! what its rollouts' stage key depends on and how the study builds it) and its rollout stage.
+//! The paper's numbers for each arm are in `report::paper`, keyed by the same names.
+//!
+//! To add an arm: an entry here, in reading order, and the code that builds its [`Source`].
+
+/// The legibility optimizer (no counterpart in the paper).
+pub const ORACLE: &str = "oracle";
+/// The guided diffusion policy (the paper's method).
+pub const LEGIBILITY_DIFFUSER: &str = "legibility-diffuser";
+/// The same network without guidance (w = 0).
+pub const DIFFUSION_POLICY: &str = "diffusion-policy";
+/// A replay of the most legible demo (the paper's "Classical Legibility (Oracle)").
+pub const DATASET_BEST: &str = "dataset-best";
+/// The demonstrations themselves, scored as episodes (the paper's "Dataset" row).
+pub const DATASET: &str = "dataset";
+/// The paper's other baselines, not built yet: their rows print the paper's values beside "—".
+pub const IBC: &str = "ibc";
+pub const C_BET: &str = "c-bet";
+
+/// Where an arm's motion comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Source {
+    /// The training demonstrations, scored as episodes (no rollouts).
+    Demonstrations,
+    /// The optimizer's plans executed open loop; its rollouts depend on the oracle's settings.
+    Optimizer,
+    /// The most legible demo per target replayed open loop; depends on the demos.
+    DemoReplay,
+    /// The trained diffusion network, with the study's `[guidance]` (`guided`) or with w = 0;
+    /// depends on the training and the guidance.
+    Diffusion { guided: bool },
+    /// An arm of the paper this crate does not build yet.
+    NotBuilt,
+}
+
+/// One arm of the study.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Arm {
+    pub name: &'static str,
+    /// Its colour in every figure but the rollouts overview (where colour means the target);
+    /// the objects' colours are left to the objects.
+    pub colour: (u8, u8, u8),
+    pub source: Source,
+    /// The study stage that writes its rollouts (`None`: no rollouts).
+    pub stage: Option<&'static str>,
+}
+
+impl Arm {
+    /// Whether it is learned from the demonstrations (what `learned_vs_optimized` compares
+    /// with the oracle): not the optimizer, the replay or the dataset itself.
+    pub fn is_learned(&self) -> bool {
+        matches!(self.source, Source::Diffusion { .. } | Source::NotBuilt)
+    }
+
+    /// Whether the study runs it over its episodes.
+    pub fn has_rollouts(&self) -> bool {
+        self.stage.is_some()
+    }
+}
+
+/// Every arm, in reading order: the paper's rows first (IBC, c-BeT, Diffusion Policy,
+/// Legibility Diffuser, the demo replay, the dataset), then the optimizer.
+pub const ARMS: [Arm; 7] = [
+    Arm {
+        name: IBC,
+        colour: (140, 86, 75),
+        source: Source::NotBuilt,
+        stage: None,
+    },
+    Arm {
+        name: C_BET,
+        colour: (227, 119, 194),
+        source: Source::NotBuilt,
+        stage: None,
+    },
+    Arm {
+        name: DIFFUSION_POLICY,
+        colour: (255, 127, 14),
+        source: Source::Diffusion { guided: false },
+        stage: Some("rollouts-diffusion-policy"),
+    },
+    Arm {
+        name: LEGIBILITY_DIFFUSER,
+        colour: (44, 160, 44),
+        source: Source::Diffusion { guided: true },
+        stage: Some("rollouts-legibility-diffuser"),
+    },
+    Arm {
+        name: DATASET_BEST,
+        colour: (148, 103, 189),
+        source: Source::DemoReplay,
+        stage: Some("rollouts-dataset-best"),
+    },
+    Arm {
+        name: DATASET,
+        colour: (127, 127, 127),
+        source: Source::Demonstrations,
+        stage: None,
+    },
+    Arm {
+        name: ORACLE,
+        colour: (40, 40, 40),
+        source: Source::Optimizer,
+        stage: Some("rollouts-oracle"),
+    },
+];
+
+/// The colour of an arm the registry does not know.
+pub const UNKNOWN_COLOUR: (u8, u8, u8) = (188, 189, 34);
+
+/// The registry's entry for `name`.
+pub fn arm(name: &str) -> Option<&'static Arm> {
+    ARMS.iter().find(|arm| arm.name == name)
+}
+
+/// The arms the study runs, in the order it runs them: the open-loop arms (they need no
+/// training), then the learned ones.
+pub fn run_order() -> Vec<&'static Arm> {
+    let open_loop = |arm: &&Arm| matches!(arm.source, Source::Optimizer | Source::DemoReplay);
+    let (mut first, learned): (Vec<&Arm>, Vec<&Arm>) = ARMS
+        .iter()
+        .filter(|arm| arm.has_rollouts())
+        .partition(open_loop);
+    // The optimizer before the replay, as the stages have always run.
+    first.sort_by_key(|arm| arm.source != Source::Optimizer);
+    first.extend(learned);
+    first
+}
+
+/// The names of the arms a trained checkpoint samples (`legible evaluate --arm`).
+pub fn diffusion_arms() -> Vec<&'static str> {
+    ARMS.iter()
+        .filter(|arm| matches!(arm.source, Source::Diffusion { .. }))
+        .map(|arm| arm.name)
+        .collect()
+}
+
+/// `names` in reading order ([`ARMS`]'s), arms the registry does not know last, by name.
+pub fn display_order<'a>(names: impl IntoIterator<Item = &'a str>) -> Vec<&'a str> {
+    let rank = |name: &str| {
+        ARMS.iter()
+            .position(|arm| arm.name == name)
+            .unwrap_or(ARMS.len())
+    };
+    let mut names: Vec<&str> = names.into_iter().collect();
+    names.sort_by(|a, b| rank(a).cmp(&rank(b)).then(a.cmp(b)));
+    names.dedup();
+    names
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_study_runs_its_arms_in_the_order_of_its_stages() {
+        let names: Vec<&str> = run_order().iter().map(|arm| arm.name).collect();
+        assert_eq!(
+            names,
+            [ORACLE, DATASET_BEST, DIFFUSION_POLICY, LEGIBILITY_DIFFUSER]
+        );
+        assert_eq!(diffusion_arms(), [DIFFUSION_POLICY, LEGIBILITY_DIFFUSER]);
+        let stages: Vec<_> = ARMS.iter().filter_map(|arm| arm.stage).collect();
+        let mut unique = stages.clone();
+        unique.dedup();
+        assert_eq!(stages, unique, "one stage per arm");
+    }
+
+    #[test]
+    fn unknown_arms_come_last_by_name() {
+        assert_eq!(
+            display_order(["zeta", ORACLE, "alpha", DIFFUSION_POLICY, DATASET]),
+            [DIFFUSION_POLICY, DATASET, ORACLE, "alpha", "zeta"]
+        );
+        assert!(arm(LEGIBILITY_DIFFUSER).unwrap().is_learned());
+        assert!(!arm(DATASET_BEST).unwrap().is_learned());
+        assert!(arm("nobody").is_none());
+    }
+}

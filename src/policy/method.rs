@@ -1,0 +1,138 @@
+//! Learned methods behind one trait: a method trains from a dataset into its checkpoint in the
+//! run directory and loads a checkpoint into the policies of its arms. The diffusion network
+//! (`[training]`, `checkpoint.safetensors`) is the one method so far ([`DIFFUSION`]); the
+//! registry (`crate::arms`) says which method each learned arm samples.
+
+use std::path::Path;
+
+use indicatif::ProgressBar;
+use rand_chacha::ChaCha8Rng;
+
+use super::{LearnedArm, Policy};
+use crate::arms::Arm;
+use crate::diffusion::{DiffusionError, TrainOptions, TrainedModel, TrainingReport};
+use crate::engine::Dataset;
+use crate::settings::Study;
+
+/// A method that could not train or load.
+#[derive(Debug, thiserror::Error)]
+pub enum MethodError {
+    #[error(transparent)]
+    Diffusion(#[from] DiffusionError),
+}
+
+/// A learned method.
+pub trait LearnedMethod: Sync {
+    /// Its name: the study section of its settings (`training` for the diffusion network).
+    fn name(&self) -> &'static str;
+    /// The study stage that trains it.
+    fn stage(&self) -> &'static str;
+    /// Its checkpoint's file name in the run directory.
+    fn checkpoint_file(&self) -> &'static str;
+    /// The study settings its training depends on (a part of the train stage's key).
+    fn training_settings(&self, study: &Study) -> serde_json::Value;
+    /// Trains on `dataset` (read from `dataset_path`) into `out/<checkpoint_file>`; with
+    /// `options.resume`, continues the checkpoint there bit for bit.
+    fn train(
+        &self,
+        study: &Study,
+        dataset: &Dataset,
+        dataset_path: &Path,
+        out: &Path,
+        options: TrainOptions,
+        progress: &ProgressBar,
+    ) -> Result<TrainingReport, MethodError>;
+    /// The trained method of `checkpoint`, on the study's device.
+    fn load(&self, study: &Study, checkpoint: &Path)
+    -> Result<Box<dyn TrainedMethod>, MethodError>;
+}
+
+/// A loaded checkpoint.
+pub trait TrainedMethod {
+    /// The policy of `arm` (one of this method's arms) as `study` sets it, for a batch of
+    /// episodes with one generator each.
+    fn policy<'a>(
+        &'a self,
+        arm: &Arm,
+        study: &Study,
+        rngs: Vec<ChaCha8Rng>,
+    ) -> Box<dyn Policy + 'a>;
+}
+
+/// The method a registry arm of `source` samples, if it is a learned one.
+pub fn method_of(source: crate::arms::Source) -> Option<&'static dyn LearnedMethod> {
+    match source {
+        crate::arms::Source::Diffusion { .. } => Some(&DIFFUSION),
+        _ => None,
+    }
+}
+
+/// The goal-conditioned diffusion network of Legibility Diffuser and Diffusion Policy.
+pub struct Diffusion;
+
+/// The diffusion method.
+pub static DIFFUSION: Diffusion = Diffusion;
+
+impl LearnedMethod for Diffusion {
+    fn name(&self) -> &'static str {
+        "training"
+    }
+
+    fn stage(&self) -> &'static str {
+        "train"
+    }
+
+    fn checkpoint_file(&self) -> &'static str {
+        crate::diffusion::checkpoint::FILE_NAME
+    }
+
+    fn training_settings(&self, study: &Study) -> serde_json::Value {
+        serde_json::json!([study.training, study.score.action_steps])
+    }
+
+    fn train(
+        &self,
+        study: &Study,
+        dataset: &Dataset,
+        dataset_path: &Path,
+        out: &Path,
+        options: TrainOptions,
+        progress: &ProgressBar,
+    ) -> Result<TrainingReport, MethodError> {
+        Ok(crate::diffusion::train(
+            study,
+            dataset,
+            dataset_path,
+            out,
+            options,
+            progress,
+        )?)
+    }
+
+    fn load(
+        &self,
+        study: &Study,
+        checkpoint: &Path,
+    ) -> Result<Box<dyn TrainedMethod>, MethodError> {
+        let device = crate::diffusion::train::device(&study.training.device)?;
+        Ok(Box::new(TrainedModel::load(checkpoint, device)?))
+    }
+}
+
+impl TrainedMethod for TrainedModel {
+    fn policy<'a>(
+        &'a self,
+        arm: &Arm,
+        study: &Study,
+        rngs: Vec<ChaCha8Rng>,
+    ) -> Box<dyn Policy + 'a> {
+        let learned = LearnedArm::of_study(study, arm);
+        Box::new(super::GuidedDiffusion::new(
+            learned.name,
+            self,
+            learned.schedule,
+            learned.sampler,
+            rngs,
+        ))
+    }
+}

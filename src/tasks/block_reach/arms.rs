@@ -1,0 +1,303 @@
+//! How block reach builds each arm of the registry (`crate::arms`) over a study's episodes:
+//! the dataset's own demos (the reference row), the oracle's plans executed over the episodes,
+//! `dataset-best` (the paper's oracle: the most legible demo per target, replayed), and the
+//! learned arms sampled from a trained network.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use indicatif::ProgressBar;
+
+use super::episode::{EpisodeContext, episode};
+use super::open_loop::{Reach, episodes, execute_reach};
+use super::plan::write_plan;
+use super::script::grasp_and_lift;
+use super::{Blocks, Criteria, Target, goal_observation, opposing, positions};
+use crate::engine::{Demonstration, Joints, MujocoSim, Vec3};
+use crate::eval::Episode;
+use crate::eval::policy_rollout::RolloutGoals;
+use crate::eval::schedule::{EpisodeSpec, episode_specs, seeds_for};
+use crate::legibility::ScoreNormalization;
+use crate::policy::Policy;
+use crate::run_dir::RunDir;
+use crate::settings::Study;
+use crate::tasks::TaskError;
+
+/// `policy` over the episodes `specs`, all in one batch of environments, scored with
+/// `normalization` (`demos` give the closed gripper's opening of the goals).
+pub fn policy_rollouts(
+    study: &Study,
+    blocks: &Blocks,
+    policy: &mut dyn Policy,
+    specs: &[EpisodeSpec],
+    demos: &[Demonstration],
+    normalization: &BTreeMap<String, ScoreNormalization>,
+    progress: &ProgressBar,
+) -> Result<Vec<Episode>, TaskError> {
+    // The closed gripper's opening in a goal: the demos' mean final opening.
+    let closed = demos
+        .iter()
+        .filter_map(|demo| demo.gripper_opening.last())
+        .sum::<f64>()
+        / demos.len().max(1) as f64;
+    let sim = MujocoSim::load(
+        &study.scene.mjcf,
+        blocks.names(),
+        specs.len(),
+        study.scene.control_hz,
+        study.scene.jitter_m,
+    )?;
+    // g* and g⁻ from where each episode's blocks lie after the reset.
+    let goals = |observation: &crate::engine::Observation, env: usize, target: Target| {
+        let start = positions(&observation.objects[env]);
+        let other = opposing(target, &start);
+        [
+            goal_observation(&start, target, study, closed),
+            goal_observation(&start, other, study, closed),
+        ]
+    };
+    let target_name = |target: Target| blocks.name(target).to_string();
+    let recordings = crate::eval::policy_rollout::rollout_policy(
+        &sim,
+        policy,
+        &RolloutGoals {
+            target_name: &target_name,
+            goals: &goals,
+        },
+        specs,
+        study,
+        progress,
+    )?;
+    let settings = policy.settings();
+    let mut all = Vec::new();
+    for (spec, recording) in specs.iter().zip(&recordings) {
+        let normalization = normalization.get(blocks.name(spec.target));
+        all.extend(episodes(
+            policy.name(),
+            std::slice::from_ref(recording),
+            blocks,
+            spec.target,
+            &[spec.seed],
+            study,
+            normalization,
+            &settings,
+        ));
+    }
+    Ok(all)
+}
+
+/// The demos scored as episodes of the `dataset` arm (seed = demo index), and Eq. 8's
+/// normalization per target fitted on the successful ones (the paper: min and max over the
+/// training data), with which their `legibility` is filled in.
+pub fn dataset_episodes(
+    demos: &[Demonstration],
+    blocks: &Blocks,
+    study: &Study,
+) -> Result<(Vec<Episode>, BTreeMap<String, ScoreNormalization>), TaskError> {
+    let criteria = Criteria::of(study);
+    let mut scored = Vec::with_capacity(demos.len());
+    for (index, demo) in demos.iter().enumerate() {
+        let target =
+            super::summary::target_of(demo, blocks).map_err(|error| TaskError::Corrupt {
+                path: PathBuf::from("dataset.hdf5"),
+                message: format!("demo {index}: {error}"),
+            })?;
+        let context = EpisodeContext {
+            arm: crate::arms::DATASET,
+            seed: index as u64,
+            blocks,
+            control_dt: study.scene.control_dt(),
+            criteria: &criteria,
+            action_steps: study.score.action_steps,
+            normalization: None,
+            settings: serde_json::Value::Null,
+        };
+        scored.push(episode(demo, target, context));
+    }
+    let mut normalization = BTreeMap::new();
+    for target in blocks.targets() {
+        let name = blocks.name(target);
+        let raw: Vec<f64> = scored
+            .iter()
+            .filter(|e| e.success && e.target == name)
+            .map(|e| e.legibility_raw)
+            .collect();
+        let fitted = ScoreNormalization::fit(&raw).ok_or_else(|| TaskError::Corrupt {
+            path: PathBuf::from("dataset.hdf5"),
+            message: format!(
+                "no spread of Eq. 8 scores among the successful demos of {name} to normalize by"
+            ),
+        })?;
+        normalization.insert(name.to_string(), fitted);
+    }
+    for episode in &mut scored {
+        episode.legibility = Some(normalization[&episode.target].normalize(episode.legibility_raw));
+    }
+    Ok((scored, normalization))
+}
+
+/// `oracle/plan_<short name>.json` per block (`plan_left.json`, `plan_right.json`), in the
+/// blocks' order.
+pub fn plan_paths(run_dir: &Path, blocks: &Blocks) -> Vec<PathBuf> {
+    blocks
+        .targets()
+        .map(|target| RunDir::new(run_dir).oracle_plan(blocks.short_name(target)))
+        .collect()
+}
+
+/// Plans every target (files of [`plan_paths`], figures `figures/plan_<target>`).
+pub fn plan_all(
+    study: &Study,
+    blocks: &Blocks,
+    run_dir: &Path,
+    bar: &ProgressBar,
+) -> Result<(), TaskError> {
+    for (target, path) in blocks.targets().zip(plan_paths(run_dir, blocks)) {
+        bar.set_message(blocks.name(target).to_string());
+        let figure = RunDir::new(run_dir).figure(&format!("plan_{}", blocks.short_name(target)));
+        write_plan(study, blocks, target, &path, &figure)?;
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    Ok(())
+}
+
+/// One field of a written plan file (`joint_path`, `ee_path`, ...).
+pub fn read_plan_field<T: serde::de::DeserializeOwned>(
+    path: &Path,
+    field: &str,
+) -> Result<T, TaskError> {
+    let corrupt = |message: String| TaskError::Corrupt {
+        path: path.to_path_buf(),
+        message,
+    };
+    let text = std::fs::read_to_string(path).map_err(|error| corrupt(error.to_string()))?;
+    let plan: serde_json::Value =
+        serde_json::from_str(&text).map_err(|error| corrupt(error.to_string()))?;
+    serde_json::from_value(plan[field].clone())
+        .map_err(|error| corrupt(format!("{field}: {error}")))
+}
+
+/// The oracle's plans executed over the study's episodes (each target's plan in that target's
+/// episodes, block jitter per seed), in seed order.
+pub fn oracle_rollouts(
+    study: &Study,
+    blocks: &Blocks,
+    plan_paths: &[PathBuf],
+    normalization: &BTreeMap<String, ScoreNormalization>,
+) -> Result<Vec<Episode>, TaskError> {
+    let settings = serde_json::to_value(&study.oracle).unwrap_or_default();
+    let mut all = Vec::new();
+    for (target, path) in blocks.targets().zip(plan_paths) {
+        let joint_path: Vec<Joints> = read_plan_field(path, "joint_path")?;
+        if joint_path.len() < 2 {
+            // No plan (unreachable target): nothing to execute; the plan file says why.
+            continue;
+        }
+        all.extend(run_open_loop(
+            study,
+            blocks,
+            crate::arms::ORACLE,
+            Reach::Joints(&joint_path[1..]),
+            target,
+            normalization,
+            &settings,
+        )?);
+    }
+    all.sort_by_key(|episode| episode.seed);
+    Ok(all)
+}
+
+/// The most legible successful demo of each target (highest raw Eq. 8), its reach replayed
+/// over the study's episodes, then the grasp at each episode's block.
+pub fn dataset_best_rollouts(
+    study: &Study,
+    blocks: &Blocks,
+    demos: &[Demonstration],
+    scored: &[Episode],
+    normalization: &BTreeMap<String, ScoreNormalization>,
+) -> Result<Vec<Episode>, TaskError> {
+    let tail = grasp_and_lift([0.0; 3], &study.demos, study.scene.control_dt()).len();
+    let mut all = Vec::new();
+    for target in blocks.targets() {
+        let best = scored
+            .iter()
+            .enumerate()
+            .filter(|(_, e)| e.success && e.target == blocks.name(target))
+            .max_by(|a, b| a.1.legibility_raw.total_cmp(&b.1.legibility_raw))
+            .map(|(index, _)| index);
+        let Some(best) = best else { continue };
+        let actions = &demos[best].actions;
+        let reach = &actions[..actions.len().saturating_sub(tail)];
+        let settings =
+            serde_json::json!({ "demo": best, "legibility_raw": scored[best].legibility_raw });
+        all.extend(run_open_loop(
+            study,
+            blocks,
+            crate::arms::DATASET_BEST,
+            Reach::Actions(reach),
+            target,
+            normalization,
+            &settings,
+        )?);
+    }
+    all.sort_by_key(|episode| episode.seed);
+    Ok(all)
+}
+
+/// `reach` run in one environment per episode of `target`.
+#[allow(clippy::too_many_arguments)]
+fn run_open_loop(
+    study: &Study,
+    blocks: &Blocks,
+    arm: &str,
+    reach: Reach<'_>,
+    target: Target,
+    normalization: &BTreeMap<String, ScoreNormalization>,
+    settings: &serde_json::Value,
+) -> Result<Vec<Episode>, TaskError> {
+    let seeds = seeds_for(
+        &episode_specs(&study.evaluation, |seed| blocks.episode_target(seed)),
+        target,
+    );
+    if seeds.is_empty() {
+        return Ok(Vec::new());
+    }
+    let sim = MujocoSim::load(
+        &study.scene.mjcf,
+        blocks.names(),
+        seeds.len(),
+        study.scene.control_hz,
+        study.scene.jitter_m,
+    )?;
+    let recordings = execute_reach(&sim, reach, blocks, target, &seeds, study)?;
+    Ok(episodes(
+        arm,
+        &recordings,
+        blocks,
+        target,
+        &seeds,
+        study,
+        normalization.get(blocks.name(target)),
+        settings,
+    ))
+}
+
+/// What the figures draw of the scene: target name → the oracle's planned end-effector path
+/// (the plans in `run_dir`), and the blocks' nominal centres (as Drake places them).
+pub fn figure_scene(
+    study: &Study,
+    blocks: &Blocks,
+    run_dir: &Path,
+) -> Result<(BTreeMap<String, Vec<Vec3>>, Vec<Vec3>), TaskError> {
+    let mut oracle_paths = BTreeMap::new();
+    for (target, path) in blocks.targets().zip(plan_paths(run_dir, blocks)) {
+        oracle_paths.insert(
+            blocks.name(target).to_string(),
+            read_plan_field::<Vec<Vec3>>(&path, "ee_path")?,
+        );
+    }
+    let positions =
+        crate::engine::DrakeArm::load(&study.scene.mjcf, blocks.names())?.object_positions()?;
+    Ok((oracle_paths, positions))
+}

@@ -1,0 +1,306 @@
+//! The study's task: what makes a study block reach (or, later, the kitchen), kept apart from
+//! the machinery every task shares (recording in MuJoCo, the controller, the optimizer, the
+//! learned methods). The study file names its task in `[scene] task`; [`Task::of_study`]
+//! builds it from the scene. To add a task: a folder beside [`block_reach`], a variant of
+//! [`Task`] and its name in [`TASKS`].
+
+pub mod block_reach;
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use indicatif::ProgressBar;
+
+use crate::arms::{Arm, Source};
+use crate::demos::DemosError;
+use crate::engine::{Dataset, Demonstration, EngineError, Vec3, dataset};
+use crate::eval::Episode;
+use crate::eval::schedule::EpisodeSpec;
+pub use crate::eval::schedule::Target;
+use crate::legibility::ScoreNormalization;
+use crate::policy::Policy;
+use crate::settings::{DatasetKeys, EvaluationSettings, Study};
+
+/// Target name → the normalization of its Eq. 8 scores (block reach's; fitted on the demos).
+pub type Normalization = BTreeMap<String, ScoreNormalization>;
+
+/// What a task's `legible demos` stage reports: its text and its JSON (`--json`).
+pub struct DemosSummary {
+    pub text: String,
+    pub json: serde_json::Value,
+}
+
+/// The tasks a study file may name in `[scene] task`.
+pub use crate::settings::TASKS;
+
+/// The observation and action layout every task shares: the end effector (3, m) and the
+/// gripper opening (1, m), then the task's objects' states; the action is the controller's
+/// end-effector position target (3, m) and gripper command.
+pub const ROBOT_STATE_DIM: usize = 4;
+pub use crate::engine::ACTION_DIM;
+
+/// A study's task, built from its scene.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Task {
+    BlockReach(block_reach::Blocks),
+}
+
+/// A task that cannot be built from the study.
+#[derive(Debug, thiserror::Error)]
+pub enum TaskError {
+    #[error("[scene] task = {name:?} is not a task; the tasks are {}", TASKS.join(", "))]
+    Unknown { name: String },
+    #[error(transparent)]
+    BlockReach(#[from] block_reach::BlocksError),
+    #[error(transparent)]
+    Engine(#[from] EngineError),
+    #[error(transparent)]
+    Rollout(#[from] crate::eval::policy_rollout::RolloutError),
+    #[error(transparent)]
+    Plan(#[from] block_reach::plan::PlanError),
+    #[error("{path}: {message}")]
+    Corrupt { path: PathBuf, message: String },
+    #[error("{name:?} is not a target of the scene; the targets are {}", targets.join(", "))]
+    UnknownTarget { name: String, targets: Vec<String> },
+    #[error("arm {arm} ({kind}) is not an open-loop arm")]
+    NotOpenLoop { arm: String, kind: String },
+    #[error(
+        "{path}: data/{demo}/obs/{key}: {found} values a step, where the scene's objects ({}) \
+         need {expected}", objects.join(", ")
+    )]
+    ObjectWidth {
+        path: PathBuf,
+        demo: String,
+        key: String,
+        found: usize,
+        expected: usize,
+        objects: Vec<String>,
+    },
+}
+
+impl Task {
+    /// The task `study.scene.task` names, with its objects from the study's scene.
+    pub fn of_study(study: &Study) -> Result<Self, TaskError> {
+        Self::of_scene(&study.scene.task, &study.scene.mjcf)
+    }
+
+    /// The task named `name` (one of [`TASKS`]) in the scene `mjcf`.
+    pub fn of_scene(name: &str, mjcf: &Path) -> Result<Self, TaskError> {
+        match name {
+            "block_reach" => Ok(Self::BlockReach(block_reach::Blocks::from_scene(mjcf)?)),
+            name => Err(TaskError::Unknown {
+                name: name.to_string(),
+            }),
+        }
+    }
+
+    /// The target `name` names (block reach: a block's body name or short name), or an error
+    /// listing the targets.
+    pub fn target_named(&self, name: &str) -> Result<Target, TaskError> {
+        match self {
+            Self::BlockReach(blocks) => {
+                blocks
+                    .target_named(name)
+                    .ok_or_else(|| TaskError::UnknownTarget {
+                        name: name.to_string(),
+                        targets: blocks
+                            .targets()
+                            .map(|t| blocks.short_name(t).into())
+                            .collect(),
+                    })
+            }
+        }
+    }
+
+    /// The name of `target` (block reach: the block's body name).
+    pub fn target_name(&self, target: Target) -> &str {
+        match self {
+            Self::BlockReach(blocks) => blocks.name(target),
+        }
+    }
+
+    /// `legible plan`: the oracle's plan to `target` into `out` (`plan.json`, its figure), run
+    /// once in MuJoCo; with the goals' names in the plan file's order.
+    pub fn plan(
+        &self,
+        study: &Study,
+        target: Target,
+        out: &Path,
+    ) -> Result<(block_reach::plan::PlanReport, Vec<String>), TaskError> {
+        match self {
+            Self::BlockReach(blocks) => Ok((
+                block_reach::plan::plan_study(study, blocks, target, out)?,
+                block_reach::plan::goal_names(blocks),
+            )),
+        }
+    }
+
+    /// Records the study's demos into `out/dataset.hdf5`, draws and summarizes them.
+    pub fn record_demos(
+        &self,
+        study: &Study,
+        out: &Path,
+        progress: &ProgressBar,
+    ) -> Result<DemosSummary, DemosError> {
+        match self {
+            Self::BlockReach(blocks) => {
+                let report = block_reach::demos::run(study, blocks, out, progress)?;
+                Ok(DemosSummary {
+                    text: report.to_string(),
+                    json: serde_json::to_value(&report).unwrap_or_default(),
+                })
+            }
+        }
+    }
+
+    /// The study's episodes, in seed order: each one's seed and target.
+    pub fn episode_specs(&self, evaluation: &EvaluationSettings) -> Vec<EpisodeSpec> {
+        match self {
+            Self::BlockReach(blocks) => {
+                crate::eval::schedule::episode_specs(evaluation, |seed| blocks.episode_target(seed))
+            }
+        }
+    }
+
+    /// The demos scored as the `dataset` arm's episodes, and the scores' normalization
+    /// fitted on them.
+    pub fn score_demos(
+        &self,
+        demos: &[Demonstration],
+        study: &Study,
+    ) -> Result<(Vec<Episode>, Normalization), TaskError> {
+        match self {
+            Self::BlockReach(blocks) => block_reach::arms::dataset_episodes(demos, blocks, study),
+        }
+    }
+
+    /// The oracle's plan files in a run directory, one per target.
+    pub fn plan_paths(&self, run_dir: &Path) -> Vec<PathBuf> {
+        match self {
+            Self::BlockReach(blocks) => block_reach::arms::plan_paths(run_dir, blocks),
+        }
+    }
+
+    /// Plans every target into [`Task::plan_paths`] (and their figures).
+    pub fn plan_all(
+        &self,
+        study: &Study,
+        run_dir: &Path,
+        bar: &ProgressBar,
+    ) -> Result<(), TaskError> {
+        match self {
+            Self::BlockReach(blocks) => block_reach::arms::plan_all(study, blocks, run_dir, bar),
+        }
+    }
+
+    /// The rollouts of an arm that needs no training ([`Source::Optimizer`] from the plans in
+    /// `run_dir`, [`Source::DemoReplay`] from the demos and their scores).
+    pub fn open_loop_rollouts(
+        &self,
+        arm: &Arm,
+        study: &Study,
+        run_dir: &Path,
+        demos: &[Demonstration],
+        scored: &[Episode],
+        normalization: &Normalization,
+    ) -> Result<Vec<Episode>, TaskError> {
+        let Self::BlockReach(blocks) = self;
+        match arm.source {
+            Source::Optimizer => block_reach::arms::oracle_rollouts(
+                study,
+                blocks,
+                &self.plan_paths(run_dir),
+                normalization,
+            ),
+            Source::DemoReplay => block_reach::arms::dataset_best_rollouts(
+                study,
+                blocks,
+                demos,
+                scored,
+                normalization,
+            ),
+            kind => Err(TaskError::NotOpenLoop {
+                arm: arm.name.to_string(),
+                kind: format!("{kind:?}"),
+            }),
+        }
+    }
+
+    /// `policy` (a learned arm's) over the episodes `specs`, all in one batch of
+    /// environments; `demos` are the training demos.
+    pub fn policy_rollouts(
+        &self,
+        study: &Study,
+        policy: &mut dyn Policy,
+        specs: &[EpisodeSpec],
+        demos: &[Demonstration],
+        normalization: &Normalization,
+        progress: &ProgressBar,
+    ) -> Result<Vec<Episode>, TaskError> {
+        match self {
+            Self::BlockReach(blocks) => block_reach::arms::policy_rollouts(
+                study,
+                blocks,
+                policy,
+                specs,
+                demos,
+                normalization,
+                progress,
+            ),
+        }
+    }
+
+    /// What the figures draw of the scene: target name → the oracle's planned end-effector
+    /// path (from `run_dir`'s plans), and the objects' nominal positions.
+    pub fn figure_scene(
+        &self,
+        study: &Study,
+        run_dir: &Path,
+    ) -> Result<(BTreeMap<String, Vec<Vec3>>, Vec<Vec3>), TaskError> {
+        match self {
+            Self::BlockReach(blocks) => block_reach::arms::figure_scene(study, blocks, run_dir),
+        }
+    }
+
+    /// The scene objects the simulator observes, in observation order.
+    pub fn objects(&self) -> &[String] {
+        match self {
+            Self::BlockReach(blocks) => blocks.names(),
+        }
+    }
+
+    /// D_o: the robot's state and every object's.
+    pub fn observation_dim(&self) -> usize {
+        match self {
+            Self::BlockReach(blocks) => {
+                ROBOT_STATE_DIM + block_reach::BLOCK_STATE_DIM * blocks.len()
+            }
+        }
+    }
+
+    /// D_a.
+    pub fn action_dim(&self) -> usize {
+        ACTION_DIM
+    }
+
+    /// Reads the dataset at `path` through `keys` (the target masks defaulting to the task's
+    /// objects) and checks that every demo's object part fits the task's objects.
+    pub fn read_dataset(&self, path: &Path, keys: &DatasetKeys) -> Result<Dataset, TaskError> {
+        let dataset = dataset::read(path, &keys.with_masks_of(self.objects()))?;
+        let expected = self.observation_dim() - ROBOT_STATE_DIM;
+        for (index, demo) in dataset.demos.iter().enumerate() {
+            let found = demo.objects.first().map_or(0, Vec::len);
+            if found != expected {
+                return Err(TaskError::ObjectWidth {
+                    path: path.to_path_buf(),
+                    demo: format!("demo_{index}"),
+                    key: keys.objects.clone(),
+                    found,
+                    expected,
+                    objects: self.objects().to_vec(),
+                });
+            }
+        }
+        Ok(dataset)
+    }
+}
