@@ -17,11 +17,14 @@ pub enum RolloutError {
     Policy(#[from] crate::policy::PolicyError),
 }
 
-/// What the task gives a rollout: an episode's target name, and its goal observations
-/// `[g*, g⁻]` (D_o each) from the observation of its environment `env` at reset.
+/// The goal observations `[g*, g⁻]` (D_o each) of an episode reaching for a target, from the
+/// observation of its environment `env` at reset.
+pub type GoalsAtReset<'a> = dyn Fn(&Observation, usize, Target) -> [Vec<f64>; 2] + 'a;
+
+/// What the task gives a rollout: an episode's target name, and its goals.
 pub struct RolloutGoals<'a> {
     pub target_name: &'a dyn Fn(Target) -> String,
-    pub goals: &'a dyn Fn(&Observation, usize, Target) -> [Vec<f64>; 2],
+    pub goals: &'a GoalsAtReset<'a>,
 }
 
 /// Runs `policy` in one environment per episode of `specs` (`sim` has exactly that many) and

@@ -19,6 +19,12 @@ use crate::settings::Study;
 pub enum MethodError {
     #[error(transparent)]
     Diffusion(#[from] DiffusionError),
+    /// A checkpoint trained on another scene: its observations are not the task's.
+    #[error(
+        "trained on observations of {trained} values, where the study's task observes {task} \
+         (another scene or task?)"
+    )]
+    ObservationDim { trained: usize, task: usize },
 }
 
 /// A learned method.
@@ -42,13 +48,20 @@ pub trait LearnedMethod: Sync {
         options: TrainOptions,
         progress: &ProgressBar,
     ) -> Result<TrainingReport, MethodError>;
-    /// The trained method of `checkpoint`, on the study's device.
-    fn load(&self, study: &Study, checkpoint: &Path)
-    -> Result<Box<dyn TrainedMethod>, MethodError>;
+    /// The trained method of `checkpoint`, on the study's device,
+    /// for observations of `observation_dim` (the task's D_o).
+    fn load(
+        &self,
+        study: &Study,
+        checkpoint: &Path,
+        observation_dim: usize,
+    ) -> Result<Box<dyn TrainedMethod>, MethodError>;
 }
 
 /// A loaded checkpoint.
 pub trait TrainedMethod {
+    /// D_o of the observations it was trained on.
+    fn observation_dim(&self) -> usize;
     /// The policy of `arm` (one of this method's arms) as `study` sets it, for a batch of
     /// episodes with one generator each.
     fn policy<'a>(
@@ -113,13 +126,25 @@ impl LearnedMethod for Diffusion {
         &self,
         study: &Study,
         checkpoint: &Path,
+        observation_dim: usize,
     ) -> Result<Box<dyn TrainedMethod>, MethodError> {
         let device = crate::diffusion::train::device(&study.training.device)?;
-        Ok(Box::new(TrainedModel::load(checkpoint, device)?))
+        let model = TrainedModel::load(checkpoint, device)?;
+        if model.observation_dim() != observation_dim {
+            return Err(MethodError::ObservationDim {
+                trained: model.observation_dim(),
+                task: observation_dim,
+            });
+        }
+        Ok(Box::new(model))
     }
 }
 
 impl TrainedMethod for TrainedModel {
+    fn observation_dim(&self) -> usize {
+        TrainedModel::observation_dim(self)
+    }
+
     fn policy<'a>(
         &'a self,
         arm: &Arm,

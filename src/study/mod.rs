@@ -40,21 +40,34 @@ pub enum StudyError {
     Write(#[from] WriteError),
     #[error(transparent)]
     Plot(#[from] crate::plot::PlotError),
+    /// Boxed: the task's errors carry the names and values they report.
     #[error(transparent)]
-    Task(#[from] TaskError),
+    Task(Box<TaskError>),
     #[error(transparent)]
     Episodes(#[from] EpisodeFileError),
+    /// A learned method that could not train (boxed, as the others: libtorch's errors are
+    /// large).
     #[error(transparent)]
-    Diffusion(#[from] crate::diffusion::DiffusionError),
+    Method(Box<crate::policy::MethodError>),
     #[error("checkpoint {path}: {source}")]
     Checkpoint {
         path: PathBuf,
-        source: crate::policy::MethodError,
+        source: Box<crate::policy::MethodError>,
     },
-    #[error(transparent)]
-    Method(#[from] crate::policy::MethodError),
     #[error("{path}: {message}")]
     Corrupt { path: PathBuf, message: String },
+}
+
+impl From<TaskError> for StudyError {
+    fn from(error: TaskError) -> Self {
+        Self::Task(Box::new(error))
+    }
+}
+
+impl From<crate::policy::MethodError> for StudyError {
+    fn from(error: crate::policy::MethodError) -> Self {
+        Self::Method(Box::new(error))
+    }
 }
 
 /// How to run a study.
@@ -256,13 +269,12 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
             && !loaded.contains_key(method.name())
         {
             let checkpoint = &trainings[method.name()].1;
-            let trained =
-                method
-                    .load(&study, checkpoint)
-                    .map_err(|source| StudyError::Checkpoint {
-                        path: checkpoint.clone(),
-                        source,
-                    })?;
+            let trained = method
+                .load(&study, checkpoint, task.observation_dim())
+                .map_err(|source| StudyError::Checkpoint {
+                    path: checkpoint.clone(),
+                    source: Box::new(source),
+                })?;
             loaded.insert(method.name(), trained);
         }
         timed(&mut run, &overall, &stage, || {

@@ -42,8 +42,9 @@ pub enum SweepError {
     Write(#[from] WriteError),
     #[error(transparent)]
     Plot(#[from] crate::plot::PlotError),
+    /// Boxed: the task's errors carry the names and values they report.
     #[error(transparent)]
-    Task(#[from] crate::tasks::TaskError),
+    Task(Box<crate::tasks::TaskError>),
     #[error(transparent)]
     Episodes(#[from] crate::eval::EpisodeFileError),
     #[error("{path}: {message}")]
@@ -62,6 +63,12 @@ pub enum SweepError {
     MissingShard { shard: String, given: Vec<String> },
     #[error("{dir}: {message}")]
     Incomplete { dir: PathBuf, message: String },
+}
+
+impl From<crate::tasks::TaskError> for SweepError {
+    fn from(error: crate::tasks::TaskError) -> Self {
+        Self::Task(Box::new(error))
+    }
 }
 
 /// `sweep.json`, Fig. 5–8 and Table III of `results` in `out_dir`; the paths written.

@@ -36,7 +36,7 @@ fn load_model(
     let checkpoint_error =
         |source: crate::diffusion::DiffusionError| crate::study::StudyError::Checkpoint {
             path: checkpoint.to_path_buf(),
-            source: source.into(),
+            source: Box::new(source.into()),
         };
     let device =
         crate::diffusion::train::device(&study.training.device).map_err(checkpoint_error)?;

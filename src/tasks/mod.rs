@@ -24,6 +24,9 @@ use crate::settings::{DatasetKeys, EvaluationSettings, Study};
 /// Target name → the normalization of its Eq. 8 scores (block reach's; fitted on the demos).
 pub type Normalization = BTreeMap<String, ScoreNormalization>;
 
+/// Target name → the oracle's planned end-effector path; and the objects' nominal positions.
+pub type FigureScene = (BTreeMap<String, Vec<Vec3>>, Vec<Vec3>);
+
 /// What a task's `legible demos` stage reports: its text and its JSON (`--json`).
 pub struct DemosSummary {
     pub text: String,
@@ -252,11 +255,7 @@ impl Task {
 
     /// What the figures draw of the scene: target name → the oracle's planned end-effector
     /// path (from `run_dir`'s plans), and the objects' nominal positions.
-    pub fn figure_scene(
-        &self,
-        study: &Study,
-        run_dir: &Path,
-    ) -> Result<(BTreeMap<String, Vec<Vec3>>, Vec<Vec3>), TaskError> {
+    pub fn figure_scene(&self, study: &Study, run_dir: &Path) -> Result<FigureScene, TaskError> {
         match self {
             Self::BlockReach(blocks) => block_reach::arms::figure_scene(study, blocks, run_dir),
         }

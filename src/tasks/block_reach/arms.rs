@@ -289,7 +289,7 @@ pub fn figure_scene(
     study: &Study,
     blocks: &Blocks,
     run_dir: &Path,
-) -> Result<(BTreeMap<String, Vec<Vec3>>, Vec<Vec3>), TaskError> {
+) -> Result<crate::tasks::FigureScene, TaskError> {
     let mut oracle_paths = BTreeMap::new();
     for (target, path) in blocks.targets().zip(plan_paths(run_dir, blocks)) {
         oracle_paths.insert(

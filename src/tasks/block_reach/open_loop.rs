@@ -87,6 +87,7 @@ pub fn execute_reach(
 }
 
 /// Recordings judged and scored as episodes of `arm`, one per seed.
+#[allow(clippy::too_many_arguments)]
 pub fn episodes(
     arm: &str,
     recordings: &[Demonstration],
