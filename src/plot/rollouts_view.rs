@@ -1,5 +1,5 @@
 //! `rollouts.png|svg`: end-effector paths seen from above, one panel per arm and one for the
-//! dataset (the paper's Fig. 4), on shared axes, both blocks drawn, every path coloured by its
+//! dataset (the paper's Fig. 4), on shared axes, the blocks drawn, every path coloured by its
 //! target, and the oracle's planned paths dashed over every panel.
 
 use plotters::coord::Shift;

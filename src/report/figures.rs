@@ -11,7 +11,8 @@
 //!   rollout's discrete Fréchet distance to the oracle's plan for the same target.
 //!
 //! "Up to the lift" is `ee_path[0..=success_step]`, or the whole path of a failed episode. The
-//! observer's goals are the pre-grasp poses above the two blocks where the episode found them.
+//! observer's goals are the pre-grasp poses above the g* and g⁻ blocks where the episode found
+//! them.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};

@@ -37,7 +37,7 @@ pub struct DemoSettings {
     pub noise_m: f64,
     /// Correlation time of that noise (s): how slowly the "hand on the joystick" drifts.
     pub noise_time_s: f64,
-    /// A demo that moves the other block further than this is dropped (m).
+    /// A demo that moves another block further than this is dropped (m).
     pub other_block_shift_m: f64,
 }
 
