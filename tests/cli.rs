@@ -157,3 +157,43 @@ fn bench_diffusion_times_every_side_and_leaves_out_the_weightless_term() {
         }
     }
 }
+
+/// `legible evaluate`'s flags are range-checked like their study keys, before anything is
+/// loaded, and the message names the flag as typed.
+#[test]
+fn evaluate_refuses_out_of_range_flags_naming_them() {
+    let out = tempfile::tempdir().unwrap();
+    let evaluate = |flags: &[&str]| {
+        let output = legible()
+            .args([
+                "evaluate",
+                "studies/block_reach.toml",
+                "--arm",
+                "legibility-diffuser",
+            ])
+            .args(["--checkpoint", "/no/such/checkpoint.safetensors"])
+            .args(flags)
+            .arg("--out")
+            .arg(out.path())
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .unwrap();
+        assert_eq!(output.status.code(), Some(1), "{output:?}");
+        String::from_utf8(output.stderr).unwrap()
+    };
+    let error = evaluate(&["--ddim-steps", "1000"]);
+    assert!(
+        error.contains(
+            "--ddim-steps: must be 0 (DDPM) or 1 ..= training.diffusion_steps (100), got 1000"
+        ),
+        "{error}"
+    );
+    let error = evaluate(&["--seeds", "0"]);
+    assert!(
+        error.contains("--seeds 0: must be at least 1 episode"),
+        "{error}"
+    );
+    // In range, the data are next: the missing dataset beside the checkpoint is named.
+    let error = evaluate(&["--ddim-steps", "100", "--seeds", "2"]);
+    assert!(error.contains("/no/such/dataset.hdf5"), "{error}");
+}

@@ -94,6 +94,32 @@ fn an_unknown_task_names_the_key_and_the_tasks() {
 }
 
 #[test]
+fn ddim_steps_beyond_the_networks_steps_are_refused() {
+    let error = error_of("[guidance]\nddim_steps = 1000\n");
+    assert!(
+        error.starts_with(
+            "/studies/x.toml:2: guidance.ddim_steps: must be 0 (DDPM) or 1 ..= \
+             training.diffusion_steps (100), got 1000"
+        ),
+        "{error}"
+    );
+    let error = error_of("[training]\ndiffusion_steps = 50\n\n[sweep]\nddim_steps = 60\n");
+    assert!(
+        error.starts_with("/studies/x.toml:5: sweep.ddim_steps: must be 0 (DDPM)"),
+        "{error}"
+    );
+}
+
+#[test]
+fn a_bad_list_entry_is_reported_at_its_lists_line() {
+    let error = error_of("[sweep]\nseeds = 4\nw = [0.0, -1.0]\n");
+    assert!(
+        error.starts_with("/studies/x.toml:3: sweep.w[1]: "),
+        "{error}"
+    );
+}
+
+#[test]
 fn a_wrong_type_or_a_syntax_error_names_file_line_and_key() {
     let error = error_of("[demos]\nseed = 1\ncount = \"many\"\n");
     assert!(

@@ -32,7 +32,15 @@ pub fn run(
 ) -> anyhow::Result<ExitCode> {
     let (mut study, _) = load_study(file, false)?;
     if let Some(seeds) = seeds {
+        // Checked as the study key is.
         study.evaluation.seeds = seeds;
+        let mut problems = Vec::new();
+        study
+            .evaluation
+            .validate(&mut crate::settings::Problems::new(&mut problems));
+        if let Some(problem) = problems.iter().find(|problem| problem.key == "seeds") {
+            anyhow::bail!("--seeds {seeds}: {}", problem.message);
+        }
     }
     let task = Task::of_study(&study)?;
     let entry = crate::arms::arm(arm).expect("clap checked the arm");
@@ -49,9 +57,13 @@ pub fn run(
     guidance.gamma = flags.gamma.unwrap_or(guidance.gamma);
     guidance.ddim_steps = flags.ddim_steps.unwrap_or(guidance.ddim_steps);
     let mut problems = Vec::new();
-    guidance.validate(&mut crate::settings::Problems::new(&mut problems));
+    guidance.validate(
+        study.training.diffusion_steps,
+        &mut crate::settings::Problems::new(&mut problems),
+    );
     if let Some(problem) = problems.first() {
-        anyhow::bail!("--{}: {}", problem.key, problem.message);
+        // The flag as typed: `ddim_steps` is `--ddim-steps`.
+        anyhow::bail!("--{}: {}", problem.key.replace('_', "-"), problem.message);
     }
     // The flags are in `[guidance]` now; the unguided arm samples it with w = 0.
     let learned = LearnedArm::of_study(&study, entry);

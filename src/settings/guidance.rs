@@ -29,10 +29,30 @@ impl Default for GuidanceSettings {
 }
 
 impl GuidanceSettings {
-    pub fn validate(&self, problems: &mut Problems) {
+    /// `diffusion_steps`: the network's (`training.diffusion_steps`), which DDIM cannot exceed.
+    pub fn validate(&self, diffusion_steps: usize, problems: &mut Problems) {
         check_weight(problems, "w", self.w);
         check_alpha(problems, "alpha", self.alpha);
         check_gamma(problems, "gamma", self.gamma);
+        check_ddim_steps(problems, "ddim_steps", self.ddim_steps, diffusion_steps);
+    }
+}
+
+/// 0 (DDPM) or 1 ..= `diffusion_steps` (DDIM skips steps; it cannot take more than there are).
+pub(super) fn check_ddim_steps(
+    problems: &mut Problems,
+    key: &str,
+    ddim_steps: usize,
+    diffusion_steps: usize,
+) {
+    if ddim_steps > diffusion_steps {
+        problems.invalid(
+            key,
+            format!(
+                "must be 0 (DDPM) or 1 ..= training.diffusion_steps ({diffusion_steps}), got \
+                 {ddim_steps}"
+            ),
+        );
     }
 }
 

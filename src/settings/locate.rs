@@ -9,10 +9,12 @@ use super::{LocatedProblem, Problem};
 
 /// Places a validation problem at the line of its key (`None` when the file does not set it).
 pub fn locate(text: &str, path: &Path, problem: Problem) -> LocatedProblem {
+    // A list entry (`sweep.w[3]`) is on the line of its list's key.
+    let key = problem.key.split('[').next().unwrap_or(&problem.key);
     let line = DeTable::parse(text).ok().and_then(|document| {
         entries(document.get_ref())
             .into_iter()
-            .find(|entry| entry.key.join(".") == problem.key)
+            .find(|entry| entry.key.join(".") == key)
             .map(|entry| line_of(text, entry.key_span.start))
     });
     LocatedProblem {

@@ -150,8 +150,14 @@ impl Study {
         self.oracle.validate(&mut problems.section("oracle"));
         self.evaluation
             .validate(&mut problems.section("evaluation"));
-        self.guidance.validate(&mut problems.section("guidance"));
-        self.sweep.validate(&mut problems.section("sweep"));
+        self.guidance.validate(
+            self.training.diffusion_steps,
+            &mut problems.section("guidance"),
+        );
+        self.sweep.validate(
+            self.training.diffusion_steps,
+            &mut problems.section("sweep"),
+        );
         found
     }
 }

@@ -1,7 +1,7 @@
 //! `[sweep]`: the ablation grid of `legible sweep` (the paper's Sec. V-E, Fig. 5–8, Table III).
 
 use super::Problems;
-use super::guidance::{check_alpha, check_gamma, check_weight};
+use super::guidance::{check_alpha, check_ddim_steps, check_gamma, check_weight};
 
 /// The grid: every w of `w` crossed with each family of `vary`. The `alpha` family varies α
 /// over `alpha` with γ held at `[guidance] gamma` (the tuned value); the `gamma` family varies
@@ -47,7 +47,9 @@ impl Default for SweepSettings {
 pub const FAMILIES: [&str; 2] = ["alpha", "gamma"];
 
 impl SweepSettings {
-    pub fn validate(&self, problems: &mut Problems) {
+    /// `diffusion_steps`: the network's, which `ddim_steps` cannot exceed.
+    pub fn validate(&self, diffusion_steps: usize, problems: &mut Problems) {
+        check_ddim_steps(problems, "ddim_steps", self.ddim_steps, diffusion_steps);
         for (key, values) in [
             ("w", &self.w),
             ("alpha", &self.alpha),
