@@ -197,3 +197,37 @@ fn evaluate_refuses_out_of_range_flags_naming_them() {
     let error = evaluate(&["--ddim-steps", "100", "--seeds", "2"]);
     assert!(error.contains("/no/such/dataset.hdf5"), "{error}");
 }
+
+/// A dataset passed with `--dataset` is named as the user named it when it cannot be used (one
+/// demo: a single Eq. 8 score, no spread to normalize by).
+#[test]
+fn evaluate_names_the_dataset_it_was_given() {
+    let out = tempfile::tempdir().unwrap();
+    let output = legible()
+        .args(["demos", "studies/block_reach.toml", "--demos", "1", "--quiet", "--out"])
+        .arg(out.path())
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    assert_success(&output);
+    let mine = out.path().join("mine.hdf5");
+    std::fs::rename(out.path().join("dataset.hdf5"), &mine).unwrap();
+    let output = legible()
+        .args(["evaluate", "studies/block_reach.toml", "--arm", "diffusion-policy"])
+        .args(["--checkpoint", "/no/such/checkpoint.safetensors", "--dataset"])
+        .arg(&mine)
+        .arg("--out")
+        .arg(out.path())
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(1));
+    let error = String::from_utf8(output.stderr).unwrap();
+    assert!(
+        error.contains(&format!(
+            "{}: no spread of Eq. 8 scores among the successful demos of block_left",
+            mine.display()
+        )),
+        "{error}"
+    );
+}

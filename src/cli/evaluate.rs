@@ -75,7 +75,7 @@ pub fn run(
         .read_dataset(&dataset_path, &study.dataset)
         .map_err(|error| anyhow::anyhow!("{error} (pass the training dataset with --dataset)"))?
         .demos;
-    let (_, normalization) = task.score_demos(&demos, &study)?;
+    let (_, normalization) = task.score_demos(&demos, &dataset_path, &study)?;
     let method = method_of(entry.source).expect("clap offers learned arms only");
     let trained = method
         .load(&study, checkpoint, task.observation_dim())

@@ -196,7 +196,8 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
         Ok(())
     })?;
     let dataset = task.read_dataset(&dataset_path, &study.dataset)?;
-    let (dataset_episodes, normalization) = task.score_demos(&dataset.demos, &study)?;
+    let (dataset_episodes, normalization) =
+        task.score_demos(&dataset.demos, &dataset_path, &study)?;
 
     // Training: the network both learned arms share. An interrupted run resumes from its last
     // checkpoint; a checkpoint left by other training settings is removed and training starts
@@ -473,7 +474,8 @@ pub fn report_run(run_dir: &Path) -> Result<crate::report::Results, StudyError> 
     let study = Study::load(&run.config())?;
     let task = Task::of_study(&study)?;
     let dataset = task.read_dataset(&run.dataset(), &study.dataset)?;
-    let (dataset_episodes, normalization) = task.score_demos(&dataset.demos, &study)?;
+    let (dataset_episodes, normalization) =
+        task.score_demos(&dataset.demos, &run.dataset(), &study)?;
     let mut episodes = BTreeMap::from([(crate::arms::DATASET.to_string(), dataset_episodes)]);
     let rollouts = run.rollouts_dir();
     let entries = std::fs::read_dir(&rollouts).map_err(|error| StudyError::Corrupt {

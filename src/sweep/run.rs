@@ -150,8 +150,9 @@ pub fn run_shard(path: &Path, options: &SweepOptions) -> Result<ShardRun, SweepE
     )?;
 
     let task = crate::tasks::Task::of_study(&study)?;
-    let dataset = task.read_dataset(&RunDir::new(&run_dir).dataset(), &study.dataset)?;
-    let (_, normalization) = task.score_demos(&dataset.demos, &study)?;
+    let dataset_path = RunDir::new(&run_dir).dataset();
+    let dataset = task.read_dataset(&dataset_path, &study.dataset)?;
+    let (_, normalization) = task.score_demos(&dataset.demos, &dataset_path, &study)?;
     let specs = task.episode_specs(&study.evaluation);
 
     let bars = MultiProgress::new();

@@ -165,15 +165,18 @@ impl Task {
         }
     }
 
-    /// The demos scored as the `dataset` arm's episodes, and the scores' normalization
-    /// fitted on them.
+    /// The demos (read from `dataset_path`, named in errors) scored as the `dataset` arm's
+    /// episodes, and the scores' normalization fitted on them.
     pub fn score_demos(
         &self,
         demos: &[Demonstration],
+        dataset_path: &Path,
         study: &Study,
     ) -> Result<(Vec<Episode>, Normalization), TaskError> {
         match self {
-            Self::BlockReach(blocks) => block_reach::arms::dataset_episodes(demos, blocks, study),
+            Self::BlockReach(blocks) => {
+                block_reach::arms::dataset_episodes(demos, dataset_path, blocks, study)
+            }
         }
     }
 

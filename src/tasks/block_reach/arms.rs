@@ -91,6 +91,7 @@ pub fn policy_rollouts(
 /// training data), with which their `legibility` is filled in.
 pub fn dataset_episodes(
     demos: &[Demonstration],
+    dataset_path: &Path,
     blocks: &Blocks,
     study: &Study,
 ) -> Result<(Vec<Episode>, BTreeMap<String, ScoreNormalization>), TaskError> {
@@ -99,7 +100,7 @@ pub fn dataset_episodes(
     for (index, demo) in demos.iter().enumerate() {
         let target =
             super::summary::target_of(demo, blocks).map_err(|error| TaskError::Corrupt {
-                path: PathBuf::from("dataset.hdf5"),
+                path: dataset_path.to_path_buf(),
                 message: format!("demo {index}: {error}"),
             })?;
         let context = EpisodeContext {
@@ -123,7 +124,7 @@ pub fn dataset_episodes(
             .map(|e| e.legibility_raw)
             .collect();
         let fitted = ScoreNormalization::fit(&raw).ok_or_else(|| TaskError::Corrupt {
-            path: PathBuf::from("dataset.hdf5"),
+            path: dataset_path.to_path_buf(),
             message: format!(
                 "no spread of Eq. 8 scores among the successful demos of {name} to normalize by"
             ),
