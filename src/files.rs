@@ -12,6 +12,19 @@ pub struct WriteError {
     pub source: std::io::Error,
 }
 
+/// Creates the folder `path` and its parents; where a file stands in the way, the error says
+/// which (not the system's "File exists").
+pub fn create_dir_all(path: &Path) -> Result<(), std::io::Error> {
+    std::fs::create_dir_all(path).map_err(|error| {
+        match path.ancestors().find(|ancestor| ancestor.is_file()) {
+            Some(file) => {
+                std::io::Error::other(format!("{} is a file, not a folder", file.display()))
+            }
+            None => error,
+        }
+    })
+}
+
 /// SHA-256 of `bytes`, as 64 lowercase hex digits.
 pub fn sha256_hex(bytes: &[u8]) -> String {
     use sha2::{Digest, Sha256};
@@ -37,7 +50,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
         .parent()
         .filter(|parent| !parent.as_os_str().is_empty())
     {
-        std::fs::create_dir_all(parent).map_err(error)?;
+        create_dir_all(parent).map_err(error)?;
     }
     let mut file = std::fs::File::create(&temporary).map_err(error)?;
     file.write_all(bytes)

@@ -204,7 +204,14 @@ fn evaluate_refuses_out_of_range_flags_naming_them() {
 fn evaluate_names_the_dataset_it_was_given() {
     let out = tempfile::tempdir().unwrap();
     let output = legible()
-        .args(["demos", "studies/block_reach.toml", "--demos", "1", "--quiet", "--out"])
+        .args([
+            "demos",
+            "studies/block_reach.toml",
+            "--demos",
+            "1",
+            "--quiet",
+            "--out",
+        ])
         .arg(out.path())
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
@@ -213,8 +220,17 @@ fn evaluate_names_the_dataset_it_was_given() {
     let mine = out.path().join("mine.hdf5");
     std::fs::rename(out.path().join("dataset.hdf5"), &mine).unwrap();
     let output = legible()
-        .args(["evaluate", "studies/block_reach.toml", "--arm", "diffusion-policy"])
-        .args(["--checkpoint", "/no/such/checkpoint.safetensors", "--dataset"])
+        .args([
+            "evaluate",
+            "studies/block_reach.toml",
+            "--arm",
+            "diffusion-policy",
+        ])
+        .args([
+            "--checkpoint",
+            "/no/such/checkpoint.safetensors",
+            "--dataset",
+        ])
         .arg(&mine)
         .arg("--out")
         .arg(out.path())
@@ -230,4 +246,29 @@ fn evaluate_names_the_dataset_it_was_given() {
         )),
         "{error}"
     );
+}
+
+/// An output folder that is a file is named as such, not as the system's "File exists".
+#[test]
+fn an_output_folder_that_is_a_file_is_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("run");
+    std::fs::write(&file, "not a folder").unwrap();
+    for command in [&["study", "--quick"][..], &["demos", "--demos", "1"][..]] {
+        let output = legible()
+            .args(command)
+            .arg("studies/block_reach.toml")
+            .arg("--out")
+            .arg(file.join("inner"))
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .unwrap();
+        assert_eq!(output.status.code(), Some(1), "{command:?}");
+        let error = String::from_utf8(output.stderr).unwrap();
+        assert!(
+            error.contains(&format!("{} is a file, not a folder", file.display())),
+            "{command:?}: {error}"
+        );
+        assert!(!error.contains("os error"), "{command:?}: {error}");
+    }
 }

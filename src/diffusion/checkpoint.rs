@@ -226,7 +226,7 @@ pub fn write(path: &Path, tensors: &[(String, Tensor)]) -> Result<(), DiffusionE
         source,
     };
     if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-        std::fs::create_dir_all(parent).map_err(io)?;
+        files::create_dir_all(parent).map_err(io)?;
     }
     let temporary = files::temporary_path(path);
     Tensor::write_safetensors(tensors, &temporary)?;

@@ -89,7 +89,7 @@ pub fn write(path: &Path, dataset: &Dataset) -> Result<(), EngineError> {
         masks.entry(&demo.target).or_default().push(index);
     }
     if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-        std::fs::create_dir_all(parent).map_err(|source| EngineError::Io {
+        files::create_dir_all(parent).map_err(|source| EngineError::Io {
             path: parent.to_path_buf(),
             source,
         })?;

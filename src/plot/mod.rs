@@ -81,7 +81,7 @@ pub fn save(figure: &impl Figure, base: &Path) -> Result<[PathBuf; 2], PlotError
         message,
     };
     if let Some(parent) = base.parent() {
-        std::fs::create_dir_all(parent).map_err(|source| WriteError {
+        files::create_dir_all(parent).map_err(|source| WriteError {
             path: parent.to_path_buf(),
             source,
         })?;

@@ -152,7 +152,7 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
         .out
         .clone()
         .unwrap_or_else(|| default_run_dir(&name, options.quick));
-    std::fs::create_dir_all(&run_dir).map_err(|source| WriteError {
+    crate::files::create_dir_all(&run_dir).map_err(|source| WriteError {
         path: run_dir.clone(),
         source,
     })?;
