@@ -196,6 +196,13 @@ fn shards_merge_to_the_whole_sweep_and_bad_shard_sets_are_named() {
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .unwrap();
+    // The quick profile's network is not the study file's: said, and sampled as trained.
+    let notice = String::from_utf8_lossy(&output.stderr).to_string();
+    assert!(
+        notice.contains("was trained with other [training] settings")
+            && notice.contains("training.down_dims: [16,32,64] ≠ [32,64,128]"),
+        "{notice}"
+    );
     let report = json_of(output);
     assert_eq!(report["n"], 4, "{report}");
     let ours = episodes(&evaluated.join("rollouts/diffusion-policy.jsonl"));

@@ -94,6 +94,16 @@ pub fn run(
         )
     };
     progress.set_prefix(arm.to_string());
+    let differences = trained.differences(&study);
+    if !differences.is_empty() {
+        eprintln!(
+            "legible: note: {} was trained with other [training] settings than {} (checkpoint ≠ \
+             study); its own network samples:\n  {}",
+            checkpoint.display(),
+            file.display(),
+            differences.join("\n  ")
+        );
+    }
     let specs = task.episode_specs(&study.evaluation);
     let mut policy = trained.policy(entry, &study, episode_rngs(&specs));
     let episodes = task.policy_rollouts(

@@ -62,6 +62,10 @@ pub trait LearnedMethod: Sync {
 pub trait TrainedMethod {
     /// D_o of the observations it was trained on.
     fn observation_dim(&self) -> usize;
+    /// The study keys its checkpoint was trained with that `study` sets otherwise (the device
+    /// aside), as `section.key: checkpoint ≠ study` lines: the checkpoint's network is what
+    /// samples.
+    fn differences(&self, study: &Study) -> Vec<String>;
     /// The policy of `arm` (one of this method's arms) as `study` sets it, for a batch of
     /// episodes with one generator each.
     fn policy<'a>(
@@ -143,6 +147,23 @@ impl LearnedMethod for Diffusion {
 impl TrainedMethod for TrainedModel {
     fn observation_dim(&self) -> usize {
         TrainedModel::observation_dim(self)
+    }
+
+    fn differences(&self, study: &Study) -> Vec<String> {
+        let as_map =
+            |settings: &crate::settings::TrainingSettings| match serde_json::to_value(settings) {
+                Ok(serde_json::Value::Object(map)) => map,
+                _ => serde_json::Map::new(),
+            };
+        let (trained, asked) = (as_map(&self.meta().training), as_map(&study.training));
+        trained
+            .iter()
+            .filter(|(key, value)| key.as_str() != "device" && asked.get(*key) != Some(value))
+            .map(|(key, value)| {
+                let asked = asked.get(key).map_or("-".to_string(), |v| v.to_string());
+                format!("training.{key}: {value} ≠ {asked}")
+            })
+            .collect()
     }
 
     fn policy<'a>(
