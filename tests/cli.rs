@@ -272,3 +272,27 @@ fn an_output_folder_that_is_a_file_is_named() {
         assert!(!error.contains("os error"), "{command:?}: {error}");
     }
 }
+
+/// A control rate that does not divide the scene's physics rate is refused before the engines
+/// see it, naming the study key and the scene.
+#[test]
+fn a_control_rate_that_does_not_divide_the_physics_rate_names_the_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = dir.path().join("study.toml");
+    let text = common::study_text().replace("control_hz = 20.0", "control_hz = 7.0");
+    std::fs::write(&study, text).unwrap();
+    let output = legible()
+        .args(["study", "--quick", "--out"])
+        .arg(dir.path().join("run"))
+        .arg(&study)
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(1));
+    let error = String::from_utf8(output.stderr).unwrap();
+    assert!(
+        error.contains("scene.control_hz = 7 does not divide the physics rate of")
+            && error.contains("block_reach.xml (500 Hz, its <option timestep>)"),
+        "{error}"
+    );
+    assert!(!error.contains("Traceback"), "{error}");
+}

@@ -18,6 +18,15 @@ pub enum MjcfError {
     Malformed { path: PathBuf, message: String },
     #[error("scene {path}: the root element is <{found}>, expected <mujoco>")]
     NotMjcf { path: PathBuf, found: String },
+    #[error(
+        "scene {path}: no <{element} name=\"{name}\">: the arm both engines drive needs {}",
+        ROBOT_PARTS.iter().map(|(element, name)| format!("<{element} name=\"{name}\">")).collect::<Vec<_>>().join(", ")
+    )]
+    MissingPart {
+        path: PathBuf,
+        element: &'static str,
+        name: &'static str,
+    },
     #[error("scene {path}, line {line}: <{element}{name}>: {reason}")]
     Element {
         path: PathBuf,
@@ -29,13 +38,49 @@ pub enum MjcfError {
     },
 }
 
-/// Reads `path` and checks that Drake's MJCF parser can take it (see the module doc).
+/// Reads `path` and checks that Drake's MJCF parser can take it (see the module doc) and that
+/// it has the robot both engines drive ([`ROBOT_PARTS`]).
 pub fn validate(path: &Path) -> Result<(), MjcfError> {
     let text = std::fs::read_to_string(path).map_err(|source| MjcfError::Read {
         path: path.to_path_buf(),
         source,
     })?;
-    validate_text(path, &text)
+    validate_text(path, &text)?;
+    require_robot(path, &text)
+}
+
+/// The scene's physics step (s): `<option timestep>`, MuJoCo's 0.002 when not set.
+pub fn physics_timestep(path: &Path) -> Result<f64, MjcfError> {
+    let text = std::fs::read_to_string(path).map_err(|source| MjcfError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let document = roxmltree::Document::parse(&text).map_err(|error| MjcfError::Malformed {
+        path: path.to_path_buf(),
+        message: error.to_string(),
+    })?;
+    Ok(document
+        .descendants()
+        .find(|node| node.tag_name().name() == "option")
+        .and_then(|node| node.attribute("timestep"))
+        .and_then(|text| text.trim().parse().ok())
+        .unwrap_or(0.002))
+}
+
+/// [`ROBOT_PARTS`] in the scene text, or the first one it lacks.
+pub fn require_robot(path: &Path, text: &str) -> Result<(), MjcfError> {
+    let document = roxmltree::Document::parse(text).map_err(|error| MjcfError::Malformed {
+        path: path.to_path_buf(),
+        message: error.to_string(),
+    })?;
+    match missing_part(&document) {
+        Some((element, name)) => Err(MjcfError::MissingPart {
+            path: path.to_path_buf(),
+            element,
+            name,
+        }),
+        None => Ok(()),
+    }
 }
 
 /// [`validate`] on text already read; `path` is only used in messages.
@@ -117,8 +162,70 @@ pub fn free_bodies_text(path: &Path, text: &str) -> Result<Vec<String>, MjcfErro
     Ok(names)
 }
 
+/// Attributes that hold numbers (MuJoCo's), each of which must be finite.
+const NUMERIC_ATTRIBUTES: [&str; 14] = [
+    "pos",
+    "quat",
+    "euler",
+    "axisangle",
+    "axis",
+    "size",
+    "fromto",
+    "mass",
+    "diaginertia",
+    "fullinertia",
+    "range",
+    "ctrlrange",
+    "timestep",
+    "qpos",
+];
+
+/// The named elements of the robot the engines drive (`python/mujoco_sim.py`'s arm joints,
+/// fingers, end-effector body, gripper actuator (any actuator type) and home keyframe).
+pub const ROBOT_PARTS: [(&str, &str); 12] = [
+    ("joint", "joint1"),
+    ("joint", "joint2"),
+    ("joint", "joint3"),
+    ("joint", "joint4"),
+    ("joint", "joint5"),
+    ("joint", "joint6"),
+    ("joint", "joint7"),
+    ("joint", "finger_joint1"),
+    ("joint", "finger_joint2"),
+    ("body", "ee"),
+    ("actuator", "gripper"),
+    ("key", "home"),
+];
+
+/// The first robot part of [`ROBOT_PARTS`] the document lacks.
+fn missing_part(document: &roxmltree::Document<'_>) -> Option<(&'static str, &'static str)> {
+    ROBOT_PARTS.into_iter().find(|(element, name)| {
+        !document.descendants().any(|node| {
+            let kind = match node.parent_element() {
+                Some(parent) if parent.tag_name().name() == "actuator" => "actuator",
+                _ => node.tag_name().name(),
+            };
+            kind == *element && node.attribute("name") == Some(*name)
+        })
+    })
+}
+
 /// What is wrong with one element, if anything.
 fn problem(node: &roxmltree::Node<'_, '_>) -> Option<String> {
+    for attribute in NUMERIC_ATTRIBUTES {
+        let Some(text) = node.attribute(attribute) else {
+            continue;
+        };
+        let finite = text
+            .split_whitespace()
+            .all(|token| token.parse::<f64>().is_ok_and(f64::is_finite));
+        if !finite {
+            return Some(format!(
+                "{attribute}=\"{text}\" must be finite numbers (the engines would fail deep \
+                 inside on it)"
+            ));
+        }
+    }
     match node.tag_name().name() {
         "inertial" => match node.attribute("mass").map(str::parse::<f64>) {
             None => Some("no mass attribute".into()),
@@ -208,5 +315,59 @@ mod tests {
         let unnamed = "<mujoco><worldbody>\n<body><freejoint/></body></worldbody></mujoco>";
         let error = free_bodies_text(Path::new("scene.xml"), unnamed).unwrap_err();
         assert!(error.to_string().contains("line 2"), "{error}");
+    }
+
+    #[test]
+    fn a_non_finite_attribute_is_named_with_its_element_and_line() {
+        let text = "<mujoco>\n<worldbody>\n<body name=\"b\" pos=\"0 nan 0\">\n</body>\n</worldbody>\n</mujoco>";
+        let message = check(text).unwrap_err().to_string();
+        assert!(
+            message.starts_with(
+                "scene scene.xml, line 3: <body name=\"b\">: pos=\"0 nan 0\" must be finite"
+            ),
+            "{message}"
+        );
+        let text = "<mujoco><worldbody><body><inertial pos=\"0 0 0\" mass=\"1\" diaginertia=\"1 inf 1\"/></body></worldbody></mujoco>";
+        assert!(
+            check(text)
+                .unwrap_err()
+                .to_string()
+                .contains("diaginertia=\"1 inf 1\"")
+        );
+        let text = "<mujoco><worldbody><geom size=\"0.1 x\"/></worldbody></mujoco>";
+        assert!(
+            check(text)
+                .unwrap_err()
+                .to_string()
+                .contains("size=\"0.1 x\"")
+        );
+    }
+
+    #[test]
+    fn a_scene_without_the_robots_parts_names_the_first_missing() {
+        let shipped = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/studies/scenes/block_reach.xml"
+        );
+        let text = std::fs::read_to_string(shipped).unwrap();
+        require_robot(Path::new(shipped), &text).unwrap();
+        let without_ee = text.replace("<body name=\"ee\"", "<body name=\"tip\"");
+        let message = require_robot(Path::new("scene.xml"), &without_ee)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            message.starts_with(
+                "scene scene.xml: no <body name=\"ee\">: the arm both engines drive needs"
+            ),
+            "{message}"
+        );
+        let without_gripper = text.replace("<position name=\"gripper\"", "<position name=\"g\"");
+        let message = require_robot(Path::new("scene.xml"), &without_gripper)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            message.contains("no <actuator name=\"gripper\">"),
+            "{message}"
+        );
     }
 }

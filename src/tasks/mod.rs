@@ -63,6 +63,18 @@ pub enum TaskError {
     Plan(#[from] block_reach::plan::PlanError),
     #[error("{path}: {message}")]
     Corrupt { path: PathBuf, message: String },
+    #[error(transparent)]
+    Scene(#[from] crate::engine::MjcfError),
+    #[error(
+        "scene.control_hz = {control_hz} does not divide the physics rate of {} ({physics_hz} Hz, \
+         its <option timestep>): a control step must be a whole number of physics steps",
+        path.display()
+    )]
+    ControlRate {
+        path: PathBuf,
+        control_hz: f64,
+        physics_hz: f64,
+    },
     #[error("{name:?} is not a target of the scene; the targets are {}", targets.join(", "))]
     UnknownTarget { name: String, targets: Vec<String> },
     #[error("arm {arm} ({kind}) is not an open-loop arm")]
@@ -82,9 +94,21 @@ pub enum TaskError {
 }
 
 impl Task {
-    /// The task `study.scene.task` names, with its objects from the study's scene.
+    /// The task `study.scene.task` names, with its objects from the study's scene; refused
+    /// when `scene.control_hz` does not divide the scene's physics rate.
     pub fn of_study(study: &Study) -> Result<Self, TaskError> {
-        Self::of_scene(&study.scene.task, &study.scene.mjcf)
+        let mjcf = &study.scene.mjcf;
+        crate::engine::mjcf::validate(mjcf)?;
+        let timestep = crate::engine::mjcf::physics_timestep(mjcf)?;
+        let substeps = 1.0 / (study.scene.control_hz * timestep);
+        if (substeps - substeps.round()).abs() > 1e-9 || substeps.round() < 1.0 {
+            return Err(TaskError::ControlRate {
+                path: mjcf.clone(),
+                control_hz: study.scene.control_hz,
+                physics_hz: 1.0 / timestep,
+            });
+        }
+        Self::of_scene(&study.scene.task, mjcf)
     }
 
     /// The task named `name` (one of [`TASKS`]) in the scene `mjcf`.
