@@ -12,8 +12,11 @@
 //!       tables/*.md|tex           Tables I, II (III for a sweep)
 //!       sweep/                    `legible sweep`'s shards and their merge
 //!       .stages/<stage>.key|done  which settings each stage ran with, and that it finished
+//!       .lock                     the writer's advisory lock: its PID and command
 //! ```
 
+use std::fs::{File, TryLockError};
+use std::io::{Read, Seek, Write};
 use std::path::{Path, PathBuf};
 
 /// The files of one run, under its root.
@@ -92,6 +95,96 @@ impl RunDir {
     }
 }
 
+/// An advisory lock on a directory a command writes (its `.lock`): one writer at a time, and
+/// readers (a sweep's shards reading their run) beside each other but not beside a writer. A
+/// second writer is refused at once, naming the holder's PID and command. The lock goes with
+/// the process (the system releases it even after `kill -9`), so a dead process's lock is
+/// simply taken over. Advisory locks may not hold across NFS clients.
+#[derive(Debug)]
+pub struct DirLock {
+    _file: File,
+}
+
+/// A directory another process holds.
+#[derive(Debug, thiserror::Error)]
+pub enum LockError {
+    #[error(
+        "{dir} is in use by {holder}: wait for it to finish, or write elsewhere (--out); its lock \
+         file is {dir}/.lock"
+    )]
+    Busy { dir: PathBuf, holder: String },
+    #[error("cannot lock {path}: {source}")]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+}
+
+impl DirLock {
+    /// The one writer of `dir` (created if need be); the lock file records this process.
+    pub fn exclusive(dir: &Path) -> Result<Self, LockError> {
+        let (path, mut file) = Self::open(dir)?;
+        match file.try_lock() {
+            Ok(()) => {}
+            Err(TryLockError::WouldBlock) => return Err(Self::busy(dir, &mut file)),
+            Err(TryLockError::Error(source)) => return Err(LockError::Io { path, source }),
+        }
+        let holder = format!(
+            "PID {} ({})",
+            std::process::id(),
+            std::env::args().collect::<Vec<_>>().join(" ")
+        );
+        file.set_len(0)
+            .and_then(|()| file.write_all(holder.as_bytes()))
+            .and_then(|()| file.sync_all())
+            .map_err(|source| LockError::Io { path, source })?;
+        Ok(Self { _file: file })
+    }
+
+    /// A reader of `dir`, beside other readers; refused while a writer holds it.
+    pub fn shared(dir: &Path) -> Result<Self, LockError> {
+        let (path, mut file) = Self::open(dir)?;
+        match file.try_lock_shared() {
+            Ok(()) => Ok(Self { _file: file }),
+            Err(TryLockError::WouldBlock) => Err(Self::busy(dir, &mut file)),
+            Err(TryLockError::Error(source)) => Err(LockError::Io { path, source }),
+        }
+    }
+
+    fn open(dir: &Path) -> Result<(PathBuf, File), LockError> {
+        let path = dir.join(".lock");
+        crate::files::create_dir_all(dir).map_err(|source| LockError::Io {
+            path: dir.to_path_buf(),
+            source,
+        })?;
+        let file = File::options()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(&path)
+            .map_err(|source| LockError::Io {
+                path: path.clone(),
+                source,
+            })?;
+        Ok((path, file))
+    }
+
+    fn busy(dir: &Path, file: &mut File) -> LockError {
+        let mut holder = String::new();
+        let _ = file
+            .rewind()
+            .and_then(|()| file.read_to_string(&mut holder));
+        LockError::Busy {
+            dir: dir.to_path_buf(),
+            holder: match holder.trim() {
+                "" => "another process".into(),
+                text => text.to_string(),
+            },
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -112,5 +205,26 @@ mod tests {
             Path::new("runs/block_reach/full/figures/rollouts")
         );
         assert_eq!(run.stages(), Path::new("runs/block_reach/full/.stages"));
+    }
+
+    #[test]
+    fn one_writer_or_many_readers() {
+        let dir = tempfile::tempdir().unwrap();
+        let writer = DirLock::exclusive(dir.path()).unwrap();
+        // Another open file description is another holder, as another process would be.
+        let error = DirLock::exclusive(dir.path()).unwrap_err().to_string();
+        assert!(
+            error.contains(&format!("is in use by PID {}", std::process::id())),
+            "{error}"
+        );
+        assert!(DirLock::shared(dir.path()).is_err());
+        drop(writer);
+        let readers = [
+            DirLock::shared(dir.path()).unwrap(),
+            DirLock::shared(dir.path()).unwrap(),
+        ];
+        assert!(DirLock::exclusive(dir.path()).is_err());
+        drop(readers);
+        DirLock::exclusive(dir.path()).unwrap();
     }
 }

@@ -230,6 +230,47 @@ fn a_three_block_scene_runs_the_quick_study_end_to_end() {
     assert_eq!(normalization.len(), 3, "one Eq. 8 normalization per block");
 }
 
+/// One writer per run directory: a second study on the same `--out` is refused at once, naming
+/// the first one's PID and command, and the first finishes undisturbed.
+#[test]
+fn a_second_writer_of_a_run_directory_is_refused_naming_the_first() {
+    let _serial = ONE_AT_A_TIME
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner());
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let mut first = legible()
+        .args(["study", "--quick", "--quiet", "--out"])
+        .arg(&out)
+        .arg(study_file())
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .spawn()
+        .unwrap();
+    // The lock is taken before the first stage; wait until it is written.
+    let lock = out.join(".lock");
+    for _ in 0..200 {
+        if std::fs::read_to_string(&lock).is_ok_and(|text| text.starts_with("PID")) {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(25));
+    }
+    let second = legible()
+        .args(["study", "--quick", "--quiet", "--out"])
+        .arg(&out)
+        .arg(study_file())
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    assert_eq!(second.status.code(), Some(1));
+    let error = String::from_utf8(second.stderr).unwrap();
+    assert!(
+        error.contains(&format!("is in use by PID {} (", first.id())) && error.contains("study"),
+        "{error}"
+    );
+    assert!(first.wait().unwrap().success());
+    assert!(out.join("results.json").is_file());
+}
+
 fn reused(summary: &serde_json::Value) -> Vec<&str> {
     summary["reused"]
         .as_array()

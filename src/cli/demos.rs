@@ -32,6 +32,7 @@ pub fn run(
         )
     };
     let task = crate::tasks::Task::of_study(&study)?;
+    let _lock = crate::run_dir::DirLock::exclusive(out)?;
     let report = task
         .record_demos(&study, out, &progress)
         .with_context(|| format!("recording the demonstrations of {}", file.display()))?;

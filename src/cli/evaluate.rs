@@ -94,6 +94,7 @@ pub fn run(
         )
     };
     progress.set_prefix(arm.to_string());
+    let _lock = crate::run_dir::DirLock::exclusive(out)?;
     let differences = trained.differences(&study);
     if !differences.is_empty() {
         eprintln!(

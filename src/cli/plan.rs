@@ -12,6 +12,7 @@ pub fn run(study_path: &Path, target: &str, out: &Path, json: bool) -> anyhow::R
     let target = task
         .target_named(target)
         .map_err(|error| anyhow::anyhow!("--target {error}"))?;
+    let _lock = crate::run_dir::DirLock::exclusive(out)?;
     let (report, names) = task.plan(&study, target, out)?;
     let (plan, episode) = (&report.plan, &report.episode);
     if json {

@@ -20,6 +20,7 @@ pub fn run(
     let study = Study::load(file)?;
     let task = crate::tasks::Task::of_study(&study)?;
     let demos = task.read_dataset(dataset, &study.dataset)?;
+    let _lock = crate::run_dir::DirLock::exclusive(out)?;
     let progress = if quiet || json {
         ProgressBar::hidden()
     } else {

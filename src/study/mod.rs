@@ -23,7 +23,7 @@ use crate::files::{WriteError, write_atomic};
 use crate::legibility::ObserverModel;
 use crate::policy::{TrainedMethod, method_of};
 use crate::report::{FigureInputs, compute_results, write_figures, write_results, write_tables};
-use crate::run_dir::RunDir;
+use crate::run_dir::{DirLock, LockError, RunDir};
 use crate::settings::{SettingsError, Study};
 use crate::tasks::{Normalization, Task, TaskError};
 
@@ -54,6 +54,8 @@ pub enum StudyError {
         path: PathBuf,
         source: Box<crate::policy::MethodError>,
     },
+    #[error(transparent)]
+    Lock(#[from] LockError),
     #[error("{path}: {message}")]
     Corrupt { path: PathBuf, message: String },
 }
@@ -156,6 +158,8 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
         path: run_dir.clone(),
         source,
     })?;
+    // One writer per run directory, for the whole study.
+    let _lock = DirLock::exclusive(&run_dir)?;
     write_atomic(
         &RunDir::new(&run_dir).config(),
         resolved_config(&study).as_bytes(),
@@ -470,6 +474,7 @@ pub fn summary_table(run: &StudyRun) -> String {
 /// `config.toml`, `dataset.hdf5`, `oracle/` and every `rollouts/*.jsonl`); the time per stage is
 /// kept from the run's `results.json`.
 pub fn report_run(run_dir: &Path) -> Result<crate::report::Results, StudyError> {
+    let _lock = DirLock::exclusive(run_dir)?;
     let run = RunDir::new(run_dir);
     let study = Study::load(&run.config())?;
     let task = Task::of_study(&study)?;

@@ -47,6 +47,8 @@ pub enum SweepError {
     Task(Box<crate::tasks::TaskError>),
     #[error(transparent)]
     Episodes(#[from] crate::eval::EpisodeFileError),
+    #[error(transparent)]
+    Lock(#[from] crate::run_dir::LockError),
     #[error("{path}: {message}")]
     Read { path: PathBuf, message: String },
     #[error("{checkpoint} does not exist: run `legible study` (its train stage) first")]
@@ -73,6 +75,7 @@ impl From<crate::tasks::TaskError> for SweepError {
 
 /// `sweep.json`, Fig. 5–8 and Table III of `results` in `out_dir`; the paths written.
 pub fn write_report(out_dir: &Path, results: &SweepResults) -> Result<Vec<PathBuf>, SweepError> {
+    let _lock = crate::run_dir::DirLock::exclusive(out_dir)?;
     let json = out_dir.join("sweep.json");
     let mut text = serde_json::to_string_pretty(results).expect("results serialize");
     text.push('\n');

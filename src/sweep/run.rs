@@ -23,7 +23,7 @@ use crate::eval::write_episodes;
 use crate::files::write_atomic;
 use crate::policy::method::DIFFUSION;
 use crate::policy::{GuidedDiffusion, LearnedMethod};
-use crate::run_dir::RunDir;
+use crate::run_dir::{DirLock, RunDir};
 use crate::settings::Study;
 use crate::study::{default_run_dir, load_study, stage_keys};
 
@@ -113,6 +113,9 @@ pub fn run_shard(path: &Path, options: &SweepOptions) -> Result<ShardRun, SweepE
     if !checkpoint.exists() {
         return Err(SweepError::NoCheckpoint { checkpoint });
     }
+    // The run is read beside other shards; the shard has one writer.
+    let _run_lock = DirLock::shared(&run_dir)?;
+    let _shard_lock = DirLock::exclusive(&shard_dir)?;
     let model = load_model(&study, &checkpoint)?;
     check_trained_with(&study, &checkpoint, model.meta())?;
 
