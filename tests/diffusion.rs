@@ -608,16 +608,70 @@ with h5py.File(path, "w") as f:
         )
     })
     .unwrap();
-    let error = run(
-        &tiny_study(2),
-        &path,
+    // The study's task reads the datasets it trains on: five object values a step where the
+    // scene's two blocks need six.
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/scenes/block_reach.xml");
+    let task = legible::tasks::Task::of_scene("block_reach", &scene).unwrap();
+    let error = task
+        .read_dataset(&path, &tiny_study(2).dataset)
+        .unwrap_err()
+        .to_string();
+    assert!(error.contains(&path.display().to_string()), "{error}");
+    assert!(
+        error.contains("data/demo_0/obs/object: 5 values a step, where the scene's objects"),
+        "{error}"
+    );
+}
+
+#[test]
+fn a_corrupted_checkpoint_is_refused_naming_the_tensor() {
+    let (folder, dataset) = dataset_file(2);
+    let report = run(
+        &tiny_study(1),
+        &dataset,
         &folder.join("run"),
         TrainOptions::default(),
     )
-    .unwrap_err()
-    .to_string();
-    assert!(error.contains(&path.display().to_string()), "{error}");
-    assert!(error.contains("obs/object"), "{error}");
+    .unwrap();
+    TrainedModel::load(&report.checkpoint, Device::Cpu).unwrap();
+    // A checkpoint from before the checksums (the same tensors, no checksums.json) still
+    // loads (with a warning on stderr).
+    let legacy = folder.join("legacy.safetensors");
+    let tensors: Vec<(String, Tensor)> = Tensor::read_safetensors(&report.checkpoint)
+        .unwrap()
+        .into_iter()
+        .filter(|(name, _)| name != "checksums.json")
+        .collect();
+    Tensor::write_safetensors(&tensors, &legacy).unwrap();
+    TrainedModel::load(&legacy, Device::Cpu).unwrap();
+    // 400 bytes inside the data of the largest EMA weight overwritten.
+    let mut bytes = std::fs::read(&report.checkpoint).unwrap();
+    let header_len = u64::from_le_bytes(bytes[..8].try_into().unwrap()) as usize;
+    let header: serde_json::Value = serde_json::from_slice(&bytes[8..8 + header_len]).unwrap();
+    let span = |entry: &serde_json::Value| {
+        let offset = |i: usize| entry["data_offsets"][i].as_u64().unwrap() as usize;
+        (offset(0), offset(1))
+    };
+    let (name, entry) = header
+        .as_object()
+        .unwrap()
+        .iter()
+        .filter(|(name, _)| name.starts_with("ema."))
+        .max_by_key(|(_, entry)| span(entry).1 - span(entry).0)
+        .unwrap();
+    let start = 8 + header_len + span(entry).0;
+    for byte in &mut bytes[start..start + 400] {
+        *byte ^= 0x5a;
+    }
+    std::fs::write(&report.checkpoint, &bytes).unwrap();
+    let error = TrainedModel::load(&report.checkpoint, Device::Cpu)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        error.starts_with(&report.checkpoint.display().to_string())
+            && error.contains(&format!("tensor `{name}` does not match its checksum")),
+        "{error}"
+    );
 }
 
 #[test]

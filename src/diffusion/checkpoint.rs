@@ -11,7 +11,12 @@
 //! state.rng                           U8     (56,) the batch generator's ChaCha8 state
 //! history.loss                        F32    (steps,) training loss of every step
 //! history.validation                  F64    (n, 2) step, validation loss
+//! checksums.json                      U8     UTF-8 JSON: every other tensor's name → SHA-256
+//!                                            of its raw (little-endian) bytes
 //! ```
+//!
+//! Reading verifies every tensor against `checksums.json`: a changed byte is an error naming
+//! the file and the tensor. A checkpoint written before the checksums loads with a warning.
 //!
 //! `<state_dict name>` is diffusion_policy's (`down_modules.0.0.blocks.0.block.0.weight`, ...).
 //! Files are written under a temporary name, synced and renamed, so an interrupted write (even
@@ -88,10 +93,54 @@ impl TensorFile {
                 "not a readable safetensors file (truncated, or still being written?): {source}"
             ))
         })?;
-        Ok(Self {
+        let file = Self {
             path: path.to_path_buf(),
             tensors: tensors.into_iter().collect(),
-        })
+        };
+        file.verify()?;
+        Ok(file)
+    }
+
+    /// Every tensor against `checksums.json`; without one (a checkpoint from before them), a
+    /// warning naming the file.
+    fn verify(&self) -> Result<(), DiffusionError> {
+        let Some(checksums) = self.tensors.get(CHECKSUMS) else {
+            eprintln!(
+                "legible: warning: {} has no {CHECKSUMS} (written before checkpoints carried \
+                 checksums): its tensors are not verified",
+                self.path.display()
+            );
+            return Ok(());
+        };
+        let bytes = Vec::<u8>::try_from(checksums)
+            .map_err(|error| self.error(format!("{CHECKSUMS}: {error}")))?;
+        let expected: std::collections::BTreeMap<String, String> = serde_json::from_slice(&bytes)
+            .map_err(|error| {
+            self.error(format!("{CHECKSUMS} is not the JSON it should be: {error}"))
+        })?;
+        for (name, tensor) in &self.tensors {
+            if name == CHECKSUMS {
+                continue;
+            }
+            match expected.get(name) {
+                Some(sha256) if *sha256 == tensor_sha256(tensor) => {}
+                Some(_) => {
+                    return Err(self.error(format!(
+                        "tensor `{name}` does not match its checksum: the file is corrupted"
+                    )));
+                }
+                None => {
+                    return Err(self.error(format!("tensor `{name}` has no checksum")));
+                }
+            }
+        }
+        if let Some(missing) = expected
+            .keys()
+            .find(|name| !self.tensors.contains_key(*name))
+        {
+            return Err(self.error(format!("tensor `{missing}` is missing")));
+        }
+        Ok(())
     }
 
     pub fn path(&self) -> &Path {
@@ -193,6 +242,18 @@ impl TensorFile {
     }
 }
 
+/// The name of the checksums tensor.
+pub const CHECKSUMS: &str = "checksums.json";
+
+/// SHA-256 of a tensor's raw bytes (contiguous, on the CPU), hex.
+pub fn tensor_sha256(tensor: &Tensor) -> String {
+    let tensor = tensor.to_device(tch::Device::Cpu).contiguous();
+    let numel = tensor.numel();
+    let mut bytes = vec![0u8; numel * tensor.kind().elt_size_in_bytes()];
+    tensor.copy_data_u8(&mut bytes, numel);
+    files::sha256_hex(&bytes)
+}
+
 /// `meta.json` as a U8 tensor.
 pub fn meta_tensor(meta: &CheckpointMeta) -> Tensor {
     let text = serde_json::to_vec_pretty(meta).expect("the meta serializes");
@@ -228,8 +289,15 @@ pub fn write(path: &Path, tensors: &[(String, Tensor)]) -> Result<(), DiffusionE
     if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
         files::create_dir_all(parent).map_err(io)?;
     }
+    let checksums: std::collections::BTreeMap<&str, String> = tensors
+        .iter()
+        .map(|(name, tensor)| (name.as_str(), tensor_sha256(tensor)))
+        .collect();
+    let checksums = Tensor::from_slice(&serde_json::to_vec_pretty(&checksums).expect("names"));
+    let mut all: Vec<(&str, &Tensor)> = tensors.iter().map(|(n, t)| (n.as_str(), t)).collect();
+    all.push((CHECKSUMS, &checksums));
     let temporary = files::temporary_path(path);
-    Tensor::write_safetensors(tensors, &temporary)?;
+    Tensor::write_safetensors(&all, &temporary)?;
     std::fs::File::open(&temporary)
         .and_then(|file| file.sync_all())
         .map_err(io)?;
