@@ -77,10 +77,13 @@ def write_dataset(path: str, demos: list, env_args: str, masks: dict,
                 group.attrs["num_samples"] = len(actions)
                 for name, value in attrs.items():
                     group.attrs[name] = value
-                # No modification times: the same demos give the same bytes.
-                group.create_dataset("actions", data=actions, track_times=False)
+                # No modification times: the same demos give the same bytes. HDF5's own
+                # Fletcher-32 checksum on every chunk: a corrupted byte is a read error.
+                group.create_dataset("actions", data=actions, track_times=False,
+                                     fletcher32=True)
                 for key, value in obs.items():
-                    group.create_dataset(f"obs/{key}", data=value, track_times=False)
+                    group.create_dataset(f"obs/{key}", data=value, track_times=False,
+                                         fletcher32=True)
             data.attrs["total"] = sum(len(actions) for _, actions, _ in checked)
             data.attrs["env_args"] = env_args
             mask = file.create_group("mask")
@@ -135,11 +138,19 @@ def read_dataset(path: str, obs_keys: dict, actions: tuple, target_attribute: st
 
 
 def _member(group, where: str, relative: str):
-    """The dataset `relative` inside a demo group, read whole."""
+    """The dataset `relative` inside a demo group, read whole; a chunk whose Fletcher-32
+    checksum fails (files written with it, as ours are) is an error naming it."""
     if relative not in group:
         present = sorted(group["obs"].keys()) if "obs" in group else []
         raise DatasetError(f"{where}: no {relative!r}; its obs/ holds {present}")
-    return group[relative][()]
+    try:
+        return group[relative][()]
+    except OSError as error:
+        # HDF5 reports a failed Fletcher-32 check as a filter failure.
+        if "filter returned failure" in str(error) or "Fletcher32" in str(error):
+            raise DatasetError(f"{where}/{relative}: corrupted: a chunk fails its HDF5 "
+                               f"Fletcher-32 checksum ({error})") from error
+        raise
 
 
 def _masks_by_demo(file, names: list) -> dict:

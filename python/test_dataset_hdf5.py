@@ -205,3 +205,32 @@ def test_the_same_demos_give_the_same_bytes(tmp_path):
     time.sleep(1.1)  # HDF5 stamps objects with the time in seconds unless told not to
     write(tmp_path / "b.hdf5", demos)
     assert (tmp_path / "a.hdf5").read_bytes() == (tmp_path / "b.hdf5").read_bytes()
+
+
+def test_a_corrupted_chunk_is_an_error_naming_file_and_dataset(tmp_path):
+    path = tmp_path / "dataset.hdf5"
+    write(path, [demo(40, 0, FIRST), demo(30, 1, SECOND)])
+    with h5py.File(path) as file:
+        dataset = file["data/demo_1/obs/object"]
+        assert dataset.fletcher32  # HDF5's own checksum, readable by any HDF5 reader
+        offset = dataset.id.get_chunk_info(0).byte_offset
+    # 400 bytes inside the observations overwritten.
+    raw = bytearray(path.read_bytes())
+    raw[offset + 8:offset + 408] = bytes(400)
+    path.write_bytes(bytes(raw))
+    with pytest.raises(ds.DatasetError, match=r"dataset\.hdf5: data/demo_1/obs/object: corrupted"):
+        read(path)
+
+
+def test_a_file_without_checksums_still_reads(tmp_path):
+    # As recorded elsewhere: plain contiguous datasets, no filter.
+    path = tmp_path / "plain.hdf5"
+    original = demo(6, 2, FIRST)
+    with h5py.File(path, "w") as file:
+        group = file.create_group("data/demo_0")
+        group.attrs["target"] = FIRST
+        group["actions"] = original["actions"]
+        for key, value in original["obs"].items():
+            group[f"obs/{key}"] = value
+    (back,), _ = read(path)
+    np.testing.assert_array_equal(back["obs"]["objects"], original["obs"]["object"])
