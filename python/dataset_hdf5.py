@@ -14,6 +14,7 @@ reader never sees it half-written under its final name. Every problem with a fil
 DatasetError naming the file, the demo and the key.
 """
 
+import io
 import json
 import os
 import re
@@ -69,28 +70,39 @@ def write_dataset(path: str, demos: list, env_args: str, masks: dict,
         obs = {key: _check_rows(f"{where}/obs/{key}", value, rows=len(actions))
                for key, value in demo["obs"].items()}
         checked.append((obs, actions, demo.get("attrs", {})))
-    try:
-        with h5py.File(temporary, "w") as file:
-            data = file.create_group("data")
-            for index, (obs, actions, attrs) in enumerate(checked):
-                group = data.create_group(f"demo_{index}")
-                group.attrs["num_samples"] = len(actions)
-                for name, value in attrs.items():
-                    group.attrs[name] = value
-                # No modification times: the same demos give the same bytes. HDF5's own
-                # Fletcher-32 checksum on every chunk: a corrupted byte is a read error.
-                group.create_dataset("actions", data=actions, track_times=False,
+    # Built in memory, then written in one go: a full disk or a read-only folder is then one
+    # OSError of a plain write (HDF5 itself, failing mid-file, floods tracebacks and can crash).
+    image = io.BytesIO()
+    with h5py.File(image, "w") as file:
+        data = file.create_group("data")
+        for index, (obs, actions, attrs) in enumerate(checked):
+            group = data.create_group(f"demo_{index}")
+            group.attrs["num_samples"] = len(actions)
+            for name, value in attrs.items():
+                group.attrs[name] = value
+            # No modification times: the same demos give the same bytes. HDF5's own
+            # Fletcher-32 checksum on every chunk: a corrupted byte is a read error.
+            group.create_dataset("actions", data=actions, track_times=False,
+                                 fletcher32=True)
+            for key, value in obs.items():
+                group.create_dataset(f"obs/{key}", data=value, track_times=False,
                                      fletcher32=True)
-                for key, value in obs.items():
-                    group.create_dataset(f"obs/{key}", data=value, track_times=False,
-                                         fletcher32=True)
-            data.attrs["total"] = sum(len(actions) for _, actions, _ in checked)
-            data.attrs["env_args"] = env_args
-            mask = file.create_group("mask")
-            for name, indices in sorted(masks.items()):
-                mask.create_dataset(name, data=np.array([f"demo_{i}".encode() for i in indices],
-                                                        dtype="S"), track_times=False)
+        data.attrs["total"] = sum(len(actions) for _, actions, _ in checked)
+        data.attrs["env_args"] = env_args
+        mask = file.create_group("mask")
+        for name, indices in sorted(masks.items()):
+            mask.create_dataset(name, data=np.array([f"demo_{i}".encode() for i in indices],
+                                                    dtype="S"), track_times=False)
+    try:
+        with open(temporary, "wb") as out:
+            out.write(image.getbuffer())
+            out.flush()
+            os.fsync(out.fileno())
         os.replace(temporary, path)
+    except OSError as error:
+        if os.path.exists(temporary):
+            os.remove(temporary)
+        raise DatasetError(f"cannot write {path}: {error.strerror or error}") from error
     except BaseException:
         if os.path.exists(temporary):
             os.remove(temporary)

@@ -296,3 +296,60 @@ fn a_control_rate_that_does_not_divide_the_physics_rate_names_the_key() {
     );
     assert!(!error.contains("Traceback"), "{error}");
 }
+
+/// A full disk is one clear error naming the file, exit 1, and no partial file left behind: on a
+/// 300 kB tmpfs (mounted when the tests run as root, as CI does; skipped, saying so, otherwise).
+#[test]
+fn a_full_disk_is_one_clear_error_and_leaves_no_partial_file() {
+    let mount_point = tempfile::tempdir().unwrap();
+    let mounted = std::process::Command::new("mount")
+        .args(["-t", "tmpfs", "-o", "size=300k", "tmpfs"])
+        .arg(mount_point.path())
+        .output()
+        .is_ok_and(|output| output.status.success());
+    if !mounted {
+        eprintln!(
+            "skipped: mounting a small tmpfs needs root (CI runs as root); the full-disk \
+             check did not run"
+        );
+        return;
+    }
+    let out = mount_point.path().join("run");
+    let output = legible()
+        .args([
+            "demos",
+            "studies/block_reach.toml",
+            "--demos",
+            "20",
+            "--quiet",
+            "--out",
+        ])
+        .arg(&out)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    let left: Vec<_> = std::fs::read_dir(&out)
+        .map(|entries| entries.flatten().map(|entry| entry.file_name()).collect())
+        .unwrap_or_default();
+    let _ = std::process::Command::new("umount")
+        .arg(mount_point.path())
+        .status();
+    assert_eq!(output.status.code(), Some(1), "{output:?}");
+    let error = String::from_utf8(output.stderr).unwrap();
+    assert!(
+        error.contains(&format!(
+            "cannot write {}: No space left on device",
+            out.join("dataset.hdf5").display()
+        )),
+        "{error}"
+    );
+    assert!(
+        error.lines().count() <= 2 && !error.contains("Traceback"),
+        "{error}"
+    );
+    assert!(
+        left.iter()
+            .all(|name| !name.to_string_lossy().contains("partial")),
+        "{left:?}"
+    );
+}

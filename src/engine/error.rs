@@ -21,6 +21,9 @@ pub enum EngineError {
         expected: String,
         found: Vec<usize>,
     },
+    /// A dataset file that cannot be read or written, with the reason (naming the file).
+    #[error("{0}")]
+    Data(String),
     /// A Rust caller passed batches of different lengths.
     #[error("{call}: {message}")]
     Input { call: String, message: String },
