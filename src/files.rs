@@ -52,11 +52,21 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
     {
         create_dir_all(parent).map_err(error)?;
     }
-    let mut file = std::fs::File::create(&temporary).map_err(error)?;
-    file.write_all(bytes)
-        .and_then(|()| file.sync_all())
-        .map_err(error)?;
+    let written = std::fs::File::create(&temporary).and_then(|mut file| {
+        file.write_all(bytes)?;
+        file.sync_all()
+    });
+    discard_on_error(&temporary, written).map_err(error)?;
     std::fs::rename(&temporary, path).map_err(error)
+}
+
+/// `result`, the temporary file removed first if it is an error (a full disk, a read-only
+/// folder): a failed write leaves nothing half-written behind.
+pub fn discard_on_error<T, E>(temporary: &Path, result: Result<T, E>) -> Result<T, E> {
+    if result.is_err() {
+        let _ = std::fs::remove_file(temporary);
+    }
+    result
 }
 
 /// Renames a finished temporary file (see [`temporary_path`]) to `path`.

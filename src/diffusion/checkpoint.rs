@@ -297,10 +297,9 @@ pub fn write(path: &Path, tensors: &[(String, Tensor)]) -> Result<(), DiffusionE
     let mut all: Vec<(&str, &Tensor)> = tensors.iter().map(|(n, t)| (n.as_str(), t)).collect();
     all.push((CHECKSUMS, &checksums));
     let temporary = files::temporary_path(path);
-    Tensor::write_safetensors(&all, &temporary)?;
-    std::fs::File::open(&temporary)
-        .and_then(|file| file.sync_all())
-        .map_err(io)?;
+    files::discard_on_error(&temporary, Tensor::write_safetensors(&all, &temporary))?;
+    let synced = std::fs::File::open(&temporary).and_then(|file| file.sync_all());
+    files::discard_on_error(&temporary, synced).map_err(io)?;
     files::commit(&temporary, path)?;
     Ok(())
 }

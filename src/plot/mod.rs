@@ -87,11 +87,12 @@ pub fn save(figure: &impl Figure, base: &Path) -> Result<[PathBuf; 2], PlotError
         })?;
     }
     let temporary_png = files::temporary_path(&png);
-    {
+    let drawn = (|| {
         let root = BitMapBackend::new(&temporary_png, figure.size()).into_drawing_area();
         figure.draw(&root).map_err(failed)?;
-        root.present().map_err(|error| failed(error.to_string()))?;
-    }
+        root.present().map_err(|error| failed(error.to_string()))
+    })();
+    files::discard_on_error(&temporary_png, drawn)?;
     files::commit(&temporary_png, &png)?;
     let mut text = String::new();
     {
