@@ -9,7 +9,16 @@ fn main() -> ExitCode {
     match legible::cli::run(cli) {
         Ok(code) => code,
         Err(error) => {
-            eprintln!("legible: {error:#}");
+            // The chain of causes, each said once: a cause its parent's message already
+            // quotes (`cannot read X: {source}`) is not repeated.
+            let mut message = error.to_string();
+            for cause in error.chain().skip(1) {
+                let cause = cause.to_string();
+                if !message.contains(&cause) {
+                    message = format!("{message}: {cause}");
+                }
+            }
+            eprintln!("legible: {message}");
             ExitCode::FAILURE
         }
     }

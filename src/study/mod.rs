@@ -118,8 +118,11 @@ pub fn load_study(path: &Path, quick: bool) -> Result<(Study, String), StudyErro
     }
     study.scene.mjcf =
         std::fs::canonicalize(&study.scene.mjcf).map_err(|error| StudyError::Corrupt {
-            path: study.scene.mjcf.clone(),
-            message: format!("cannot find the scene: {error}"),
+            path: path.to_path_buf(),
+            message: format!(
+                "scene.mjcf: cannot find the scene {}: {error}",
+                study.scene.mjcf.display()
+            ),
         })?;
     let name = path
         .file_stem()
