@@ -77,12 +77,7 @@ pub fn run(
         .demos;
     let (_, normalization) = task.score_demos(&demos, &dataset_path, &study)?;
     let method = method_of(entry.source).expect("clap offers learned arms only");
-    let trained = method
-        .load(&study, checkpoint, task.observation_dim())
-        .map_err(|source| crate::study::StudyError::Checkpoint {
-            path: checkpoint.to_path_buf(),
-            source: Box::new(source),
-        })?;
+    let trained = method.load(&study, checkpoint, task.observation_dim())?;
     let progress = if quiet || json {
         indicatif::ProgressBar::hidden()
     } else {

@@ -21,10 +21,14 @@ pub enum MethodError {
     Diffusion(#[from] DiffusionError),
     /// A checkpoint trained on another scene: its observations are not the task's.
     #[error(
-        "trained on observations of {trained} values, where the study's task observes {task} \
-         (another scene or task?)"
+        "checkpoint {}: trained on observations of {trained} values, where the study's task \
+         observes {task} (another scene or task?)", path.display()
     )]
-    ObservationDim { trained: usize, task: usize },
+    ObservationDim {
+        path: std::path::PathBuf,
+        trained: usize,
+        task: usize,
+    },
 }
 
 /// A learned method.
@@ -136,6 +140,7 @@ impl LearnedMethod for Diffusion {
         let model = TrainedModel::load(checkpoint, device)?;
         if model.observation_dim() != observation_dim {
             return Err(MethodError::ObservationDim {
+                path: checkpoint.to_path_buf(),
                 trained: model.observation_dim(),
                 task: observation_dim,
             });

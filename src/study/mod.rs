@@ -49,11 +49,6 @@ pub enum StudyError {
     /// large).
     #[error(transparent)]
     Method(Box<crate::policy::MethodError>),
-    #[error("checkpoint {path}: {source}")]
-    Checkpoint {
-        path: PathBuf,
-        source: Box<crate::policy::MethodError>,
-    },
     #[error(transparent)]
     Lock(#[from] LockError),
     #[error("{path}: {message}")]
@@ -277,12 +272,7 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
             && !loaded.contains_key(method.name())
         {
             let checkpoint = &trainings[method.name()].1;
-            let trained = method
-                .load(&study, checkpoint, task.observation_dim())
-                .map_err(|source| StudyError::Checkpoint {
-                    path: checkpoint.clone(),
-                    source: Box::new(source),
-                })?;
+            let trained = method.load(&study, checkpoint, task.observation_dim())?;
             loaded.insert(method.name(), trained);
         }
         timed(&mut run, &overall, &stage, || {

@@ -33,14 +33,11 @@ fn load_model(
     study: &Study,
     checkpoint: &Path,
 ) -> Result<crate::diffusion::TrainedModel, SweepError> {
-    let checkpoint_error =
-        |source: crate::diffusion::DiffusionError| crate::study::StudyError::Checkpoint {
-            path: checkpoint.to_path_buf(),
-            source: Box::new(source.into()),
-        };
-    let device =
-        crate::diffusion::train::device(&study.training.device).map_err(checkpoint_error)?;
-    Ok(crate::diffusion::TrainedModel::load(checkpoint, device).map_err(checkpoint_error)?)
+    let failed = |source: crate::diffusion::DiffusionError| {
+        crate::study::StudyError::from(crate::policy::MethodError::from(source))
+    };
+    let device = crate::diffusion::train::device(&study.training.device).map_err(failed)?;
+    Ok(crate::diffusion::TrainedModel::load(checkpoint, device).map_err(failed)?)
 }
 
 /// The format tag of `manifest.json`.
