@@ -353,3 +353,27 @@ fn a_full_disk_is_one_clear_error_and_leaves_no_partial_file() {
         "{left:?}"
     );
 }
+
+/// Count flags are at least 1, said by the flag, not clamped silently.
+#[test]
+fn bench_counts_of_zero_are_refused_naming_the_flag() {
+    for (command, flag) in [
+        (&["bench", "oracle"][..], "--repeats"),
+        (&["bench", "diffusion"][..], "--batch"),
+        (&["bench", "diffusion"][..], "--envs"),
+    ] {
+        let output = legible()
+            .args(command)
+            .args([flag, "0"])
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .unwrap();
+        assert_eq!(output.status.code(), Some(2), "{command:?} {flag}");
+        let error = String::from_utf8(output.stderr).unwrap();
+        assert!(
+            error.contains(&format!("invalid value '0' for '{flag}"))
+                && error.contains("must be at least 1"),
+            "{error}"
+        );
+    }
+}

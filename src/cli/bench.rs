@@ -30,7 +30,7 @@ pub fn oracle(
         ..defaults
     };
     let pregrasp_height_m = crate::settings::DemoSettings::default().pregrasp_height_m;
-    let rows = bench_oracle(arm, &settings, pregrasp_height_m, target, repeats.max(1))?;
+    let rows = bench_oracle(arm, &settings, pregrasp_height_m, target, repeats)?;
     if json {
         println!("{}", serde_json::to_string_pretty(&rows)?);
     } else {

@@ -157,13 +157,13 @@ pub enum BenchCommand {
     Diffusion {
         #[arg(long, default_value = "studies/block_reach.toml")]
         study: PathBuf,
-        #[arg(long, default_value_t = 256)]
+        #[arg(long, default_value_t = 256, value_parser = at_least_one)]
         batch: usize,
         /// Environments of the guided chunk.
-        #[arg(long, default_value_t = 50)]
+        #[arg(long, default_value_t = 50, value_parser = at_least_one)]
         envs: usize,
         /// Timed runs of each; the median is reported.
-        #[arg(long, default_value_t = 5)]
+        #[arg(long, default_value_t = 5, value_parser = at_least_one)]
         repeats: usize,
     },
     /// The oracle's problem solved by Drake's NLP solver (SNOPT or IPOPT), by the oracle with
@@ -175,7 +175,7 @@ pub enum BenchCommand {
         #[arg(long, default_value = "left")]
         target: String,
         /// Runs of each method; the median time is reported.
-        #[arg(long, default_value_t = 3)]
+        #[arg(long, default_value_t = 3, value_parser = at_least_one)]
         repeats: usize,
         /// T, the trajectory's steps (default: the oracle's).
         #[arg(long)]
@@ -202,6 +202,15 @@ pub enum SceneCommand {
         #[arg(long)]
         out: PathBuf,
     },
+}
+
+/// A count flag: a whole number of at least 1.
+fn at_least_one(text: &str) -> Result<usize, String> {
+    match text.parse::<usize>() {
+        Ok(0) => Err("must be at least 1".into()),
+        Ok(count) => Ok(count),
+        Err(error) => Err(error.to_string()),
+    }
 }
 
 /// Runs the parsed command.

@@ -85,9 +85,9 @@ pub fn bench(
     let bench = crate::bench::diffusion::bench_diffusion(
         &study.training,
         task.observation_dim(),
-        batch.max(1),
-        environments.max(1),
-        repeats.max(1),
+        batch,
+        environments,
+        repeats,
     )?;
     if json {
         println!("{}", serde_json::to_string_pretty(&bench)?);
