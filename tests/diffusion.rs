@@ -781,12 +781,17 @@ fn sampling_refuses_arrays_of_the_wrong_size() {
 fn legible_train_killed_and_resumed_equals_the_uninterrupted_run() {
     let (folder, dataset) = dataset_file(4);
     let study = folder.join("study.toml");
+    // The scene by absolute path: the task reads the dataset against its objects.
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/scenes/block_reach.xml");
     std::fs::write(
         &study,
-        "[training]\ndown_dims = [16, 32]\nkernel_size = 3\ndiffusion_step_embed_dim = 16\n\
-         batch_size = 32\nsteps = 150\nwarmup_steps = 10\nlearning_rate = 1e-3\n\
-         validation_fraction = 0.25\nvalidation_every = 10\ncheckpoint_every = 10\n\
-         device = \"cpu\"\n",
+        format!(
+            "[scene]\nmjcf = \"{}\"\n\n[training]\ndown_dims = [16, 32]\nkernel_size = 3\n\
+             diffusion_step_embed_dim = 16\nbatch_size = 32\nsteps = 150\nwarmup_steps = 10\n\
+             learning_rate = 1e-3\nvalidation_fraction = 0.25\nvalidation_every = 10\n\
+             checkpoint_every = 10\ndevice = \"cpu\"\n",
+            scene.display()
+        ),
     )
     .unwrap();
     let legible = |out: &Path, resume: bool| {

@@ -134,7 +134,8 @@ impl Windows {
                 goal_rows.extend(goal(demo));
             }
         }
-        let dim = demos.first().map_or(0, |demo| observation_dim(demo));
+        // D_o as fitted (an empty set of demos still gives (0, τ_s, D_o) windows).
+        let dim = normalizer.observation.min.len();
         let count = (goal_rows.len() / dim.max(1)) as i64;
         let tensor = |values: &[f64], shape: &[i64], normalizer: &MinMax| {
             normalizer
