@@ -113,7 +113,7 @@ pub enum LockError {
          file is {dir}/.lock"
     )]
     Busy { dir: PathBuf, holder: String },
-    #[error("cannot lock {path}: {source}")]
+    #[error("cannot write {path}: {source}")]
     Io {
         path: PathBuf,
         source: std::io::Error,
