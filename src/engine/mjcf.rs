@@ -41,24 +41,15 @@ pub enum MjcfError {
 /// Reads `path` and checks that Drake's MJCF parser can take it (see the module doc) and that
 /// it has the robot both engines drive ([`ROBOT_PARTS`]).
 pub fn validate(path: &Path) -> Result<(), MjcfError> {
-    let text = std::fs::read_to_string(path).map_err(|source| MjcfError::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = read(path)?;
     validate_text(path, &text)?;
     require_robot(path, &text)
 }
 
 /// The scene's physics step (s): `<option timestep>`, MuJoCo's 0.002 when not set.
 pub fn physics_timestep(path: &Path) -> Result<f64, MjcfError> {
-    let text = std::fs::read_to_string(path).map_err(|source| MjcfError::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let document = roxmltree::Document::parse(&text).map_err(|error| MjcfError::Malformed {
-        path: path.to_path_buf(),
-        message: error.to_string(),
-    })?;
+    let text = read(path)?;
+    let document = parse(path, &text)?;
     Ok(document
         .descendants()
         .find(|node| node.tag_name().name() == "option")
@@ -69,10 +60,7 @@ pub fn physics_timestep(path: &Path) -> Result<f64, MjcfError> {
 
 /// [`ROBOT_PARTS`] in the scene text, or the first one it lacks.
 pub fn require_robot(path: &Path, text: &str) -> Result<(), MjcfError> {
-    let document = roxmltree::Document::parse(text).map_err(|error| MjcfError::Malformed {
-        path: path.to_path_buf(),
-        message: error.to_string(),
-    })?;
+    let document = parse(path, text)?;
     match missing_part(&document) {
         Some((element, name)) => Err(MjcfError::MissingPart {
             path: path.to_path_buf(),
@@ -85,10 +73,7 @@ pub fn require_robot(path: &Path, text: &str) -> Result<(), MjcfError> {
 
 /// [`validate`] on text already read; `path` is only used in messages.
 pub fn validate_text(path: &Path, text: &str) -> Result<(), MjcfError> {
-    let document = roxmltree::Document::parse(text).map_err(|error| MjcfError::Malformed {
-        path: path.to_path_buf(),
-        message: error.to_string(),
-    })?;
+    let document = parse(path, text)?;
     let root = document.root_element();
     if root.tag_name().name() != "mujoco" {
         return Err(MjcfError::NotMjcf {
@@ -118,19 +103,13 @@ pub fn validate_text(path: &Path, text: &str) -> Result<(), MjcfError> {
 /// document order: the movable objects a task like block reach finds in its scene. A free
 /// body without a name is an error naming its line.
 pub fn free_bodies(path: &Path) -> Result<Vec<String>, MjcfError> {
-    let text = std::fs::read_to_string(path).map_err(|source| MjcfError::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = read(path)?;
     free_bodies_text(path, &text)
 }
 
 /// [`free_bodies`] of text already read; `path` is only used in messages.
 pub fn free_bodies_text(path: &Path, text: &str) -> Result<Vec<String>, MjcfError> {
-    let document = roxmltree::Document::parse(text).map_err(|error| MjcfError::Malformed {
-        path: path.to_path_buf(),
-        message: error.to_string(),
-    })?;
+    let document = parse(path, text)?;
     let is_free = |node: &roxmltree::Node<'_, '_>| {
         node.tag_name().name() == "freejoint"
             || (node.tag_name().name() == "joint" && node.attribute("type") == Some("free"))
@@ -207,6 +186,22 @@ fn missing_part(document: &roxmltree::Document<'_>) -> Option<(&'static str, &'s
             };
             kind == *element && node.attribute("name") == Some(*name)
         })
+    })
+}
+
+/// The scene file's text.
+fn read(path: &Path) -> Result<String, MjcfError> {
+    std::fs::read_to_string(path).map_err(|source| MjcfError::Read {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// `text` (read from `path`) as XML.
+fn parse<'a>(path: &Path, text: &'a str) -> Result<roxmltree::Document<'a>, MjcfError> {
+    roxmltree::Document::parse(text).map_err(|error| MjcfError::Malformed {
+        path: path.to_path_buf(),
+        message: error.to_string(),
     })
 }
 
