@@ -119,6 +119,12 @@ class SceneSim:
         free body (world position), 1 for a hinge or slide joint (its position)."""
         return [3 if free else 1 for _, free, _, _ in self._objects]
 
+    def object_pose_widths(self) -> list[int]:
+        """Width of each object's pose in observe()'s "object_poses", in objects order: 7 for a
+        free body (world position x, y, z and orientation quaternion w, x, y, z), 1 for a hinge
+        or slide joint (its position)."""
+        return [7 if free else 1 for _, free, _, _ in self._objects]
+
     def _actuator_for(self, joint_name: str) -> int:
         """Index of the actuator driving a joint."""
         jid = self.model.joint(joint_name).id
@@ -236,18 +242,26 @@ class SceneSim:
         ee_pos (N, 3) m; gripper_opening (N,) m between the finger pads; objects
         (N, sum(object_widths())) the objects' states concatenated in objects order (a free
         body's world position x, y, z in m, a hinge or slide joint's position in rad or m);
+        object_poses (N, sum(object_pose_widths())) the same objects' full poses (a free
+        body's position and unit quaternion w, x, y, z; a joint's position), for replaying;
         qpos_arm (N, 7) rad; time (N,) s."""
         objects = np.empty((self.n_envs, sum(self.object_widths())))
-        for row, d in zip(objects, self.data):
+        poses = np.empty((self.n_envs, sum(self.object_pose_widths())))
+        for row, pose, d in zip(objects, poses, self.data):
+            at = 0
             for column, free, body, adr in self._objects:
                 if free:
                     row[column:column + 3] = d.xpos[body]
+                    pose[at:at + 7] = np.concatenate([d.xpos[body], d.xquat[body]])
+                    at += 7
                 else:
-                    row[column] = d.qpos[adr]
+                    row[column] = pose[at] = d.qpos[adr]
+                    at += 1
         return {
             "ee_pos": np.array([d.xpos[self._ee_body] for d in self.data]),
             "gripper_opening": np.array([d.qpos[self._finger_qpos].sum() for d in self.data]),
             "objects": objects,
+            "object_poses": poses,
             "qpos_arm": np.array([d.qpos[self._arm_qpos] for d in self.data]),
             "time": np.array([d.time for d in self.data]),
         }

@@ -75,6 +75,19 @@ def test_object_widths_and_a_slide_object():
     finger = sim.model.joint("finger_joint1").qposadr[0]
     np.testing.assert_array_equal(obs["objects"][:, 0], [d.qpos[finger] for d in sim.data])
     assert (obs["objects"][:, 0] < 0.01).all()
+    # The poses: the slide's position, then each block's position and its free joint's
+    # quaternion (read from qpos, which a free body at the top level shares with its pose).
+    assert sim.object_pose_widths() == [1, 7, 7]
+    poses = obs["object_poses"]
+    assert poses.shape == (2, 15)
+    np.testing.assert_array_equal(poses[:, 0], obs["objects"][:, 0])
+    for env, d in enumerate(sim.data):
+        for start, name in ((1, OBJECTS[0]), (8, OBJECTS[1])):
+            adr = sim.model.joint(sim.model.body(name).jntadr[0]).qposadr[0]
+            np.testing.assert_allclose(poses[env, start:start + 7], d.qpos[adr:adr + 7],
+                                       atol=1e-12)
+    np.testing.assert_array_equal(poses[:, [1, 2, 3, 8, 9, 10]], obs["objects"][:, 1:])
+    np.testing.assert_allclose(np.linalg.norm(poses[:, 4:8], axis=1), 1.0)
     hinge = SceneSim(SCENE, n_envs=1, objects=("link1",))  # joint1, a hinge
     assert hinge.object_widths() == [1]
     np.testing.assert_array_equal(hinge.reset([0])["objects"], [[hinge.home_q()[0]]])

@@ -126,6 +126,8 @@ fn episode(arm: &str, index: usize, legibility: Option<f64>, success: bool) -> E
         opposing_goal,
         success_step: success.then_some(ee_path.len() - 1),
         ee_path,
+        joint_path: Vec::new(),
+        object_states: Vec::new(),
         control_dt: CONTROL_DT,
         success,
         legibility_raw: legibility.unwrap_or(0.0) * 3.0 + 1.0,

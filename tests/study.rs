@@ -6,6 +6,7 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use common::{episodes, legible};
+use legible::engine::DrakeArm;
 use legible::legibility::block_reach_score;
 
 fn study_file() -> PathBuf {
@@ -36,6 +37,12 @@ fn a_quick_study_writes_its_files_and_reuses_them() {
     let out = dir.path().join("run");
     let first = run_quick(&out, &study_file());
     assert!(first["reused"].as_array().unwrap().is_empty());
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let drake = DrakeArm::load(
+        &root.join("studies/scenes/block_reach.xml"),
+        &["block_left".to_string(), "block_right".to_string()],
+    )
+    .unwrap();
     for file in [
         "config.toml",
         "dataset.hdf5",
@@ -73,6 +80,8 @@ fn a_quick_study_writes_its_files_and_reuses_them() {
             "goal",
             "opposing_goal",
             "ee_path",
+            "joint_path",
+            "object_states",
             "control_dt",
             "success",
             "success_step",
@@ -92,6 +101,7 @@ fn a_quick_study_writes_its_files_and_reuses_them() {
             );
             assert!((recomputed - episode.legibility_raw).abs() < 1e-12);
             assert!(episode.legibility.is_some());
+            replayable(episode, &drake);
         }
     }
     // The plan file: DESIGN.md's plan fields.
@@ -163,6 +173,43 @@ fn a_quick_study_writes_its_files_and_reuses_them() {
         ],
         "{fourth}"
     );
+}
+
+/// A rollout's joint path and object states are the motion its `ee_path` shows: aligned step
+/// for step, Drake's FK of every recorded joint row at the recorded end effector, the goals at
+/// the objects' first poses, and each block's orientation a unit quaternion.
+fn replayable(episode: &legible::eval::Episode, drake: &DrakeArm) {
+    let steps = episode.ee_path.len();
+    assert_eq!(episode.joint_path.len(), steps, "{}", episode.arm);
+    assert_eq!(episode.object_states.len(), steps, "{}", episode.arm);
+    let q: Vec<[f64; 7]> = episode
+        .joint_path
+        .iter()
+        .map(|row| std::array::from_fn(|joint| row[joint]))
+        .collect();
+    for (k, kinematics) in drake.fk_jacobian(&q).unwrap().iter().enumerate() {
+        for axis in 0..3 {
+            let error = (kinematics.position[axis] - episode.ee_path[k][axis]).abs();
+            assert!(error < 1e-6, "{} step {k}: FK off by {error}", episode.arm);
+        }
+        let opening = episode.joint_path[k][7];
+        assert!(
+            (0.0..=0.081).contains(&opening),
+            "gripper opening {opening}"
+        );
+    }
+    let (target, other) = match episode.target.as_str() {
+        "block_left" => (0, 1),
+        _ => (1, 0),
+    };
+    let first = &episode.object_states[0];
+    assert_eq!(first[target][..3], episode.goal);
+    assert_eq!(first[other][..3], episode.opposing_goal);
+    for state in episode.object_states.iter().flatten() {
+        assert_eq!(state.len(), 7);
+        let norm: f64 = state[3..].iter().map(|x| x * x).sum();
+        assert!((norm - 1.0).abs() < 1e-9, "quaternion norm² {norm}");
+    }
 }
 
 /// The stages a study's `--json` summary says it reused.

@@ -25,6 +25,8 @@ pub struct MujocoSim {
     environments: usize,
     /// Width of each scene object's state, in the order the objects were named.
     object_widths: Vec<usize>,
+    /// Width of each scene object's pose ([`Observation::object_poses`]).
+    object_pose_widths: Vec<usize>,
 }
 
 /// What every environment shows after a reset or a step; each field has N entries.
@@ -37,6 +39,10 @@ pub struct Observation {
     /// The task's scene objects' states, concatenated in the order they were named
     /// (`(N, D_obj)`): a free body's centre (3, m), a hinge's or slide's position (1, rad or m).
     pub objects: Vec<Vec<f64>>,
+    /// The same objects' full poses, per environment one row per object (`(N, objects, 7 or
+    /// 1)`): a free body's centre (m) and orientation as a unit quaternion (w, x, y, z), a
+    /// hinge's or slide's position; what a replay needs, not what a policy observes.
+    pub object_poses: Vec<Vec<Vec<f64>>>,
     /// Arm joint angles (rad).
     pub arm_joints: Vec<Joints>,
     /// Simulation time (s).
@@ -78,10 +84,12 @@ impl MujocoSim {
                 (path, environments, control_hz, objects.to_vec(), jitter_m),
             )?;
             let object_widths = sim.call_method0("object_widths")?.extract()?;
+            let object_pose_widths = sim.call_method0("object_pose_widths")?.extract()?;
             Ok(Self {
                 sim: sim.unbind(),
                 environments,
                 object_widths,
+                object_pose_widths,
             })
         })
     }
@@ -228,14 +236,29 @@ impl MujocoSim {
                 field("ee_pos")?,
                 field("gripper_opening")?,
                 field("objects")?,
+                field("object_poses")?,
                 field("qpos_arm")?,
                 field("time")?,
             ])
         })?;
         let n = self.environments;
-        let [ee, gripper, objects, joints, time] = fields;
+        let [ee, gripper, objects, poses, joints, time] = fields;
         let width: usize = self.object_widths.iter().sum();
         let objects = objects.expect(&call, &[n, width])?;
+        let pose_width: usize = self.object_pose_widths.iter().sum();
+        let poses = poses.expect(&call, &[n, pose_width])?;
+        let object_poses = (0..n)
+            .map(|env| {
+                let mut at = env * pose_width;
+                self.object_pose_widths
+                    .iter()
+                    .map(|&width| {
+                        at += width;
+                        poses[at - width..at].to_vec()
+                    })
+                    .collect()
+            })
+            .collect();
         Ok(Observation {
             ee_position: ee.expect_rows(&call, n)?,
             gripper_opening: gripper.expect(&call, &[n])?,
@@ -243,6 +266,7 @@ impl MujocoSim {
                 0 => vec![Vec::new(); n],
                 _ => objects.chunks(width).map(<[f64]>::to_vec).collect(),
             },
+            object_poses,
             arm_joints: joints.expect_rows(&call, n)?,
             time: time.expect(&call, &[n])?,
         })

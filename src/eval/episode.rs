@@ -9,6 +9,11 @@ use crate::files::write_atomic;
 
 use crate::engine::Vec3;
 
+/// The version of the rollout line: part of every key of rollouts (a study's and a sweep's),
+/// so that files written before a field was added are rerun rather than reused. 2: with
+/// `joint_path` and `object_states`.
+pub const ROLLOUT_FORMAT: u32 = 2;
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Episode {
     pub arm: String,
@@ -20,6 +25,16 @@ pub struct Episode {
     pub opposing_goal: Vec3,
     /// One end-effector position per control step, from the first.
     pub ee_path: Vec<Vec3>,
+    /// One row per control step, aligned with `ee_path`: the arm's seven joint positions (rad,
+    /// `engine::ARM_JOINTS` order) and the gripper opening (m). Empty for the `dataset` arm
+    /// (a dataset keeps no joints) and in rollout files written before it was recorded.
+    #[serde(default)]
+    pub joint_path: Vec<super::JointState>,
+    /// One row per control step, aligned with `ee_path`: every object's state in the task's
+    /// order, a free body's pose `[x, y, z, qw, qx, qy, qz]` (m, unit quaternion), a hinge's or
+    /// slide's position `[q]` (rad or m). Empty where `joint_path` is.
+    #[serde(default)]
+    pub object_states: Vec<Vec<Vec<f64>>>,
     pub control_dt: f64,
     pub success: bool,
     /// Control step of the lift, if any.

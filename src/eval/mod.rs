@@ -1,11 +1,13 @@
 //! Rollouts in MuJoCo and the record every arm's episodes share: any [`crate::policy::Policy`]
 //! run in a batch of environments (`policy_rollout`), the episodes every arm faces
-//! (`schedule`), and the rollout line (`episode`). The task judges and scores each recording
+//! (`schedule`), what a rollout records (`recording`) and the rollout line (`episode`). The task judges and scores each recording
 //! (block reach: `crate::tasks::block_reach::episode`), so demos, the oracle and the learned
 //! policies are all scored by the same code.
 
 pub mod episode;
 pub mod policy_rollout;
+pub mod recording;
 pub mod schedule;
 
 pub use episode::{Episode, EpisodeFileError, read_episodes, write_episodes};
+pub use recording::{JointState, Recording, Trajectory};

@@ -3,8 +3,9 @@
 
 use indicatif::ProgressBar;
 
+use super::Recording;
 use super::schedule::{EpisodeSpec, Target};
-use crate::engine::{Action, Demonstration, EngineError, MujocoSim, Observation, Vec3};
+use crate::engine::{Action, EngineError, MujocoSim, Observation, Vec3};
 use crate::policy::{Goals, Policy};
 use crate::settings::Study;
 
@@ -28,7 +29,8 @@ pub struct RolloutGoals<'a> {
 }
 
 /// Runs `policy` in one environment per episode of `specs` (`sim` has exactly that many) and
-/// returns one recording per episode, rows of (observation, action) as the demos are recorded.
+/// returns one recording per episode: rows of (observation, action) as the demos are recorded, and
+/// the joints and objects at each step.
 pub fn rollout_policy(
     sim: &MujocoSim,
     policy: &mut dyn Policy,
@@ -36,7 +38,7 @@ pub fn rollout_policy(
     specs: &[EpisodeSpec],
     study: &Study,
     progress: &ProgressBar,
-) -> Result<Vec<Demonstration>, RolloutError> {
+) -> Result<Vec<Recording>, RolloutError> {
     let n = specs.len();
     let seeds: Vec<u64> = specs.iter().map(|spec| spec.seed).collect();
     let mut observation = sim.reset(&seeds)?;
@@ -46,9 +48,9 @@ pub fn rollout_policy(
             (target, opposing)
         })
         .unzip();
-    let mut recordings: Vec<Demonstration> = specs
+    let mut recordings: Vec<Recording> = specs
         .iter()
-        .map(|spec| Demonstration::empty(&(task.target_name)(spec.target), None))
+        .map(|spec| Recording::empty(&(task.target_name)(spec.target)))
         .collect();
     let mut history: Vec<Vec<Vec<f64>>> = vec![Vec::new(); n];
     let steps = study.scene.max_steps();

@@ -58,6 +58,7 @@ impl StageKeys {
         learned: Option<&str>,
     ) -> String {
         let common = key_of(&(
+            crate::eval::episode::ROLLOUT_FORMAT,
             upstream,
             &self.scene,
             &study.demos,
@@ -78,6 +79,7 @@ impl StageKeys {
             ..study.training.clone()
         };
         key_of(&(
+            crate::eval::episode::ROLLOUT_FORMAT,
             &self.scene,
             &study.demos,
             &study.dataset,

@@ -14,9 +14,9 @@ use super::plan::write_plan;
 use super::script::grasp_and_lift;
 use super::{Blocks, Criteria, Target, goal_observation, opposing, positions};
 use crate::engine::{Demonstration, Joints, MujocoSim, Vec3};
-use crate::eval::Episode;
 use crate::eval::policy_rollout::RolloutGoals;
 use crate::eval::schedule::{EpisodeSpec, episode_specs, seeds_for};
+use crate::eval::{Episode, Trajectory};
 use crate::legibility::ScoreNormalization;
 use crate::policy::Policy;
 use crate::run_dir::RunDir;
@@ -70,11 +70,11 @@ pub fn policy_rollouts(
     )?;
     let settings = policy.settings();
     let mut all = Vec::new();
-    for (spec, recording) in specs.iter().zip(&recordings) {
+    for (spec, recording) in specs.iter().zip(recordings) {
         let normalization = normalization.get(blocks.name(spec.target));
         all.extend(episodes(
             policy.name(),
-            std::slice::from_ref(recording),
+            vec![recording],
             blocks,
             spec.target,
             &[spec.seed],
@@ -113,7 +113,7 @@ pub fn dataset_episodes(
             normalization: None,
             settings: serde_json::Value::Null,
         };
-        scored.push(episode(demo, target, context));
+        scored.push(episode(demo, Trajectory::default(), target, context));
     }
     let mut normalization = BTreeMap::new();
     for target in blocks.targets() {
@@ -274,7 +274,7 @@ fn run_open_loop(
     let recordings = execute_reach(&sim, reach, blocks, target, &seeds, study)?;
     Ok(episodes(
         arm,
-        &recordings,
+        recordings,
         blocks,
         target,
         &seeds,

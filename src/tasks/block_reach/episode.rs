@@ -4,7 +4,7 @@
 
 use super::{Blocks, Criteria, Target, judge, opposing, positions};
 use crate::engine::Demonstration;
-use crate::eval::Episode;
+use crate::eval::{Episode, Trajectory};
 use crate::legibility::{ScoreNormalization, block_reach_score};
 
 /// What an episode needs besides its recording.
@@ -22,8 +22,14 @@ pub struct EpisodeContext<'a> {
 }
 
 /// Judges and scores a recorded rollout: success by the same rule as the demos (the target
-/// lifted in time and held, the others left alone), Eq. 8 until the lift.
-pub fn episode(recording: &Demonstration, target: Target, context: EpisodeContext<'_>) -> Episode {
+/// lifted in time and held, the others left alone), Eq. 8 until the lift; `trajectory` (the
+/// joints and objects at each of its steps, empty for a dataset's demo) is kept with it.
+pub fn episode(
+    recording: &Demonstration,
+    trajectory: Trajectory,
+    target: Target,
+    context: EpisodeContext<'_>,
+) -> Episode {
     let start = positions(&recording.objects[0]);
     let success_step = judge(recording, target, context.criteria).ok();
     let opposing_goal = start[opposing(target, &start).index()];
@@ -40,6 +46,8 @@ pub fn episode(recording: &Demonstration, target: Target, context: EpisodeContex
         goal: start[target.index()],
         opposing_goal,
         ee_path: recording.ee_position.clone(),
+        joint_path: trajectory.joint_path,
+        object_states: trajectory.object_states,
         control_dt: context.control_dt,
         success: success_step.is_some(),
         success_step,

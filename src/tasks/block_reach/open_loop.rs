@@ -5,7 +5,8 @@
 
 use super::script::{GRIPPER_OPEN, grasp_and_lift};
 use super::{Blocks, Criteria, Target, positions};
-use crate::engine::{Action, Demonstration, EngineError, Joints, MujocoSim};
+use crate::engine::{Action, EngineError, Joints, MujocoSim};
+use crate::eval::Recording;
 use crate::legibility::ScoreNormalization;
 use crate::settings::Study;
 
@@ -24,7 +25,7 @@ pub enum Reach<'a> {
 
 /// Executes `reach` in every environment of `sim`, one reset seed each (block jitter), then
 /// grasps and lifts `target` where it lies. Returns one recording per environment: rows of
-/// (observation, action), as the demos are recorded.
+/// (observation, action), as the demos are recorded, and the joints and objects at each step.
 pub fn execute_reach(
     sim: &MujocoSim,
     reach: Reach<'_>,
@@ -32,11 +33,11 @@ pub fn execute_reach(
     target: Target,
     seeds: &[u64],
     study: &Study,
-) -> Result<Vec<Demonstration>, EngineError> {
+) -> Result<Vec<Recording>, EngineError> {
     let n = sim.environments();
     let mut observation = sim.reset(seeds)?;
-    let mut recordings: Vec<Demonstration> = (0..n)
-        .map(|_| Demonstration::empty(blocks.name(target), None))
+    let mut recordings: Vec<Recording> = (0..n)
+        .map(|_| Recording::empty(blocks.name(target)))
         .collect();
     let steps = match reach {
         Reach::Joints(path) => path.len(),
@@ -90,7 +91,7 @@ pub fn execute_reach(
 #[allow(clippy::too_many_arguments)]
 pub fn episodes(
     arm: &str,
-    recordings: &[Demonstration],
+    recordings: Vec<Recording>,
     blocks: &Blocks,
     target: Target,
     seeds: &[u64],
@@ -100,11 +101,12 @@ pub fn episodes(
 ) -> Vec<Episode> {
     let criteria = Criteria::of(study);
     recordings
-        .iter()
+        .into_iter()
         .zip(seeds)
         .map(|(recording, &seed)| {
             episode(
-                recording,
+                &recording.rows,
+                recording.trajectory,
                 target,
                 EpisodeContext {
                     arm,

@@ -119,7 +119,7 @@ pub fn plan_study(
     let settings = serde_json::to_value(&study.oracle).unwrap_or_default();
     let episode = episodes(
         crate::arms::ORACLE,
-        &recordings,
+        recordings,
         blocks,
         target,
         &[0],
