@@ -4,10 +4,10 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Output;
 
-use common::{episodes, json_of, legible, study_text};
+use common::{episodes, json_of, legible, small_sweep_study};
 
 fn run(args: &[&str], paths: &[&Path]) -> Output {
     let mut command = legible();
@@ -21,22 +21,6 @@ fn run(args: &[&str], paths: &[&Path]) -> Output {
 fn error(output: Output) -> String {
     assert!(!output.status.success(), "expected a failure");
     String::from_utf8_lossy(&output.stderr).into_owned()
-}
-
-/// The default study with the scene by absolute path and its `[sweep]` replaced by a 4-point
-/// sweep over 4 seeds.
-fn small_sweep_study(dir: &Path) -> PathBuf {
-    let text = study_text();
-    let shipped = &text[..text
-        .find("\n[sweep]")
-        .expect("the study has a [sweep] table")];
-    let text = format!(
-        "{shipped}\n[sweep]\nw = [0.0, 5.0]\nalpha = [1.0]\ngamma = [0.5, 1.0]\nseeds = 4\n\
-         ddim_steps = 10\nddpm_reference = false\n"
-    );
-    let path = dir.join("block_reach.toml");
-    std::fs::write(&path, text).unwrap();
-    path
 }
 
 /// `legible sweep --quick --shard SPEC --run RUN --out OUT STUDY` (with `--json`).

@@ -50,3 +50,19 @@ pub fn episodes(path: &Path) -> Vec<Episode> {
         .map(|line| serde_json::from_str(line).unwrap())
         .collect()
 }
+
+/// The default study with the scene by absolute path and its `[sweep]` replaced by a 4-point
+/// sweep over 4 seeds.
+pub fn small_sweep_study(dir: &Path) -> std::path::PathBuf {
+    let text = study_text();
+    let shipped = &text[..text
+        .find("\n[sweep]")
+        .expect("the study has a [sweep] table")];
+    let text = format!(
+        "{shipped}\n[sweep]\nw = [0.0, 5.0]\nalpha = [1.0]\ngamma = [0.5, 1.0]\nseeds = 4\n\
+         ddim_steps = 10\nddpm_reference = false\n"
+    );
+    let path = dir.join("block_reach.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
