@@ -18,7 +18,7 @@
 //! - [`engine`] (the bridge to Drake, MuJoCo and libtorch), [`legibility`] (pure maths: the
 //!   observer model, the functional and the paper's scores), [`stats`], [`settings`] (the study
 //!   file), [`files`] (atomic writes), [`run_dir`] (the run layout), [`arms`] (the registry of
-//!   arms, as data);
+//!   arms, as data), [`progress`] (bars on a terminal, plain lines in a log);
 //! - [`scene`] (both engines on one scene) and the dataset format ([`engine::dataset`]);
 //! - the machinery every task shares: [`demos`] (what scripted demonstrators are made of),
 //!   [`oracle`] (the optimizer), [`diffusion`] (the network, its training and guided sampling),
@@ -27,7 +27,8 @@
 //! - [`tasks`]: each task on the machinery, with its objects, targets, goals, success rule,
 //!   scores, demonstrator and oracle problem (block reach in `tasks::block_reach`);
 //! - [`study`] (the stages in order, keyed), [`sweep`] (the ablation grid), [`report`]
-//!   (results, figures, tables), [`plot`], [`bench`];
+//!   (results, figures, tables), [`plot`], [`replay`] (a run's motion as a 3-D page and as
+//!   joint trajectories), [`bench`];
 //! - [`cli`] on top.
 
 pub mod arms;
@@ -42,6 +43,8 @@ pub mod legibility;
 pub mod oracle;
 pub mod plot;
 pub mod policy;
+pub mod progress;
+pub mod replay;
 pub mod report;
 pub mod run_dir;
 pub mod scene;

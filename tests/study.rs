@@ -18,14 +18,28 @@ fn study_file() -> PathBuf {
 static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 fn run_quick(out: &Path, study: &Path) -> serde_json::Value {
-    let output = legible()
-        .args(["study", "--quick", "--json", "--out"])
+    let output = run_quick_with(out, study, &["--json"]);
+    common::json_of(output)
+}
+
+/// `legible study --quick` with `flags`.
+fn run_quick_with(out: &Path, study: &Path, flags: &[&str]) -> std::process::Output {
+    legible()
+        .args(["study", "--quick"])
+        .args(flags)
+        .arg("--out")
         .arg(out)
         .arg(study)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
-        .unwrap();
-    common::json_of(output)
+        .unwrap()
+}
+
+/// What a run wrote to stderr (not a terminal: the log's plain progress lines), if it
+/// succeeded.
+fn log_of(output: std::process::Output) -> String {
+    common::assert_success(&output);
+    String::from_utf8_lossy(&output.stderr).into_owned()
 }
 
 #[test]
@@ -35,8 +49,27 @@ fn a_quick_study_writes_its_files_and_reuses_them() {
         .unwrap_or_else(|poisoned| poisoned.into_inner());
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
-    let first = run_quick(&out, &study_file());
-    assert!(first["reused"].as_array().unwrap().is_empty());
+    let log = log_of(run_quick_with(&out, &study_file(), &[]));
+    // Progress in a log: a plain line as each stage begins and ends, and the bars' lines.
+    for line in [
+        "stage demos: begun",
+        "stage train: begun",
+        "stage rollouts-legibility-diffuser: done in ",
+    ] {
+        assert!(
+            log.lines().any(|l| l.starts_with(line)),
+            "no {line:?} in\n{log}"
+        );
+    }
+    assert!(
+        log.lines()
+            .any(|l| l.trim_start().starts_with("train ") && l.contains("/20")),
+        "no line of the training bar in\n{log}"
+    );
+    assert!(
+        !log.contains('\r') && !log.contains('\u{1b}'),
+        "terminal codes in\n{log}"
+    );
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let drake = DrakeArm::load(
         &root.join("studies/scenes/block_reach.xml"),
@@ -132,6 +165,8 @@ fn a_quick_study_writes_its_files_and_reuses_them() {
     let second = run_quick(&out, &study_file());
     assert_eq!(second["reused"].as_array().unwrap().len(), 7, "{second}");
     assert_eq!(std::fs::read(out.join("results.json")).unwrap(), results);
+    let log = log_of(run_quick_with(&out, &study_file(), &["--quiet"]));
+    assert!(!log.contains("stage "), "--quiet, yet\n{log}");
     for file in [
         "results.json",
         "tables/table1_legibility.md",

@@ -4,7 +4,6 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::Context;
-use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::settings::Study;
 
@@ -23,14 +22,8 @@ pub fn run(
     if let Some(seed) = seed {
         study.demos.seed = seed;
     }
-    let progress = if quiet || json {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::new(0).with_style(
-            ProgressStyle::with_template("demos {bar:40} {pos}/{len} {elapsed} (eta {eta}) {msg}")
-                .expect("a valid progress template"),
-        )
-    };
+    let progress = crate::progress::Output::of(quiet || json)
+        .bar("demos {bar:40} {pos}/{len} {elapsed} (eta {eta}) {msg}");
     let task = crate::tasks::Task::of_study(&study)?;
     let _lock = crate::run_dir::DirLock::exclusive(out)?;
     let report = task

@@ -78,16 +78,8 @@ pub fn run(
     let (_, normalization) = task.score_demos(&demos, &dataset_path, &study)?;
     let method = method_of(entry.source).expect("clap offers learned arms only");
     let trained = method.load(&study, checkpoint, task.observation_dim())?;
-    let progress = if quiet || json {
-        indicatif::ProgressBar::hidden()
-    } else {
-        indicatif::ProgressBar::new(0).with_style(
-            indicatif::ProgressStyle::with_template(
-                "evaluate {prefix} {bar:30} {pos}/{len} control steps {elapsed} (eta {eta})",
-            )
-            .expect("a valid template"),
-        )
-    };
+    let progress = crate::progress::Output::of(quiet || json)
+        .bar("evaluate {prefix} {bar:30} {pos}/{len} control steps {elapsed} (eta {eta})");
     progress.set_prefix(arm.to_string());
     let _lock = crate::run_dir::DirLock::exclusive(out)?;
     let differences = trained.differences(&study);

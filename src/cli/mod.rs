@@ -5,6 +5,7 @@ mod demos;
 mod doctor;
 mod evaluate;
 mod plan;
+mod replay;
 mod scene;
 mod study;
 mod sweep;
@@ -127,6 +128,34 @@ pub enum Command {
         /// Continue the run in DIR from its last checkpoint (after an interruption).
         #[arg(long)]
         resume: bool,
+    },
+    /// Replay a run's rollouts in 3-D: the scene and the robot in Drake's Meshcat, the chosen
+    /// rollouts side by side and animated (target green, other goal red, end-effector trace),
+    /// written as one self-contained HTML page (about 2.5 MB; opens offline).
+    Replay {
+        run: PathBuf,
+        /// The arm (default: every arm of the run).
+        #[arg(long)]
+        arm: Option<String>,
+        /// Seeds, comma-separated (default: each arm's first).
+        #[arg(long, value_delimiter = ',')]
+        seeds: Vec<u64>,
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Write a run's rollout (--arm, --seed) or oracle plan (--plan TARGET) as a time-stamped
+    /// joint trajectory: CSV of time_s, joint1_rad..joint7_rad, gripper_opening_m.
+    Export {
+        run: PathBuf,
+        #[arg(long, requires = "seed", conflicts_with = "plan")]
+        arm: Option<String>,
+        #[arg(long, requires = "arm")]
+        seed: Option<u64>,
+        /// The oracle's plan to this target: its body name, or that name without `block_`.
+        #[arg(long, required_unless_present = "arm")]
+        plan: Option<String>,
+        #[arg(long)]
+        out: PathBuf,
     },
     /// Run peers side by side on the same problem and print medians and ratios.
     #[command(subcommand)]
@@ -272,6 +301,26 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             shard,
             out,
         } => sweep::run(&study, run, quick, shard, out, cli.quiet, cli.json),
+        Command::Replay {
+            run,
+            arm,
+            seeds,
+            out,
+        } => replay::replay(&run, arm.as_deref(), &seeds, &out, cli.json),
+        Command::Export {
+            run,
+            arm,
+            seed,
+            plan,
+            out,
+        } => {
+            let what = match (&arm, seed, &plan) {
+                (Some(arm), Some(seed), _) => replay::Exported::Rollout { arm, seed },
+                (_, _, Some(target)) => replay::Exported::Plan { target },
+                _ => unreachable!("clap requires --arm with --seed, or --plan"),
+            };
+            replay::export(&run, what, &out, cli.json)
+        }
         Command::Plan { study, target, out } => plan::run(&study, &target, &out, cli.json),
         Command::Bench(BenchCommand::Oracle {
             scene,

@@ -4,7 +4,6 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::Context;
-use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::diffusion::{TrainOptions, TrainingReport};
 use crate::settings::Study;
@@ -21,14 +20,8 @@ pub fn run(
     let task = crate::tasks::Task::of_study(&study)?;
     let demos = task.read_dataset(dataset, &study.dataset)?;
     let _lock = crate::run_dir::DirLock::exclusive(out)?;
-    let progress = if quiet || json {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::new(0).with_style(
-            ProgressStyle::with_template("train {bar:40} {pos}/{len} {elapsed} (eta {eta}) {msg}")
-                .expect("a valid progress template"),
-        )
-    };
+    let progress = crate::progress::Output::of(quiet || json)
+        .bar("train {bar:40} {pos}/{len} {elapsed} (eta {eta}) {msg}");
     let options = TrainOptions {
         resume,
         stop_after: None,

@@ -19,6 +19,7 @@ const MODULES: &[(&str, &str)] = &[
     ),
     ("mujoco_sim", include_str!("../../python/mujoco_sim.py")),
     ("drake_nlp", include_str!("../../python/drake_nlp.py")),
+    ("replay", include_str!("../../python/replay.py")),
     ("dataset_hdf5", include_str!("../../python/dataset_hdf5.py")),
     (
         "diffusion_reference",

@@ -1,5 +1,5 @@
 //! The engines, reached only through this module: Drake (kinematics, signed distances) and
-//! MuJoCo (simulation) through an embedded Python interpreter (pyo3, numpy arrays at the
+//! MuJoCo (simulation) and Meshcat (replays) through an embedded Python interpreter (pyo3, numpy arrays at the
 //! boundary), libtorch through `tch`.
 //!
 //! Every Python failure becomes one [`EngineError`] in one place ([`interpreter::with_python`]);
@@ -13,6 +13,7 @@ pub mod drake;
 pub mod drake_nlp;
 pub mod error;
 pub mod interpreter;
+pub mod meshcat;
 pub mod mjcf;
 pub mod mujoco;
 pub mod python_env;

@@ -1,6 +1,8 @@
 //! `legible report RUN --publish`: the run's figures copied to the repository's `figures/`, its
-//! tables to `paper/tables/`, and `paper/README.md` regenerated: the setup, our tables beside
-//! the paper's, the figures, and every difference from the paper said plainly.
+//! tables to `paper/tables/`, the 3-D replay of each arm's first seed written beside the
+//! figures (`figures/replay.html`, about 3.5 MB, so only here and not in every report), and
+//! `paper/README.md` regenerated: the setup, our tables beside the paper's, the figures, and
+//! every difference from the paper said plainly.
 
 use std::path::{Path, PathBuf};
 
@@ -8,13 +10,27 @@ use super::Results;
 use crate::files::{WriteError, write_atomic};
 use crate::settings::Study;
 
-/// Copies figures and tables of `run_dir` into `repository` and writes `paper/README.md`.
+/// A run that cannot be published.
+#[derive(Debug, thiserror::Error)]
+pub enum PublishError {
+    #[error(transparent)]
+    Write(#[from] WriteError),
+    #[error("the replay page: {0}")]
+    Replay(#[from] crate::replay::page::PageError),
+}
+
+/// The replay page beside the figures, and a frame of it.
+pub const REPLAY_PAGE: &str = "replay.html";
+pub const REPLAY_FRAME: &str = "replay.png";
+
+/// Copies figures and tables of `run_dir` into `repository`, writes the replay page and
+/// `paper/README.md`.
 pub fn publish(
     run_dir: &Path,
     repository: &Path,
     study: &Study,
     results: &Results,
-) -> Result<Vec<PathBuf>, WriteError> {
+) -> Result<Vec<PathBuf>, PublishError> {
     let mut written = Vec::new();
     for (from, to) in [
         ("figures", repository.join("figures")),
@@ -41,6 +57,23 @@ pub fn publish(
             written.push(target);
         }
     }
+    let motion =
+        crate::replay::RunMotion::read(run_dir).map_err(crate::replay::page::PageError::from)?;
+    let first_seeds = motion
+        .select(None, &[])
+        .map_err(crate::replay::page::PageError::from)?;
+    let page = repository.join("figures").join(REPLAY_PAGE);
+    crate::replay::page::write(&motion, &first_seeds, &page)?;
+    let frame = repository.join("figures").join(REPLAY_FRAME);
+    if crate::replay::page::screenshot(&page, &frame)? {
+        written.push(frame);
+    } else {
+        eprintln!(
+            "no chromium: {} is not redrawn (Debian: apt-get install chromium)",
+            frame.display()
+        );
+    }
+    written.push(page);
     let read = |name: &str| {
         std::fs::read_to_string(crate::run_dir::RunDir::new(run_dir).tables().join(name))
             .unwrap_or_default()
@@ -143,6 +176,13 @@ run's `results.json`; the figures are in `../figures/`.
 ## Figures
 
 ![rollouts](../figures/rollouts.png)
+
+[**The rollouts in 3-D**](../figures/replay.html): each arm's first seed side by side in Drake's
+Meshcat, animated from the recorded joint paths (target marked green, the other block red, the
+end-effector trace drawn); one self-contained page that opens offline (`legible replay RUN`
+makes one for any arm and seeds). A frame of it:
+
+![a frame of the replay](../figures/replay.png)
 
 ![legibility and success](../figures/legibility_success.png)
 

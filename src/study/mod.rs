@@ -11,7 +11,9 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
+use indicatif::{MultiProgress, ProgressBar};
+
+use crate::progress::style;
 
 use self::stage::{Stage, StageKeys};
 use crate::arms::Source;
@@ -84,6 +86,8 @@ pub struct StudyRun {
     pub seconds_per_stage: BTreeMap<String, f64>,
     /// Stages skipped because their outputs were still valid.
     pub reused: Vec<&'static str>,
+    /// Where the stages' progress went.
+    pub output: crate::progress::Output,
 }
 
 /// The `--quick` smoke profile: the same pipeline on 8 demos, 4 seeds, a shorter optimizer, a
@@ -163,10 +167,8 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
         resolved_config(&study).as_bytes(),
     )?;
 
-    let bars = MultiProgress::new();
-    if options.quiet {
-        bars.set_draw_target(indicatif::ProgressDrawTarget::hidden());
-    }
+    let output = crate::progress::Output::of(options.quiet);
+    let bars = MultiProgress::with_draw_target(output.target());
     let overall = bars.add(
         ProgressBar::new(arms::stage_count() as u64)
             .with_style(style("study {bar:30} {pos}/{len} stages {elapsed} {msg}")),
@@ -176,6 +178,7 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
         episodes: BTreeMap::new(),
         seconds_per_stage: BTreeMap::new(),
         reused: Vec::new(),
+        output,
     };
 
     let keys = stage_keys(&study)?;
@@ -391,14 +394,21 @@ fn timed(
     overall.set_message(stage.name);
     let seconds = match stage.done_in() {
         Some(seconds) => {
+            run.output.note(&format!(
+                "stage {}: reused (made in {seconds:.1} s)",
+                stage.name
+            ));
             run.reused.push(stage.name);
             seconds
         }
         None => {
+            run.output.note(&format!("stage {}: begun", stage.name));
             let started = Instant::now();
             body()?;
             let seconds = started.elapsed().as_secs_f64();
             stage.mark_done(seconds)?;
+            run.output
+                .note(&format!("stage {}: done in {seconds:.1} s", stage.name));
             seconds
         }
     };
@@ -406,10 +416,6 @@ fn timed(
         .insert(stage.name.to_string(), seconds);
     overall.inc(1);
     Ok(())
-}
-
-fn style(template: &str) -> ProgressStyle {
-    ProgressStyle::with_template(template).expect("a valid progress template")
 }
 
 /// The settings as run, with the project version and git commit.

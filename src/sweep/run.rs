@@ -14,7 +14,9 @@
 
 use std::path::{Path, PathBuf};
 
-use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
+use indicatif::{MultiProgress, ProgressBar};
+
+use crate::progress::style;
 
 use super::SweepError;
 use super::grid::{GridPoint, Shard, grid};
@@ -155,11 +157,8 @@ pub fn run_shard(path: &Path, options: &SweepOptions) -> Result<ShardRun, SweepE
     let (_, normalization) = task.score_demos(&dataset.demos, &dataset_path, &study)?;
     let specs = task.episode_specs(&study.evaluation);
 
-    let bars = MultiProgress::new();
-    if options.quiet {
-        bars.set_draw_target(indicatif::ProgressDrawTarget::hidden());
-    }
-    let style = |template: &str| ProgressStyle::with_template(template).expect("a valid template");
+    let output = crate::progress::Output::of(options.quiet);
+    let bars = MultiProgress::with_draw_target(output.target());
     let overall = bars.add(
         ProgressBar::new(manifest.points.len() as u64).with_style(style(
             "sweep {prefix} {bar:30} {pos}/{len} settings {elapsed} (eta {eta}) {msg}",

@@ -330,3 +330,19 @@ impl Task {
         Ok(dataset)
     }
 }
+
+/// One field of a written plan file (`joint_path`, `ee_path`, ...).
+pub fn read_plan_field<T: serde::de::DeserializeOwned>(
+    path: &Path,
+    field: &str,
+) -> Result<T, TaskError> {
+    let corrupt = |message: String| TaskError::Corrupt {
+        path: path.to_path_buf(),
+        message,
+    };
+    let text = std::fs::read_to_string(path).map_err(|error| corrupt(error.to_string()))?;
+    let plan: serde_json::Value =
+        serde_json::from_str(&text).map_err(|error| corrupt(error.to_string()))?;
+    serde_json::from_value(plan[field].clone())
+        .map_err(|error| corrupt(format!("{field}: {error}")))
+}

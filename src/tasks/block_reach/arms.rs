@@ -21,7 +21,7 @@ use crate::legibility::ScoreNormalization;
 use crate::policy::Policy;
 use crate::run_dir::RunDir;
 use crate::settings::Study;
-use crate::tasks::TaskError;
+use crate::tasks::{TaskError, read_plan_field};
 
 /// `policy` over the episodes `specs`, all in one batch of environments, scored with
 /// `normalization` (`demos` give the closed gripper's opening of the goals).
@@ -161,22 +161,6 @@ pub fn plan_all(
     }
     bar.finish_and_clear();
     Ok(())
-}
-
-/// One field of a written plan file (`joint_path`, `ee_path`, ...).
-pub fn read_plan_field<T: serde::de::DeserializeOwned>(
-    path: &Path,
-    field: &str,
-) -> Result<T, TaskError> {
-    let corrupt = |message: String| TaskError::Corrupt {
-        path: path.to_path_buf(),
-        message,
-    };
-    let text = std::fs::read_to_string(path).map_err(|error| corrupt(error.to_string()))?;
-    let plan: serde_json::Value =
-        serde_json::from_str(&text).map_err(|error| corrupt(error.to_string()))?;
-    serde_json::from_value(plan[field].clone())
-        .map_err(|error| corrupt(format!("{field}: {error}")))
 }
 
 /// The oracle's plans executed over the study's episodes (each target's plan in that target's

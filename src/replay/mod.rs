@@ -1,0 +1,151 @@
+//! A run's motion, to watch and to send to an arm: its rollouts chosen by arm and seed
+//! (`legible replay`, `legible export`), an oracle plan as a joint trajectory
+//! ([`export`]), and the 3-D page of Drake's Meshcat that animates them ([`page`]).
+
+pub mod export;
+pub mod page;
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use crate::eval::{Episode, read_episodes};
+use crate::run_dir::RunDir;
+use crate::settings::Study;
+
+/// A run's rollouts cannot be had as asked.
+#[derive(Debug, thiserror::Error)]
+pub enum ReplayError {
+    #[error("{run} is not a run directory: {message}")]
+    NotARun { run: PathBuf, message: String },
+    #[error("{run} has no rollouts (no rollouts/*.jsonl): run `legible study` for it first")]
+    NoRollouts { run: PathBuf },
+    #[error("--arm {arm}: {run} has no rollouts of that arm; it has {arms}")]
+    UnknownArm {
+        arm: String,
+        run: PathBuf,
+        arms: String,
+    },
+    #[error("--seed {seed}: {arm} has no episode of that seed in {run}; its seeds are {seeds}")]
+    UnknownSeed {
+        seed: u64,
+        arm: String,
+        run: PathBuf,
+        seeds: String,
+    },
+    #[error(
+        "{file} was written before rollouts kept their joint paths: run `legible study` for \
+         the run again (it reruns only the rollouts)"
+    )]
+    NoJointPath { file: PathBuf },
+    #[error(transparent)]
+    Episodes(#[from] crate::eval::EpisodeFileError),
+}
+
+/// A run directory's settings and every arm's rollouts, by arm name.
+pub struct RunMotion {
+    pub run: RunDir,
+    pub study: Study,
+    pub arms: BTreeMap<String, Vec<Episode>>,
+}
+
+impl RunMotion {
+    /// Reads `run_dir`'s `config.toml` and every `rollouts/<arm>.jsonl`.
+    pub fn read(run_dir: &Path) -> Result<Self, ReplayError> {
+        let run = RunDir::new(run_dir);
+        let study = Study::load(&run.config()).map_err(|error| ReplayError::NotARun {
+            run: run_dir.to_path_buf(),
+            message: error.to_string(),
+        })?;
+        let no_rollouts = || ReplayError::NoRollouts {
+            run: run_dir.to_path_buf(),
+        };
+        let mut arms = BTreeMap::new();
+        for entry in std::fs::read_dir(run.rollouts_dir()).map_err(|_| no_rollouts())? {
+            let path = entry.map_err(|_| no_rollouts())?.path();
+            let arm = path.file_stem().map(|s| s.to_string_lossy().into_owned());
+            if let (Some(arm), Some("jsonl")) = (arm, path.extension().and_then(|e| e.to_str())) {
+                arms.insert(arm, read_episodes(&path)?);
+            }
+        }
+        if arms.is_empty() {
+            return Err(no_rollouts());
+        }
+        Ok(Self { run, study, arms })
+    }
+
+    /// The episodes of `arm` (every arm of the run if `None`, in the report's order) at
+    /// `seeds` (each arm's first if empty), in that order; each must have its joint path.
+    pub fn select(&self, arm: Option<&str>, seeds: &[u64]) -> Result<Vec<&Episode>, ReplayError> {
+        let arms: Vec<&str> = match arm {
+            Some(arm) => {
+                if !self.arms.contains_key(arm) {
+                    return Err(ReplayError::UnknownArm {
+                        arm: arm.to_string(),
+                        run: self.run.root().to_path_buf(),
+                        arms: self.arms.keys().cloned().collect::<Vec<_>>().join(", "),
+                    });
+                }
+                vec![arm]
+            }
+            None => crate::arms::display_order(self.arms.keys().map(String::as_str)),
+        };
+        let mut chosen = Vec::new();
+        for arm in arms {
+            let episodes = &self.arms[arm];
+            let first = episodes.first().map(|episode| episode.seed);
+            let wanted: Vec<u64> = match seeds {
+                [] => first.into_iter().collect(),
+                seeds => seeds.to_vec(),
+            };
+            for seed in wanted {
+                let episode = episodes
+                    .iter()
+                    .find(|episode| episode.seed == seed)
+                    .ok_or_else(|| ReplayError::UnknownSeed {
+                        seed,
+                        arm: arm.to_string(),
+                        run: self.run.root().to_path_buf(),
+                        seeds: seed_ranges(episodes.iter().map(|episode| episode.seed)),
+                    })?;
+                if episode.joint_path.is_empty() {
+                    return Err(ReplayError::NoJointPath {
+                        file: self.run.rollouts(arm),
+                    });
+                }
+                chosen.push(episode);
+            }
+        }
+        Ok(chosen)
+    }
+}
+
+/// Seeds as ranges, `0–49` or `0–3, 7`.
+fn seed_ranges(seeds: impl IntoIterator<Item = u64>) -> String {
+    let mut seeds: Vec<u64> = seeds.into_iter().collect();
+    seeds.sort_unstable();
+    let mut ranges: Vec<(u64, u64)> = Vec::new();
+    for seed in seeds {
+        match ranges.last_mut() {
+            Some((_, end)) if *end + 1 == seed => *end = seed,
+            _ => ranges.push((seed, seed)),
+        }
+    }
+    ranges
+        .iter()
+        .map(|&(start, end)| match start == end {
+            true => start.to_string(),
+            false => format!("{start}–{end}"),
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn seeds_are_shown_as_ranges() {
+        assert_eq!(super::seed_ranges([3, 0, 1, 2, 7, 9, 8]), "0–3, 7–9");
+        assert_eq!(super::seed_ranges([5]), "5");
+        assert_eq!(super::seed_ranges([]), "");
+    }
+}

@@ -1,0 +1,107 @@
+//! `legible replay`: chosen rollouts of a run side by side in one 3-D page (Drake's Meshcat,
+//! `engine::meshcat`), each in its own copy of the scene, played together and looped; the
+//! target marked green and the other goal red, the end-effector trace drawn, each rollout
+//! named by its arm and seed in the page's caption.
+
+use std::path::Path;
+
+use super::{ReplayError, RunMotion};
+use crate::engine::EngineError;
+use crate::engine::meshcat::{Animated, Page, write_page};
+use crate::eval::Episode;
+
+/// A replay page that cannot be made.
+#[derive(Debug, thiserror::Error)]
+pub enum PageError {
+    #[error(transparent)]
+    Replay(#[from] ReplayError),
+    #[error(transparent)]
+    Engine(#[from] EngineError),
+    #[error(transparent)]
+    Task(#[from] crate::tasks::TaskError),
+    #[error(transparent)]
+    Write(#[from] crate::files::WriteError),
+    #[error("{arm} seed {seed}: no object starts at the opposing goal {goal:?}")]
+    NoOpposingObject {
+        arm: String,
+        seed: u64,
+        goal: [f64; 3],
+    },
+}
+
+/// Writes the page of `episodes` of `motion`'s run to `out`, atomically.
+pub fn write(motion: &RunMotion, episodes: &[&Episode], out: &Path) -> Result<Page, PageError> {
+    let task = crate::tasks::Task::of_study(&motion.study)?;
+    let objects = task.objects();
+    let others: Vec<&str> = episodes
+        .iter()
+        .map(|episode| opposing_object(episode, objects))
+        .collect::<Result<_, _>>()?;
+    let rollouts: Vec<Animated<'_>> = episodes
+        .iter()
+        .zip(others)
+        .map(|(episode, other)| Animated {
+            label: format!("{} · seed {}", episode.arm, episode.seed),
+            arm: &episode.arm,
+            seed: episode.seed,
+            control_dt: episode.control_dt,
+            joint_path: &episode.joint_path,
+            object_states: &episode.object_states,
+            ee_path: &episode.ee_path,
+            target: &episode.target,
+            other,
+        })
+        .collect();
+    let cannot_write = |source| crate::files::WriteError {
+        path: out.to_path_buf(),
+        source,
+    };
+    if let Some(parent) = out.parent().filter(|p| !p.as_os_str().is_empty()) {
+        crate::files::create_dir_all(parent).map_err(cannot_write)?;
+    }
+    // Refused here, before the page is built, if the folder takes no files.
+    let temporary = crate::files::temporary_path(out);
+    std::fs::File::create(&temporary).map_err(cannot_write)?;
+    let page = crate::files::discard_on_error(
+        &temporary,
+        write_page(&motion.study.scene.mjcf, objects, &rollouts, &temporary),
+    )?;
+    crate::files::commit(&temporary, out)?;
+    Ok(page)
+}
+
+/// The object whose first recorded position is the episode's opposing goal (g⁻).
+fn opposing_object<'a>(episode: &Episode, objects: &'a [String]) -> Result<&'a str, PageError> {
+    let first = episode
+        .object_states
+        .first()
+        .map(Vec::as_slice)
+        .unwrap_or_default();
+    objects
+        .iter()
+        .zip(first)
+        .find(|(_, state)| state.len() >= 3 && state[..3] == episode.opposing_goal)
+        .map(|(name, _)| name.as_str())
+        .ok_or_else(|| PageError::NoOpposingObject {
+            arm: episode.arm.clone(),
+            seed: episode.seed,
+            goal: episode.opposing_goal,
+        })
+}
+
+/// Time into the animation of the frame [`screenshot`] draws: the reach under way.
+pub const FRAME_AT_MS: u64 = 4000;
+
+/// Writes `png`, a frame of the page `page` at [`FRAME_AT_MS`], atomically; `false` where
+/// there is no Chromium to draw it.
+pub fn screenshot(page: &Path, png: &Path) -> Result<bool, PageError> {
+    let temporary = crate::files::temporary_path(png);
+    let drawn = crate::files::discard_on_error(
+        &temporary,
+        crate::engine::meshcat::screenshot(page, &temporary, FRAME_AT_MS),
+    )?;
+    if drawn {
+        crate::files::commit(&temporary, png)?;
+    }
+    Ok(drawn)
+}
