@@ -298,7 +298,7 @@ CHROMIUM_FLAGS = ["--headless=new", "--no-sandbox", "--disable-gpu", "--enable-u
 CHROMIUM_TIMEOUT_S = 90
 
 
-def screenshot(page_path: str, png_path: str, at_ms: int = 4000, size=(1000, 650),
+def screenshot(page_path: str, png_path: str, at_ms: int = 1500, size=(1400, 800),
                chromium: str | None = None) -> bool:
     """Writes a PNG of the page after at_ms of (virtual) time, drawn by headless Chromium at
     size (width, height) px; False (and nothing written) if there is no Chromium. chromium: its

@@ -178,6 +178,8 @@ fn a_quick_study_writes_its_files_and_reuses_them() {
         assert!(out.join(file).is_file(), "{file} missing");
     }
 
+    replay_and_export(&out, dir.path());
+
     // A changed evaluation setting reruns only the rollouts.
     let changed = common::study_text().replace("first_seed = 0", "first_seed = 100");
     let changed_file = dir.path().join("block_reach.toml");
@@ -244,6 +246,130 @@ fn replayable(episode: &legible::eval::Episode, drake: &DrakeArm) {
         assert_eq!(state.len(), 7);
         let norm: f64 = state[3..].iter().map(|x| x * x).sum();
         assert!((norm - 1.0).abs() < 1e-9, "quaternion norm² {norm}");
+    }
+}
+
+/// `legible replay` and `legible export` on the quick run `run`: the page of each arm's first
+/// seed, a rollout's and a plan's CSV with the recorded joints, and every bad input named.
+fn replay_and_export(run: &Path, scratch: &Path) {
+    let legible_in = |args: &[&str]| {
+        legible()
+            .args(args)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .unwrap()
+    };
+    let run_arg = run.to_str().unwrap();
+    let page = scratch.join("replay.html");
+    let replayed = common::json_of(legible_in(&[
+        "replay",
+        run_arg,
+        "--json",
+        "--out",
+        page.to_str().unwrap(),
+    ]));
+    assert_eq!(
+        replayed["rollouts"].as_array().unwrap().len(),
+        4,
+        "{replayed}"
+    );
+    let html = std::fs::read_to_string(&page).unwrap();
+    assert!(html.len() > 1_000_000 && html.contains("oracle · seed 0"));
+
+    let csv = scratch.join("ld.csv");
+    common::json_of(legible_in(&[
+        "export",
+        run_arg,
+        "--json",
+        "--arm",
+        "legibility-diffuser",
+        "--seed",
+        "2",
+        "--out",
+        csv.to_str().unwrap(),
+    ]));
+    let episode = episodes(&run.join("rollouts/legibility-diffuser.jsonl"))
+        .into_iter()
+        .find(|e| e.seed == 2)
+        .unwrap();
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .skip(1)
+        .map(|line| line.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert!(text.starts_with("time_s,joint1_rad,"));
+    assert_eq!(rows.len(), episode.joint_path.len());
+    for (k, row) in rows.iter().enumerate() {
+        assert_eq!(row[0], k as f64 * episode.control_dt);
+        assert_eq!(row[1..], episode.joint_path[k]);
+    }
+
+    let plan_csv = scratch.join("plan.csv");
+    common::json_of(legible_in(&[
+        "export",
+        run_arg,
+        "--json",
+        "--plan",
+        "right",
+        "--out",
+        plan_csv.to_str().unwrap(),
+    ]));
+    let plan: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(run.join("oracle/plan_right.json")).unwrap())
+            .unwrap();
+    let waypoints = plan["joint_path"].as_array().unwrap();
+    let text = std::fs::read_to_string(&plan_csv).unwrap();
+    let last: Vec<f64> = text
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert_eq!(text.lines().count(), waypoints.len() + 1);
+    assert!((last[0] - plan["duration"].as_f64().unwrap()).abs() < 1e-12);
+    let planned: Vec<f64> = serde_json::from_value(waypoints.last().unwrap().clone()).unwrap();
+    assert_eq!(last[1..8], planned[..]);
+    assert_eq!(last[8], 0.08, "the gripper open, as at home");
+
+    // Bad input: each named.
+    let empty = scratch.join("no_rollouts");
+    std::fs::create_dir_all(&empty).unwrap();
+    std::fs::copy(run.join("config.toml"), empty.join("config.toml")).unwrap();
+    let html_out = page.to_str().unwrap();
+    for (args, message) in [
+        (
+            vec!["replay", empty.to_str().unwrap(), "--out", html_out],
+            "has no rollouts",
+        ),
+        (
+            vec!["replay", run_arg, "--arm", "ibc", "--out", html_out],
+            "--arm ibc: ",
+        ),
+        (
+            vec!["replay", run_arg, "--seeds", "0,99", "--out", html_out],
+            "seed 99: diffusion-policy has no episode of that seed",
+        ),
+        (
+            vec!["replay", run_arg, "--out", "/proc/no/page.html"],
+            "cannot write /proc/no/page.html",
+        ),
+        (
+            vec!["export", run_arg, "--plan", "middle", "--out", html_out],
+            "--plan \"middle\" is not a target",
+        ),
+        (
+            vec![
+                "export", run_arg, "--arm", "oracle", "--seed", "4", "--out", html_out,
+            ],
+            "its seeds are 0–3",
+        ),
+    ] {
+        let output = legible_in(&args);
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(1), "{args:?}: {stderr}");
+        assert!(stderr.contains(message), "{args:?}: {stderr}");
     }
 }
 

@@ -25,7 +25,7 @@ pub enum ReplayError {
         run: PathBuf,
         arms: String,
     },
-    #[error("--seed {seed}: {arm} has no episode of that seed in {run}; its seeds are {seeds}")]
+    #[error("seed {seed}: {arm} has no episode of that seed in {run}; its seeds are {seeds}")]
     UnknownSeed {
         seed: u64,
         arm: String,

@@ -89,8 +89,9 @@ fn opposing_object<'a>(episode: &Episode, objects: &'a [String]) -> Result<&'a s
         })
 }
 
-/// Time into the animation of the frame [`screenshot`] draws: the reach under way.
-pub const FRAME_AT_MS: u64 = 4000;
+/// Time into the animation of the frame [`screenshot`] draws: the reach under way, before the
+/// hand hides the target's marker.
+pub const FRAME_AT_MS: u64 = 1500;
 
 /// Writes `png`, a frame of the page `page` at [`FRAME_AT_MS`], atomically; `false` where
 /// there is no Chromium to draw it.
