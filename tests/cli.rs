@@ -40,6 +40,44 @@ fn doctor_loads_every_engine_with_the_environments_libpython() {
     assert_eq!(version("mujoco"), "4.0.1");
     assert_eq!(version("torch (Python)"), "2.15.0");
     assert!(version("libtorch (tch)").starts_with("cuda: "));
+
+    // The CUDA wheel's libtorch_cuda is linked and loaded (build.rs's --no-as-needed), so a
+    // GPU would be seen; the threads in force are reported.
+    let cpu = Path::new(report["libtorch_loaded"].as_str().unwrap());
+    if cpu.with_file_name("libtorch_cuda.so").exists() {
+        let cuda = report["libtorch_cuda_loaded"].as_str().unwrap_or_default();
+        assert!(cuda.ends_with("/libtorch_cuda.so"), "{report}");
+    }
+    assert!(
+        report["torch"]["cpu_threads"].as_i64().unwrap() >= 1,
+        "{report}"
+    );
+    assert!(
+        report["torch"]["cuda_devices"].as_i64().is_some(),
+        "{report}"
+    );
+}
+
+#[test]
+fn doctor_of_a_study_asking_for_cuda_says_whether_it_can_have_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = dir.path().join("cuda.toml");
+    let text = common::study_text().replace("device = \"auto\"", "device = \"cuda\"");
+    assert!(text.contains("device = \"cuda\""));
+    std::fs::write(&study, text).unwrap();
+    let output = legible().arg("doctor").arg(&study).output().unwrap();
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    let report = common::json_of(legible().args(["doctor", "--json"]).output().unwrap());
+    if report["torch"]["cuda_devices"].as_i64() == Some(0) {
+        assert_eq!(output.status.code(), Some(1), "{stdout}");
+        assert!(
+            stdout.contains("training.device = \"cuda\", but libtorch sees no CUDA device"),
+            "{stdout}"
+        );
+    } else {
+        assert!(output.status.success(), "{stdout}");
+        assert!(stdout.contains("study device    cuda:0"), "{stdout}");
+    }
 }
 
 #[test]

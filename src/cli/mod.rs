@@ -32,8 +32,10 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Python, libpython, drake / mujoco / torch versions, and whether each engine loads.
-    Doctor,
+    /// Python, libpython, libtorch and libtorch_cuda as loaded, drake / mujoco / torch
+    /// versions, whether each engine loads, the CUDA devices and the threading in force; with
+    /// STUDY, the device its learned arms would use (exit 1 if it asks for CUDA and has none).
+    Doctor { study: Option<PathBuf> },
     /// Run a whole study: demos, oracle plans, rollouts of every arm over the same seeds,
     /// statistics, figures and tables, in one run directory (reused where still valid).
     Study {
@@ -245,7 +247,7 @@ fn at_least_one(text: &str) -> Result<usize, String> {
 /// Runs the parsed command.
 pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     match cli.command {
-        Command::Doctor => doctor::run(cli.json),
+        Command::Doctor { study } => doctor::run(study.as_deref(), cli.json),
         Command::Scene(SceneCommand::Check {
             file,
             configurations,

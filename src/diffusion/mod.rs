@@ -46,5 +46,5 @@ pub use model::{ActionChunk, TrainedModel};
 pub use network::Network;
 pub use normalizer::{MinMax, Normalizer};
 pub use schedule::{NoiseSchedule, Sampler};
-pub use train::{TrainOptions, TrainingReport, train};
+pub use train::{TrainOptions, TrainingReport, device, train};
 pub use unet::{ConditionalUnet1D, UnetConfig};

@@ -23,6 +23,14 @@ pub struct DoctorReport {
     pub libpython_loaded: Option<String>,
     /// The `libtorch_cpu.so` mapped into this process.
     pub libtorch_loaded: Option<String>,
+    /// The `libtorch_cuda.so` mapped into this process (without it libtorch has no CUDA
+    /// backend, whatever the machine has).
+    pub libtorch_cuda_loaded: Option<String>,
+    /// libtorch's devices and threads, if it loads.
+    pub torch: Option<torch::TorchInfo>,
+    /// The OpenMP settings in this process's environment (`OMP_NUM_THREADS`,
+    /// `OMP_WAIT_POLICY`), as libtorch's OpenMP read them at start.
+    pub openmp: Vec<(String, Option<String>)>,
     pub engines: Vec<EngineStatus>,
 }
 
@@ -40,6 +48,12 @@ pub fn diagnose() -> DoctorReport {
         python_version: None,
         libpython_loaded: None,
         libtorch_loaded: None,
+        libtorch_cuda_loaded: None,
+        torch: None,
+        openmp: ["OMP_NUM_THREADS", "OMP_WAIT_POLICY"]
+            .iter()
+            .map(|name| (name.to_string(), std::env::var(name).ok()))
+            .collect(),
         engines: Vec::new(),
     };
     match environment() {
@@ -81,10 +95,12 @@ pub fn diagnose() -> DoctorReport {
             .as_ref()
             .ok()
             .map(|info| format!("cuda: {}, cpu threads: {}", info.cuda, info.cpu_threads)),
-        error: libtorch.err().map(|error| error.to_string()),
+        error: libtorch.as_ref().err().map(|error| error.to_string()),
     });
+    report.torch = libtorch.ok();
     report.libpython_loaded = mapped_library("libpython");
     report.libtorch_loaded = mapped_library("libtorch_cpu");
+    report.libtorch_cuda_loaded = mapped_library("libtorch_cuda.so");
     report
 }
 

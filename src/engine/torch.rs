@@ -6,12 +6,16 @@ use tch::{Device, Kind, Tensor};
 use super::EngineError;
 
 /// What this process's libtorch offers.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct TorchInfo {
     /// Whether a CUDA device is usable (the learned arms then train there).
     pub cuda: bool,
+    /// The CUDA devices libtorch sees (0 without a GPU, or without `libtorch_cuda` loaded).
+    pub cuda_devices: i64,
     /// Intra-op CPU threads libtorch will use.
     pub cpu_threads: i32,
+    /// Inter-op CPU threads.
+    pub interop_threads: i32,
 }
 
 /// Runs a small matrix product on the CPU and checks its value, so a broken link or a missing
@@ -27,6 +31,8 @@ pub fn check() -> Result<TorchInfo, EngineError> {
     }
     Ok(TorchInfo {
         cuda: tch::Cuda::is_available() && Device::cuda_if_available().is_cuda(),
+        cuda_devices: tch::Cuda::device_count(),
         cpu_threads: tch::get_num_threads(),
+        interop_threads: tch::get_num_interop_threads(),
     })
 }
