@@ -22,6 +22,14 @@ from pydrake.solvers import IpoptSolver, MathematicalProgram, SnoptSolver, Solve
 
 _SOLVERS = {"snopt": SnoptSolver, "ipopt": IpoptSolver}
 
+# A point counts as feasible for the best-so-far of a capped solve within this violation (the
+# oracle's endpoint and budget tolerances are of this order).
+FEASIBLE_WITHIN = 1e-4
+
+
+class _TimeLimit(Exception):
+    """Raised from inside evaluate once the time limit has passed, to stop the solver."""
+
 
 def available_solvers() -> list[str]:
     """The names in ["snopt", "ipopt"] whose Drake solver is available and enabled here."""
@@ -79,13 +87,17 @@ class _CachedProblem:
     turns into a RuntimeError, so that solve can raise it as it was.
     """
 
-    def __init__(self, evaluate, n: int, m: int):
+    def __init__(self, evaluate, n: int, m: int, bounds=None, deadline=None):
         self._evaluate, self._n, self._m = evaluate, n, m
         self._z = None
         self._out = None
         self.evaluations = 0
         self.requests = 0
         self.error = None
+        # (z_lower, z_upper, g_lower, g_upper), for the best feasible point seen; the
+        # perf_counter() time after which evaluating raises _TimeLimit.
+        self._bounds, self._deadline = bounds, deadline
+        self.best = None  # (f, z) of the feasible point of least f evaluated so far
 
     def at(self, z: np.ndarray) -> tuple:
         """(f: float, grad_f (n,), g (m,), jac_g (m, n)) at z (n,)."""
@@ -93,6 +105,8 @@ class _CachedProblem:
         if self._z is not None and np.array_equal(z, self._z):
             return self._out
         try:
+            if self._deadline is not None and time.perf_counter() > self._deadline:
+                raise _TimeLimit()
             self.evaluations += 1
             out = self._evaluate(z.copy())
             self._out = self._check(out)
@@ -101,7 +115,17 @@ class _CachedProblem:
                 self.error = error
             raise
         self._z = z.copy()
+        self._keep_if_best(self._z, self._out)
         return self._out
+
+    def _keep_if_best(self, z: np.ndarray, out: tuple) -> None:
+        if self._bounds is None:
+            return
+        z_lower, z_upper, g_lower, g_upper = self._bounds
+        f, _, g, _ = out
+        violation = max(_violation(g, g_lower, g_upper), _violation(z, z_lower, z_upper))
+        if violation <= FEASIBLE_WITHIN and (self.best is None or f < self.best[0]):
+            self.best = (f, z)
 
     def _check(self, out) -> tuple:
         """evaluate's result as float copies (a Rust binding may reuse its buffers), or
@@ -139,13 +163,17 @@ class _CachedProblem:
 
 
 def solve(n, m, evaluate, z0, z_lower, z_upper, g_lower, g_upper,
-          solver="snopt", tolerance=1e-6, max_iterations=3000) -> dict:
+          solver="snopt", tolerance=1e-6, max_iterations=3000, time_limit_s=None) -> dict:
     """Solves the NLP of the module docstring with Drake's SNOPT or IPOPT.
 
     n, m: numbers of variables and constraints. evaluate(z (n,)) -> (f, grad_f (n,), g (m,),
     jac_g (m, n)), all float64. z0, z_lower, z_upper: (n,); g_lower, g_upper: (m,).
     solver: a name from available_solvers(). tolerance: the optimality and feasibility
-    tolerance. max_iterations: SNOPT's major or IPOPT's iteration limit.
+    tolerance. max_iterations: SNOPT's major or IPOPT's iteration limit. time_limit_s: a cap
+    on the wall time (None: none), the same for both solvers: once it has passed, the next
+    evaluation stops the solver, and the result is the feasible point (violation at most
+    FEASIBLE_WITHIN) of least f evaluated so far, or the last point if none was, with status
+    "time_limit".
 
     Returns {"z": (n,), "f", "max_violation" (>= 0, over the g and box bounds, from a final
     evaluate at z), "success", "status" (e.g. "kSolutionFound"), "solver", "evaluations"
@@ -161,7 +189,9 @@ def solve(n, m, evaluate, z0, z_lower, z_upper, g_lower, g_upper,
     z_lower, z_upper = _vector("z_lower", z_lower, n), _vector("z_upper", z_upper, n)
     g_lower, g_upper = _vector("g_lower", g_lower, m), _vector("g_upper", g_upper, m)
 
-    problem = _CachedProblem(evaluate, n, m)
+    start = time.perf_counter()
+    deadline = None if time_limit_s is None else start + float(time_limit_s)
+    problem = _CachedProblem(evaluate, n, m, (z_lower, z_upper, g_lower, g_upper), deadline)
     prog = MathematicalProgram()
     z = prog.NewContinuousVariables(n, "z")
     prog.AddCost(problem.cost, vars=z)
@@ -172,27 +202,34 @@ def solve(n, m, evaluate, z0, z_lower, z_upper, g_lower, g_upper,
 
     options = _options(solver, tolerance, max_iterations)
     start = time.perf_counter()
+    result = None
     try:
         with _quiet_drake_log():
             result = _SOLVERS[solver]().Solve(prog, None, options)
     except Exception as error:
         # SNOPT wraps a callback's exception in a RuntimeError: raise the original.
-        if problem.error is not None and problem.error is not error:
-            raise problem.error from error
-        raise
+        if not isinstance(problem.error, _TimeLimit):
+            if problem.error is not None and problem.error is not error:
+                raise problem.error from error
+            raise
     seconds = time.perf_counter() - start
-    if problem.error is not None:
+    capped = isinstance(problem.error, _TimeLimit)
+    if problem.error is not None and not capped:
         raise problem.error
 
-    z_star = np.asarray(result.GetSolution(z), dtype=float).reshape(n)
+    if capped:
+        z_star = problem.best[1] if problem.best is not None else problem._z
+        problem._deadline = None  # the final evaluation below
+    else:
+        z_star = np.asarray(result.GetSolution(z), dtype=float).reshape(n)
     f, _, g, _ = problem.at(z_star)
     max_violation = max(_violation(g, g_lower, g_upper), _violation(z_star, z_lower, z_upper))
     return {
         "z": z_star,
         "f": f,
         "max_violation": max_violation,
-        "success": bool(result.is_success()),
-        "status": result.get_solution_result().name,
+        "success": not capped and bool(result.is_success()),
+        "status": "time_limit" if capped else result.get_solution_result().name,
         "solver": solver,
         "evaluations": problem.evaluations,
         "requests": problem.requests,

@@ -110,6 +110,41 @@ def test_iteration_limit_is_reported_quietly(solver, capfd):
     assert capfd.readouterr() == ("", "")
 
 
+class Slow:
+    """evaluate that takes `seconds` a call and records the (z, f, feasible) it saw, feasible
+    as drake_nlp counts it for the circle constraint."""
+
+    def __init__(self, evaluate, seconds):
+        self.evaluate, self.seconds, self.seen = evaluate, seconds, []
+
+    def __call__(self, z):
+        import time
+        time.sleep(self.seconds)
+        out = self.evaluate(z)
+        self.seen.append((np.array(z), out[0], abs(z @ z - 1.0) <= drake_nlp.FEASIBLE_WITHIN))
+        return out
+
+
+@pytest.mark.parametrize("solver", SOLVERS)
+def test_a_time_limit_stops_the_solver_with_the_best_feasible_point(solver):
+    # From a feasible start, 50 ms an evaluation and a 0.12 s cap: the solver is stopped within
+    # an evaluation of the cap, far from its optimum, and returns the feasible point of least f
+    # it evaluated (found independently in the record of every call).
+    slow = Slow(rosenbrock_circle, 0.05)
+    start = [np.sqrt(0.5), -np.sqrt(0.5)]
+    result = solve(2, 1, slow, start, [-INF, -INF], [INF, INF], [1.0], [1.0], solver=solver,
+                   time_limit_s=0.12)
+    assert result["status"] == "time_limit" and not result["success"]
+    assert 0.12 <= result["seconds"] <= 0.12 + 0.5
+    feasible = [(f, z) for z, f, ok in slow.seen[:-1] if ok]  # the last call is the final check
+    best_f, best_z = min(feasible, key=lambda fz: fz[0])
+    np.testing.assert_array_equal(result["z"], best_z)
+    assert result["f"] == best_f and result["max_violation"] <= drake_nlp.FEASIBLE_WITHIN
+    uncapped = solve(2, 1, rosenbrock_circle, start, [-INF, -INF], [INF, INF], [1.0], [1.0],
+                     solver=solver)
+    assert uncapped["success"] and uncapped["f"] < result["f"]
+
+
 def test_unknown_solver_raises():
     with pytest.raises(ValueError, match="'bogus'.*available"):
         solve_quadratic(solver="bogus")

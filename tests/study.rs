@@ -301,7 +301,7 @@ fn replay_and_export(run: &Path, scratch: &Path) {
     assert!(text.starts_with("time_s,joint1_rad,"));
     assert_eq!(rows.len(), episode.joint_path.len());
     for (k, row) in rows.iter().enumerate() {
-        assert_eq!(row[0], k as f64 * episode.control_dt);
+        assert!((row[0] - k as f64 * episode.control_dt).abs() < 1e-9);
         assert_eq!(row[1..], episode.joint_path[k]);
     }
 

@@ -14,6 +14,7 @@ pub fn oracle(
     target: &str,
     repeats: usize,
     waypoints: Option<usize>,
+    cap_secs: f64,
     json: bool,
 ) -> anyhow::Result<ExitCode> {
     // The oracle's problem is block reach's: a reach to one block, the others the goals to
@@ -30,7 +31,7 @@ pub fn oracle(
         ..defaults
     };
     let pregrasp_height_m = crate::settings::DemoSettings::default().pregrasp_height_m;
-    let rows = bench_oracle(arm, &settings, pregrasp_height_m, target, repeats)?;
+    let rows = bench_oracle(arm, &settings, pregrasp_height_m, target, repeats, cap_secs)?;
     if json {
         println!("{}", serde_json::to_string_pretty(&rows)?);
     } else {

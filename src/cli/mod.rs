@@ -197,8 +197,8 @@ pub enum BenchCommand {
         #[arg(long, default_value_t = 5, value_parser = at_least_one)]
         repeats: usize,
     },
-    /// The oracle's problem solved by Drake's NLP solver (SNOPT or IPOPT), by the oracle with
-    /// OSQP and by the oracle with Clarabel.
+    /// The oracle's problem solved by Drake's NLP solvers (SNOPT and IPOPT), each capped in
+    /// wall time, by the oracle with OSQP and by the oracle with Clarabel.
     Oracle {
         #[arg(long, default_value = "studies/scenes/block_reach.xml")]
         scene: PathBuf,
@@ -211,6 +211,10 @@ pub enum BenchCommand {
         /// T, the trajectory's steps (default: the oracle's).
         #[arg(long)]
         waypoints: Option<usize>,
+        /// Wall-time cap of each Drake solve (s): a capped one reports "> cap" and the best
+        /// feasible legibility it had reached.
+        #[arg(long, default_value_t = 300.0, value_parser = positive_seconds)]
+        cap_s: f64,
     },
 }
 
@@ -233,6 +237,15 @@ pub enum SceneCommand {
         #[arg(long)]
         out: PathBuf,
     },
+}
+
+/// A duration flag: a positive number of seconds.
+fn positive_seconds(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(seconds) if seconds > 0.0 && seconds.is_finite() => Ok(seconds),
+        Ok(_) => Err("must be a positive number of seconds".into()),
+        Err(error) => Err(error.to_string()),
+    }
 }
 
 /// A count flag: a whole number of at least 1.
@@ -329,7 +342,8 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             target,
             repeats,
             waypoints,
-        }) => bench::oracle(&scene, &target, repeats, waypoints, cli.json),
+            cap_s,
+        }) => bench::oracle(&scene, &target, repeats, waypoints, cap_s, cli.json),
         Command::Demos {
             study,
             out,

@@ -38,7 +38,7 @@ pub struct NlpResult {
     pub f: f64,
     pub max_violation: f64,
     pub success: bool,
-    /// Drake's `SolutionResult`, e.g. `kSolutionFound`.
+    /// Drake's `SolutionResult`, e.g. `kSolutionFound`, or `time_limit` for a capped solve.
     pub status: String,
     pub solver: String,
     /// Distinct points evaluated.
@@ -56,12 +56,15 @@ pub fn available_nlp_solvers() -> Result<Vec<String>, EngineError> {
     })
 }
 
-/// Solves `problem` with `solver` (`snopt` or `ipopt`), calling `evaluate` for every point.
+/// Solves `problem` with `solver` (`snopt` or `ipopt`), calling `evaluate` for every point;
+/// with `time_limit_s`, stopped once that much wall time has passed, returning the best
+/// feasible point evaluated so far with status `time_limit` (`python/drake_nlp.py`).
 pub fn solve_nlp(
     problem: &NlpProblem,
     solver: &str,
     tolerance: f64,
     max_iterations: usize,
+    time_limit_s: Option<f64>,
     evaluate: impl Fn(&[f64]) -> Result<NlpEvaluation, String> + Send + Sync + 'static,
 ) -> Result<NlpResult, EngineError> {
     let (n, m) = (problem.z0.len(), problem.g_lower.len());
@@ -94,6 +97,7 @@ pub fn solve_nlp(
         kwargs.set_item("solver", solver)?;
         kwargs.set_item("tolerance", tolerance)?;
         kwargs.set_item("max_iterations", max_iterations)?;
+        kwargs.set_item("time_limit_s", time_limit_s)?;
         let arguments = (
             n,
             m,

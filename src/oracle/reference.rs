@@ -86,6 +86,7 @@ pub fn solve_with_drake(
     initial: &[Joints],
     solver: &str,
     tolerance: f64,
+    time_limit_s: Option<f64>,
 ) -> Result<(NlpResult, f64, Vec<Joints>), EngineError> {
     let home = initial[0];
     let steps = initial.len() - 1;
@@ -101,7 +102,7 @@ pub fn solve_with_drake(
     };
     let shared = Arc::new(problem.clone());
     let callback = Arc::clone(&shared);
-    let result = solve_nlp(&nlp, solver, tolerance, 3000, move |z| {
+    let result = solve_nlp(&nlp, solver, tolerance, 3000, time_limit_s, move |z| {
         evaluate(&callback, &home, z).map_err(|error| error.to_string())
     })?;
     let trajectory = trajectory_of(&home, &result.z);

@@ -31,12 +31,14 @@ pub fn header() -> String {
         .join(",")
 }
 
-/// `rows` at times `k · dt`, under [`header`]; numbers in Rust's shortest round-trip form.
+/// `rows` at times `k · dt` (rounded to the nanosecond, so 3 × 0.05 reads 0.15), under
+/// [`header`]; the joints in Rust's shortest round-trip form.
 pub fn csv(rows: &[JointState], dt: f64) -> String {
     let mut text = header();
     text.push('\n');
     for (k, row) in rows.iter().enumerate() {
-        write!(text, "{}", k as f64 * dt).expect("writing to a String");
+        let time = (k as f64 * dt * 1e9).round() / 1e9;
+        write!(text, "{time}").expect("writing to a String");
         for value in row {
             write!(text, ",{value}").expect("writing to a String");
         }
@@ -100,7 +102,12 @@ mod tests {
 
     #[test]
     fn the_csv_names_its_columns_and_stamps_each_row() {
-        let rows = [[0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 0.08], [0.5; 8]];
+        let rows = [
+            [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 0.08],
+            [0.5; 8],
+            [0.5; 8],
+            [0.5; 8],
+        ];
         let text = csv(&rows, 0.05);
         let lines: Vec<&str> = text.lines().collect();
         assert_eq!(
@@ -110,6 +117,10 @@ mod tests {
         );
         assert_eq!(lines[1], "0,0,1,2,3,4,5,6,0.08");
         assert_eq!(lines[2], "0.05,0.5,0.5,0.5,0.5,0.5,0.5,0.5,0.5");
-        assert_eq!(lines.len(), 3);
+        assert_eq!(
+            lines[4], "0.15,0.5,0.5,0.5,0.5,0.5,0.5,0.5,0.5",
+            "not 0.15000000000000002"
+        );
+        assert_eq!(lines.len(), 5);
     }
 }
