@@ -23,7 +23,7 @@ pub struct Cli {
     /// Print machine-readable JSON instead of text.
     #[arg(long, global = true)]
     pub json: bool,
-    /// No progress bars.
+    /// No progress (bars on a terminal, plain lines in a log).
     #[arg(long, global = true)]
     pub quiet: bool,
     #[command(subcommand)]
@@ -135,6 +135,7 @@ pub enum Command {
     /// rollouts side by side and animated (target green, other goal red, end-effector trace),
     /// written as one self-contained HTML page (about 2.5 MB; opens offline).
     Replay {
+        /// A study's run directory.
         run: PathBuf,
         /// The arm (default: every arm of the run).
         #[arg(long)]
@@ -142,20 +143,25 @@ pub enum Command {
         /// Seeds, comma-separated (default: each arm's first).
         #[arg(long, value_delimiter = ',')]
         seeds: Vec<u64>,
+        /// The page to write.
         #[arg(long)]
         out: PathBuf,
     },
     /// Write a run's rollout (--arm, --seed) or oracle plan (--plan TARGET) as a time-stamped
     /// joint trajectory: CSV of time_s, joint1_rad..joint7_rad, gripper_opening_m.
     Export {
+        /// A study's run directory.
         run: PathBuf,
+        /// The arm of the rollout (with --seed).
         #[arg(long, requires = "seed", conflicts_with = "plan")]
         arm: Option<String>,
+        /// The seed of the rollout (with --arm).
         #[arg(long, requires = "arm")]
         seed: Option<u64>,
         /// The oracle's plan to this target: its body name, or that name without `block_`.
         #[arg(long, required_unless_present = "arm")]
         plan: Option<String>,
+        /// The CSV to write.
         #[arg(long)]
         out: PathBuf,
     },
