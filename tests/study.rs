@@ -292,13 +292,8 @@ fn replay_and_export(run: &Path, scratch: &Path) {
         .into_iter()
         .find(|e| e.seed == 2)
         .unwrap();
-    let text = std::fs::read_to_string(&csv).unwrap();
-    let rows: Vec<Vec<f64>> = text
-        .lines()
-        .skip(1)
-        .map(|line| line.split(',').map(|v| v.parse().unwrap()).collect())
-        .collect();
-    assert!(text.starts_with("time_s,joint1_rad,"));
+    let (header, rows) = csv_rows(&csv);
+    assert!(header.starts_with("time_s,joint1_rad,"));
     assert_eq!(rows.len(), episode.joint_path.len());
     for (k, row) in rows.iter().enumerate() {
         assert!((row[0] - k as f64 * episode.control_dt).abs() < 1e-9);
@@ -319,15 +314,9 @@ fn replay_and_export(run: &Path, scratch: &Path) {
         serde_json::from_str(&std::fs::read_to_string(run.join("oracle/plan_right.json")).unwrap())
             .unwrap();
     let waypoints = plan["joint_path"].as_array().unwrap();
-    let text = std::fs::read_to_string(&plan_csv).unwrap();
-    let last: Vec<f64> = text
-        .lines()
-        .last()
-        .unwrap()
-        .split(',')
-        .map(|v| v.parse().unwrap())
-        .collect();
-    assert_eq!(text.lines().count(), waypoints.len() + 1);
+    let (_, rows) = csv_rows(&plan_csv);
+    let last = rows.last().unwrap();
+    assert_eq!(rows.len(), waypoints.len());
     assert!((last[0] - plan["duration"].as_f64().unwrap()).abs() < 1e-12);
     let planned: Vec<f64> = serde_json::from_value(waypoints.last().unwrap().clone()).unwrap();
     assert_eq!(last[1..8], planned[..]);
@@ -371,6 +360,17 @@ fn replay_and_export(run: &Path, scratch: &Path) {
         assert_eq!(output.status.code(), Some(1), "{args:?}: {stderr}");
         assert!(stderr.contains(message), "{args:?}: {stderr}");
     }
+}
+
+/// An exported CSV: its header row and its rows of numbers.
+fn csv_rows(path: &Path) -> (String, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().to_string();
+    let rows = lines
+        .map(|line| line.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
 }
 
 /// The stages a study's `--json` summary says it reused.
