@@ -17,10 +17,12 @@ class TrainingStep:
     its own step, so both see the machine in the same state.
 
     config: input_dim, global_cond_dim, diffusion_step_embed_dim, down_dims, kernel_size,
-    n_groups (UnetConfig's fields)."""
+    n_groups (UnetConfig's fields). bf16: the forward under torch.autocast("cpu", bfloat16),
+    mixed precision as PyTorch does it on a CPU (weights, loss and AdamW in fp32)."""
 
-    def __init__(self, config: dict, batch: int, horizon: int):
+    def __init__(self, config: dict, batch: int, horizon: int, bf16: bool = False):
         torch.manual_seed(0)
+        self.bf16 = bf16
         self.network = _network(config)
         self.optimizer = torch.optim.AdamW(self.network.parameters(), lr=1e-4,
                                            betas=(0.95, 0.999), weight_decay=1e-6)
@@ -31,8 +33,9 @@ class TrainingStep:
 
     def __call__(self) -> list:
         started = time.perf_counter()
-        loss = torch.nn.functional.mse_loss(
-            self.network(self.sample, self.steps, self.condition), self.noise)
+        with torch.autocast("cpu", dtype=torch.bfloat16, enabled=self.bf16):
+            predicted = self.network(self.sample, self.steps, self.condition)
+        loss = torch.nn.functional.mse_loss(predicted.float(), self.noise)
         forward = time.perf_counter()
         self.optimizer.zero_grad()
         loss.backward()

@@ -236,11 +236,29 @@ def test_the_training_benchmark_times_each_step():
     import bench_diffusion
     config = {"input_dim": 4, "global_cond_dim": 6, "diffusion_step_embed_dim": 8,
               "down_dims": [8, 16], "kernel_size": 3, "n_groups": 4}
-    step = bench_diffusion.TrainingStep(config, batch=4, horizon=8)
-    before = [p.detach().clone() for p in step.network.parameters()]
-    phases = step()
-    assert len(phases) == 3 and min(phases) > 0
-    assert any(not torch.equal(a, p) for a, p in zip(before, step.network.parameters()))
+    for bf16 in (False, True):
+        step = bench_diffusion.TrainingStep(config, batch=4, horizon=8, bf16=bf16)
+        before = [p.detach().clone() for p in step.network.parameters()]
+        phases = step()
+        assert len(phases) == 3 and min(phases) > 0
+        assert any(not torch.equal(a, p) for a, p in zip(before, step.network.parameters()))
+        # Mixed precision keeps the weights in fp32.
+        assert all(p.dtype == torch.float32 for p in step.network.parameters())
+
+
+def test_the_bf16_step_computes_in_bfloat16():
+    import bench_diffusion
+    config = {"input_dim": 4, "global_cond_dim": 6, "diffusion_step_embed_dim": 8,
+              "down_dims": [8, 16], "kernel_size": 3, "n_groups": 4}
+    outputs = []
+    for bf16 in (False, True):
+        step = bench_diffusion.TrainingStep(config, batch=4, horizon=8, bf16=bf16)
+        with torch.no_grad(), torch.autocast("cpu", dtype=torch.bfloat16, enabled=bf16):
+            outputs.append(step.network(step.sample, step.steps, step.condition))
+    # Same weights (same seed), so only the precision differs: bf16 holds about 3 digits.
+    assert outputs[0].dtype == torch.float32 and outputs[1].dtype == torch.bfloat16
+    difference = (outputs[0] - outputs[1].float()).abs().max().item()
+    assert 0 < difference < 0.1 * outputs[0].abs().max().item()
 
 
 def test_the_chunk_benchmark_samples_with_every_term():

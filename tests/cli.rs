@@ -145,7 +145,8 @@ fn scene_show_writes_both_views_as_png_and_svg() {
     assert!(leftovers.is_empty(), "temporary files left: {leftovers:?}");
 }
 
-/// `legible bench diffusion` on a tiny network: every side runs, in turn, and the batched call
+/// `legible bench diffusion` on a tiny network: every side runs (tch, PyTorch, PyTorch with a
+/// bf16 forward), in turn, and the batched call
 /// has a block of E rows per conditioning that weighs (three at α = 0.5, two at the paper's
 /// α = 1, where ε(∅) has weight zero).
 #[test]
@@ -177,7 +178,9 @@ fn bench_diffusion_times_every_side_and_leaves_out_the_weightless_term() {
     let bench = common::json_of(output);
     assert_eq!(bench["network"]["down_dims"], serde_json::json!([8, 16]));
     assert_eq!(bench["diffusion_steps"], 4);
-    for side in ["tch_step", "pytorch_step"] {
+    assert!(bench["bf16_instructions"].is_array(), "{bench}");
+    assert!(bench["bf16_speedup"].as_f64().unwrap() > 0.0, "{bench}");
+    for side in ["tch_step", "pytorch_step", "pytorch_bf16_step"] {
         let step = &bench[side];
         let total = step["total_secs"].as_f64().unwrap();
         for phase in ["forward_secs", "backward_secs", "optimizer_secs"] {

@@ -845,3 +845,65 @@ fn legible_train_killed_and_resumed_equals_the_uninterrupted_run() {
             == checkpoint_tensors(&whole.join("checkpoint.safetensors"))
     );
 }
+
+/// `legible bench training` trains what `legible train` does: its reference run's validation
+/// curve is the checkpoint's history, value for value; a run with another schedule differs,
+/// and the race names when each run first reached the reference's final loss.
+#[test]
+fn the_training_race_trains_what_train_trains() {
+    use legible::bench::training::{Schedule, bench_training};
+    let (folder, dataset) = dataset_file(4);
+    let study = tiny_study(20);
+    run(
+        &study,
+        &dataset,
+        &folder.join("run"),
+        TrainOptions::default(),
+    )
+    .unwrap();
+    let file =
+        legible::diffusion::TensorFile::open(&folder.join("run").join("checkpoint.safetensors"))
+            .unwrap();
+    let history = file.values("history.validation", &[4, 2]).unwrap();
+
+    let demos = dataset::read(&dataset, &study.dataset.with_masks_of(&[])).unwrap();
+    let schedules = [
+        Schedule::parse("20:1e-3", 32).unwrap(),
+        Schedule::parse("10:3e-3:16", 32).unwrap(),
+    ];
+    let bench = bench_training(&study, &demos, &dataset, &schedules, &|_| {
+        ProgressBar::hidden()
+    })
+    .unwrap();
+    let reference: Vec<f64> = bench.runs[0]
+        .validation
+        .iter()
+        .flat_map(|point| [point.step as f64, point.loss])
+        .collect();
+    assert_eq!(reference, history);
+    assert_eq!(bench.target_loss, history[7]);
+    assert_eq!(bench.runs[0].time_ratio, Some(1.0));
+    let other = &bench.runs[1];
+    assert_eq!(
+        other
+            .validation
+            .iter()
+            .map(|point| point.step)
+            .collect::<Vec<_>>(),
+        [5, 10]
+    );
+    assert_ne!(other.validation[1].loss, history[3]);
+    match other.reaches_target {
+        Some(point) => assert!(point.loss <= bench.target_loss),
+        None => assert!(other.validation.iter().all(|p| p.loss > bench.target_loss)),
+    }
+    for run in &bench.runs {
+        let cost = run.cost;
+        assert!(
+            cost.network_ms > 0.0 && cost.batch_ms > 0.0 && cost.ema_ms > 0.0,
+            "{cost:?}"
+        );
+        let seconds: Vec<f64> = run.validation.iter().map(|point| point.seconds).collect();
+        assert!(seconds.windows(2).all(|pair| pair[0] < pair[1]) && seconds[0] > 0.0);
+    }
+}

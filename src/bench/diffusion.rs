@@ -2,7 +2,9 @@
 //! same process (one libtorch, the same threads and load):
 //!
 //! - one training step (forward, MSE, backward, AdamW) of the study's ConditionalUnet1D at a
-//!   batch, in Rust through tch and in PyTorch from Python (`python/bench_diffusion.py`);
+//!   batch, in Rust through tch and in PyTorch from Python (`python/bench_diffusion.py`), and
+//!   in PyTorch with the forward in bfloat16 (`torch.autocast("cpu")`), with whether the CPU
+//!   has bf16 instructions (`avx512_bf16` or `amx_bf16` in `/proc/cpuinfo`);
 //! - one guided chunk of K DDPM steps for E environments, the conditionings of Eq. 6 in one
 //!   batched call against three separate calls of E rows per step (the paper's code's way), both
 //!   in this crate and in PyTorch from Python (`bench_diffusion.GuidedChunk`), at two
@@ -47,6 +49,12 @@ pub struct DiffusionBench {
     pub pytorch_step: StepPhases,
     /// PyTorch's total / tch's total.
     pub training_speedup: f64,
+    /// The PyTorch step with its forward under bf16 autocast.
+    pub pytorch_bf16_step: StepPhases,
+    /// PyTorch fp32's total / PyTorch bf16's total.
+    pub bf16_speedup: f64,
+    /// The CPU's bf16 instruction sets (`avx512_bf16`, `amx_bf16`), empty without.
+    pub bf16_instructions: Vec<String>,
     pub environments: usize,
     pub diffusion_steps: usize,
     /// w = 1, α = 0.5: three weighted conditionings.
@@ -115,15 +123,19 @@ pub fn bench_diffusion(
     let horizon = settings.horizon as i64;
 
     let mut tch_step = TchTrainingStep::new(&network, batch as i64, horizon, &mut rng);
-    let pytorch_step = pytorch_training_step(&config, batch, settings.horizon)?;
-    let [tch_steps, pytorch_steps] = in_turn(
+    let pytorch_step = pytorch_training_step(&config, batch, settings.horizon, false)?;
+    let pytorch_bf16_step = pytorch_training_step(&config, batch, settings.horizon, true)?;
+    let [tch_steps, pytorch_steps, bf16_steps] = in_turn(
         repeats,
-        [&mut || Ok(tch_step.run()), &mut || {
-            call_python(&pytorch_step, "bench_diffusion.TrainingStep")
-        }],
+        [
+            &mut || Ok(tch_step.run()),
+            &mut || call_python(&pytorch_step, "bench_diffusion.TrainingStep"),
+            &mut || call_python(&pytorch_bf16_step, "bench_diffusion.TrainingStep(bf16)"),
+        ],
     )?;
     drop(tch_step);
     let (tch_step, pytorch_step) = (StepPhases::of(&tch_steps), StepPhases::of(&pytorch_steps));
+    let pytorch_bf16_step = StepPhases::of(&bf16_steps);
 
     let schedule = NoiseSchedule::squaredcos_cap_v2(settings.diffusion_steps);
     let e = environments as i64;
@@ -204,6 +216,9 @@ pub fn bench_diffusion(
         tch_step,
         pytorch_step,
         training_speedup: pytorch_step.total_secs / tch_step.total_secs,
+        bf16_speedup: pytorch_step.total_secs / pytorch_bf16_step.total_secs,
+        pytorch_bf16_step,
+        bf16_instructions: bf16_instructions(),
         environments,
         diffusion_steps: settings.diffusion_steps,
         three_terms,
@@ -272,13 +287,29 @@ fn pytorch_training_step(
     config: &UnetConfig,
     batch: usize,
     horizon: usize,
+    bf16: bool,
 ) -> Result<Py<PyAny>, DiffusionError> {
     Ok(with_python("bench_diffusion.TrainingStep", |py| {
         Ok(import(py, "bench_diffusion")?
             .getattr("TrainingStep")?
-            .call1((config_dict(py, config)?, batch, horizon))?
+            .call1((config_dict(py, config)?, batch, horizon, bf16))?
             .unbind())
     })?)
+}
+
+/// The bf16 instruction sets among the CPU's flags (`/proc/cpuinfo`; none where it cannot be
+/// read).
+fn bf16_instructions() -> Vec<String> {
+    let cpuinfo = std::fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
+    let flags = cpuinfo
+        .lines()
+        .find(|line| line.starts_with("flags"))
+        .unwrap_or_default();
+    ["avx512_bf16", "amx_bf16"]
+        .into_iter()
+        .filter(|flag| flags.split_whitespace().any(|word| word == *flag))
+        .map(String::from)
+        .collect()
 }
 
 /// `bench_diffusion.GuidedChunk`: the chunk the paper's code's way, in PyTorch; calling it
@@ -415,10 +446,18 @@ pub fn format_table(bench: &DiffusionBench) -> String {
             1e3 * secs(&bench.pytorch_step),
         )
     };
+    let instructions = if bench.bf16_instructions.is_empty() {
+        "no bf16 instructions: emulated".to_string()
+    } else {
+        bench.bf16_instructions.join(", ")
+    };
     format!(
         "ConditionalUnet1D {:?}, {} parameters, {} libtorch threads, medians of {}\n\
          training step, batch {:>4}   tch {:>8.1} ms   PyTorch {:>8.1} ms   PyTorch/tch {:.2}\n\
-         {}{}{}{}{}",
+         {}{}{}\
+         training step, batch {:>4}   PyTorch, bf16 autocast forward {:>8.1} ms   fp32/bf16 \
+         {:.2} (CPU: {instructions})\n\
+         {}{}",
         bench.network.down_dims,
         bench.parameters,
         bench.threads,
@@ -430,6 +469,9 @@ pub fn format_table(bench: &DiffusionBench) -> String {
         phase("forward + MSE", |step| step.forward_secs),
         phase("zero_grad + backward", |step| step.backward_secs),
         phase("AdamW", |step| step.optimizer_secs),
+        bench.batch,
+        1e3 * bench.pytorch_bf16_step.total_secs,
+        bench.bf16_speedup,
         chunk(&bench.three_terms),
         chunk(&bench.paper_alpha),
     )

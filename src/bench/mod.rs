@@ -3,3 +3,4 @@
 
 pub mod diffusion;
 pub mod oracle;
+pub mod training;

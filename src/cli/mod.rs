@@ -203,6 +203,23 @@ pub enum BenchCommand {
         #[arg(long, default_value_t = 5, value_parser = at_least_one)]
         repeats: usize,
     },
+    /// Training schedules of STUDY's network raced on one dataset, taking turns step by step:
+    /// each run's validation loss against its training time, when it reaches the first
+    /// schedule's final validation loss, and where a step's time goes.
+    Training {
+        #[arg(long, default_value = "studies/block_reach.toml")]
+        study: PathBuf,
+        /// The demonstrations, e.g. a run's dataset.hdf5.
+        #[arg(long)]
+        dataset: PathBuf,
+        /// STEPS:LEARNING_RATE[:BATCH], repeated; the first is the reference (default: the
+        /// schedule the default study had before, 20000:1e-4, then STUDY's own).
+        #[arg(long = "schedule")]
+        schedules: Vec<String>,
+        /// Also write DIR/training_race.json and the curves, DIR/training_race.png|svg.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// The oracle's problem solved by Drake's NLP solvers (SNOPT and IPOPT), each capped in
     /// wall time, by the oracle with OSQP and by the oracle with Clarabel.
     Oracle {
@@ -362,6 +379,19 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             envs,
             repeats,
         }) => train::bench(&study, batch, envs, repeats, cli.json),
+        Command::Bench(BenchCommand::Training {
+            study,
+            dataset,
+            schedules,
+            out,
+        }) => train::race(
+            &study,
+            &dataset,
+            &schedules,
+            out.as_deref(),
+            cli.quiet,
+            cli.json,
+        ),
         Command::Train {
             study,
             dataset,

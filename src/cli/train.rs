@@ -89,3 +89,59 @@ pub fn bench(
     }
     Ok(ExitCode::SUCCESS)
 }
+
+/// The schedule of the default study before training was shortened (issue 16): the race's
+/// reference when no `--schedule` is given.
+const PREVIOUS_SCHEDULE: &str = "20000:1e-4";
+
+/// `legible bench training`.
+pub fn race(
+    file: &Path,
+    dataset: &Path,
+    schedules: &[String],
+    out: Option<&Path>,
+    quiet: bool,
+    json: bool,
+) -> anyhow::Result<ExitCode> {
+    use crate::bench::training::{Schedule, bench_training, format_table, write_figure};
+    let study = Study::load(file)?;
+    let task = crate::tasks::Task::of_study(&study)?;
+    let batch = study.training.batch_size;
+    let own = format!("{}:{}", study.training.steps, study.training.learning_rate);
+    let texts: Vec<&str> = if schedules.is_empty() {
+        vec![PREVIOUS_SCHEDULE, &own]
+    } else {
+        schedules.iter().map(String::as_str).collect()
+    };
+    let schedules = texts
+        .iter()
+        .map(|text| {
+            Schedule::parse(text, batch).map_err(|error| anyhow::anyhow!("--schedule {error}"))
+        })
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    let demos = task.read_dataset(dataset, &study.dataset)?;
+    let output = crate::progress::Output::of(quiet || json);
+    let bars = indicatif::MultiProgress::with_draw_target(output.target());
+    let bench = bench_training(&study, &demos, dataset, &schedules, &|schedule| {
+        bars.add(
+            indicatif::ProgressBar::new(0).with_style(crate::progress::style(&format!(
+                "{} {{bar:30}} {{pos}}/{{len}} {{elapsed}} (eta {{eta}}) {{msg}}",
+                schedule.label()
+            ))),
+        )
+    })
+    .with_context(|| format!("racing schedules on {}", dataset.display()))?;
+    if let Some(dir) = out {
+        crate::files::write_atomic(
+            &dir.join("training_race.json"),
+            serde_json::to_string_pretty(&bench)?.as_bytes(),
+        )?;
+        write_figure(&bench, &dir.join("training_race"))?;
+    }
+    if json {
+        println!("{}", serde_json::to_string_pretty(&bench)?);
+    } else {
+        print!("{}", format_table(&bench));
+    }
+    Ok(ExitCode::SUCCESS)
+}

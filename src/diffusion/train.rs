@@ -96,6 +96,142 @@ struct Batch {
     noise: Tensor,
 }
 
+/// A run in progress: its state, its windows and what one optimizer step needs.
+pub(crate) struct Session<'a> {
+    state: TrainingState,
+    training: Windows,
+    validation: Windows,
+    schedule: NoiseSchedule,
+    settings: &'a TrainingSettings,
+    parameters: Vec<Tensor>,
+    ema_parameters: Vec<Tensor>,
+}
+
+impl<'a> Session<'a> {
+    /// The session of `state` over the windows of `record`'s demos, normalized by
+    /// `normalizer`; an error names the dataset when no demo is long enough for a window.
+    fn new(
+        state: TrainingState,
+        record: &DatasetRecord,
+        dataset: &Dataset,
+        dataset_path: &Path,
+        normalizer: &Normalizer,
+        settings: &'a TrainingSettings,
+        action_steps: usize,
+    ) -> Result<Self, DiffusionError> {
+        let shape = WindowShape {
+            horizon: settings.horizon,
+            observation_steps: settings.observation_steps,
+            action_steps,
+        };
+        let device = state.model.device();
+        let windows = |indices: &[usize]| {
+            let demos: Vec<&Demonstration> = indices.iter().map(|&i| &dataset.demos[i]).collect();
+            Windows::build(&demos, shape, normalizer, Kind::Float, device)
+        };
+        let training = windows(&record.training_demos);
+        let validation = windows(&record.validation_demos);
+        if training.is_empty() {
+            return Err(DiffusionError::Dataset {
+                path: dataset_path.to_path_buf(),
+                message: format!(
+                    "no training window: every demo is shorter than τ_p − τ_a + 1 = {} steps",
+                    settings.horizon + 1 - action_steps
+                ),
+            });
+        }
+        Ok(Self {
+            parameters: state.model.tensors(),
+            ema_parameters: state.ema.tensors(),
+            state,
+            training,
+            validation,
+            schedule: NoiseSchedule::squaredcos_cap_v2(settings.diffusion_steps),
+            settings,
+        })
+    }
+
+    /// A fresh run of `settings` on `dataset` (no checkpoint), as `train` starts one: the
+    /// same split, normalizer, weights and draws.
+    pub(crate) fn fresh(
+        settings: &'a TrainingSettings,
+        action_steps: usize,
+        dataset: &Dataset,
+        dataset_path: &Path,
+        device: Device,
+    ) -> Result<Self, DiffusionError> {
+        let observation_dim = dataset.demos.first().map_or(0, observation_dim);
+        let (normalizer, record) = start(dataset, dataset_path, String::new(), settings)?;
+        let state = fresh(&network_config(settings, observation_dim), settings, device);
+        Self::new(
+            state,
+            &record,
+            dataset,
+            dataset_path,
+            &normalizer,
+            settings,
+            action_steps,
+        )
+    }
+
+    /// One optimizer step (batch, loss, backward, AdamW at the cosine rate, EMA) and the
+    /// validation loss when it is due; returns the seconds of [drawing the batch, forward +
+    /// backward + AdamW, EMA, validation (0 when not due)].
+    pub(crate) fn advance(&mut self) -> [f64; 4] {
+        let (settings, state) = (self.settings, &mut self.state);
+        let started = Instant::now();
+        let batch = draw_batch(
+            &mut state.rng,
+            &self.training,
+            settings,
+            Some(settings.p_uncond),
+        );
+        let drawn = Instant::now();
+        let loss = batch_loss(&state.model, &self.schedule, &batch);
+        loss.backward();
+        let lr = settings.learning_rate
+            * cosine_with_warmup(state.step, settings.warmup_steps, settings.steps);
+        state.optimizer.step(&self.parameters, lr);
+        for parameter in &self.parameters {
+            parameter.shallow_clone().zero_grad();
+        }
+        let stepped = Instant::now();
+        let decay = ema_decay(state.step, settings.ema_power, settings.ema_max_decay);
+        ema_update(&self.ema_parameters, &self.parameters, decay);
+        state.losses.push(loss.double_value(&[]) as f32);
+        state.step += 1;
+        let averaged = Instant::now();
+
+        // An early stop checkpoints but does not validate, so that a stopped and resumed run
+        // records what the uninterrupted one does.
+        let end = state.step == settings.steps;
+        if !self.validation.is_empty() && (state.step % settings.validation_every == 0 || end) {
+            let loss = validation_loss(&state.ema, &self.schedule, &self.validation, settings);
+            state.validation.push((state.step, loss));
+        }
+        [
+            (drawn - started).as_secs_f64(),
+            (stepped - drawn).as_secs_f64(),
+            (averaged - stepped).as_secs_f64(),
+            averaged.elapsed().as_secs_f64(),
+        ]
+    }
+
+    /// Optimizer steps done.
+    pub(crate) fn step(&self) -> usize {
+        self.state.step
+    }
+
+    /// (step, validation loss) after every validation so far.
+    pub(crate) fn validation_history(&self) -> &[(usize, f64)] {
+        &self.state.validation
+    }
+
+    pub(crate) fn parameter_count(&self) -> usize {
+        self.state.model.parameter_count()
+    }
+}
+
 /// Trains on `dataset` (read from `dataset_path`, checked against the study's task by
 /// `crate::tasks::Task::read_dataset`) into `out/checkpoint.safetensors`, reporting progress
 /// on `progress`.
@@ -115,7 +251,7 @@ pub fn train(
     let observation_dim = dataset.demos.first().map_or(0, observation_dim);
     let config = network_config(settings, observation_dim);
 
-    let (mut state, normalizer, record, resumed_from) = if checkpoint_path.exists() {
+    let (state, normalizer, record, resumed_from) = if checkpoint_path.exists() {
         if !options.resume {
             return Err(DiffusionError::Input(format!(
                 "{} exists: pass --resume to continue that run, or choose another --out",
@@ -130,56 +266,19 @@ pub fn train(
         let step = state.step;
         (state, normalizer, meta.dataset, Some(step))
     } else {
-        let (training_demos, validation_demos) = split(dataset.demos.len(), settings);
-        let all: Vec<&Demonstration> = dataset.demos.iter().collect();
-        let normalizer = fit_normalizer(&all).ok_or_else(|| DiffusionError::Dataset {
-            path: dataset_path.to_path_buf(),
-            message: "holds no demonstrations".into(),
-        })?;
-        let record = DatasetRecord {
-            path: dataset_path.to_path_buf(),
-            sha256,
-            training_demos,
-            validation_demos,
-        };
+        let (normalizer, record) = start(dataset, dataset_path, sha256, settings)?;
         (fresh(&config, settings, device), normalizer, record, None)
     };
 
-    let shape = WindowShape {
-        horizon: settings.horizon,
-        observation_steps: settings.observation_steps,
+    let mut session = Session::new(
+        state,
+        &record,
+        dataset,
+        dataset_path,
+        &normalizer,
+        settings,
         action_steps,
-    };
-    let pick = |indices: &[usize]| -> Vec<&Demonstration> {
-        indices.iter().map(|&i| &dataset.demos[i]).collect()
-    };
-    let training = Windows::build(
-        &pick(&record.training_demos),
-        shape,
-        &normalizer,
-        Kind::Float,
-        device,
-    );
-    let validation = Windows::build(
-        &pick(&record.validation_demos),
-        shape,
-        &normalizer,
-        Kind::Float,
-        device,
-    );
-    if training.is_empty() {
-        return Err(DiffusionError::Dataset {
-            path: dataset_path.to_path_buf(),
-            message: format!(
-                "no training window: every demo is shorter than τ_p − τ_a + 1 = {} steps",
-                settings.horizon + 1 - action_steps
-            ),
-        });
-    }
-
-    let schedule = NoiseSchedule::squaredcos_cap_v2(settings.diffusion_steps);
-    let parameters = state.model.tensors();
-    let ema_parameters = state.ema.tensors();
+    )?;
     let stop = options
         .stop_after
         .map_or(settings.steps, |stop| stop.min(settings.steps));
@@ -199,33 +298,14 @@ pub fn train(
     };
 
     progress.set_length(settings.steps as u64);
-    progress.set_position(state.step as u64);
+    progress.set_position(session.state.step as u64);
     let started = Instant::now();
-    let first_step = state.step;
-    while state.step < stop {
-        let batch = draw_batch(&mut state.rng, &training, settings, Some(settings.p_uncond));
-        let loss = batch_loss(&state.model, &schedule, &batch);
-        loss.backward();
-        let lr = settings.learning_rate
-            * cosine_with_warmup(state.step, settings.warmup_steps, settings.steps);
-        state.optimizer.step(&parameters, lr);
-        for parameter in &parameters {
-            parameter.shallow_clone().zero_grad();
-        }
-        let decay = ema_decay(state.step, settings.ema_power, settings.ema_max_decay);
-        ema_update(&ema_parameters, &parameters, decay);
-        state.losses.push(loss.double_value(&[]) as f32);
-        state.step += 1;
-
-        // An early stop checkpoints but does not validate, so that a stopped and resumed run
-        // records what the uninterrupted one does.
-        let end = state.step == settings.steps;
-        if !validation.is_empty() && (state.step % settings.validation_every == 0 || end) {
-            let loss = validation_loss(&state.ema, &schedule, &validation, settings);
-            state.validation.push((state.step, loss));
-        }
+    let first_step = session.state.step;
+    while session.state.step < stop {
+        session.advance();
+        let state = &session.state;
         if state.step % settings.checkpoint_every == 0 || state.step == stop {
-            save(&state)?;
+            save(state)?;
         }
         let elapsed = started.elapsed().as_secs_f64();
         progress.set_position(state.step as u64);
@@ -241,6 +321,8 @@ pub fn train(
             (state.step - first_step) as f64 / elapsed.max(1e-9),
         ));
     }
+    let (training, validation) = (session.training.len(), session.validation.len());
+    let state = session.state;
     if state.step == first_step && resumed_from.is_none() {
         save(&state)?;
     }
@@ -256,8 +338,8 @@ pub fn train(
         parameters: state.model.parameter_count(),
         training_demos: record.training_demos.len(),
         validation_demos: record.validation_demos.len(),
-        training_windows: training.len(),
-        validation_windows: validation.len(),
+        training_windows: training,
+        validation_windows: validation,
         first_loss: mean(&losses[..losses.len().min(10)]),
         final_loss: mean(&losses[losses.len().saturating_sub(100)..]),
         validation_loss: state.validation.last().map(|&(_, loss)| loss),
@@ -293,6 +375,29 @@ pub fn device(name: &str) -> Result<Device, DiffusionError> {
             "training.device = {other:?}: expected \"auto\", \"cpu\" or \"cuda\""
         ))),
     }
+}
+
+/// A fresh run's normalizer (fit on every demo) and its record of the dataset: `sha256` and
+/// the training / validation split of [`split`].
+fn start(
+    dataset: &Dataset,
+    dataset_path: &Path,
+    sha256: String,
+    settings: &TrainingSettings,
+) -> Result<(Normalizer, DatasetRecord), DiffusionError> {
+    let all: Vec<&Demonstration> = dataset.demos.iter().collect();
+    let normalizer = fit_normalizer(&all).ok_or_else(|| DiffusionError::Dataset {
+        path: dataset_path.to_path_buf(),
+        message: "holds no demonstrations".into(),
+    })?;
+    let (training_demos, validation_demos) = split(dataset.demos.len(), settings);
+    let record = DatasetRecord {
+        path: dataset_path.to_path_buf(),
+        sha256,
+        training_demos,
+        validation_demos,
+    };
+    Ok((normalizer, record))
 }
 
 /// Held-out demos: ⌊fraction · n⌉ of them (at least one when the fraction is positive and

@@ -24,6 +24,9 @@ pub struct BandView {
     pub y_range: (f64, f64),
     /// Where the legend goes (out of the lines' way).
     pub legend: SeriesLabelPosition,
+    /// Tick labels of each axis.
+    pub x_ticks: fn(&f64) -> String,
+    pub y_ticks: fn(&f64) -> String,
 }
 
 impl Figure for BandView {
@@ -49,8 +52,8 @@ impl Figure for BandView {
             .x_desc(&self.x_desc)
             .y_desc(&self.y_desc)
             .label_style((FONT, 15))
-            .x_label_formatter(&super::tick_label)
-            .y_label_formatter(&super::tick_label)
+            .x_label_formatter(&self.x_ticks)
+            .y_label_formatter(&self.y_ticks)
             .draw()
             .map_err(text)?;
         for series in &self.series {

@@ -334,6 +334,8 @@ fn observer_view(inputs: &FigureInputs<'_>, folder: &Path) -> Result<BandView, P
         x_range: (0.0, 1.0),
         y_range: (0.0, 1.0),
         legend: SeriesLabelPosition::LowerRight,
+        x_ticks: crate::plot::tick_label,
+        y_ticks: crate::plot::tick_label,
     })
 }
 

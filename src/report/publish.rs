@@ -123,12 +123,13 @@ fn learned_differences(study: &Study, results: &Results) -> String {
     };
     format!(
         "- **A smaller network, trained shorter.** The paper's ConditionalUnet1D has widths \
-         [256, 512, 1024]; ours has {:?} (a CPU trains it in about half an hour), batch {}, \
-         {} steps. Sampling: {sampler}; guidance w = {}, α = {}, γ = {} (the paper's sim \
-         setting, Table III).",
+         [256, 512, 1024]; ours has {:?} (a CPU trains it in about a quarter of an hour), \
+         batch {}, {} steps at a peak learning rate of {:e}. Sampling: {sampler}; guidance \
+         w = {}, α = {}, γ = {} (the paper's sim setting, Table III).",
         training.down_dims,
         training.batch_size,
         training.steps,
+        training.learning_rate,
         study.guidance.w,
         study.guidance.alpha,
         study.guidance.gamma,

@@ -1,9 +1,12 @@
 //! `[training]`: the learned arms' network, diffusion schedule and optimizer (`legible train`,
 //! `crate::diffusion`). Defaults follow Diffusion Policy's low-dimensional configuration except
-//! the width and batch, sized so that the default study trains in about half an hour on a
-//! 2-core CPU: the paper's `down_dims = [256, 512, 1024]` (65.8 M parameters) takes about 13 s
-//! per training step at batch 256 there, `[64, 128, 256]` (4.2 M) about 0.35 s, and the default
-//! `[32, 64, 128]` (1.1 M) at batch 128 about 0.11 s (9.2 steps/s, 20 000 steps in 36 min).
+//! the width, the batch and the schedule, sized so that the default study trains in about a
+//! quarter of an hour on a 2-core CPU: the paper's `down_dims = [256, 512, 1024]` (65.8 M
+//! parameters) takes about 13 s per training step at batch 256 there, `[64, 128, 256]` (4.2 M)
+//! about 0.35 s, and the default `[32, 64, 128]` (1.1 M) at batch 128 about 0.08 s. The default
+//! schedule, 10 000 steps at a peak learning rate of 3e-4, reaches a lower validation loss than
+//! Diffusion Policy's 1e-4 did in 20 000 steps, in under half the time (`legible bench
+//! training`, README "Training time").
 
 use super::{Problems, ScoreSettings};
 
@@ -66,8 +69,8 @@ impl Default for TrainingSettings {
             diffusion_steps: 100,
             p_uncond: 0.2,
             batch_size: 128,
-            steps: 20_000,
-            learning_rate: 1e-4,
+            steps: 10_000,
+            learning_rate: 3e-4,
             weight_decay: 1e-6,
             adam_betas: [0.95, 0.999],
             warmup_steps: 500,

@@ -129,5 +129,7 @@ fn view(results: &SweepResults, family: &str, measure: Measure) -> Option<BandVi
         x_range,
         y_range: (lowest, highest.max(1.0) + 0.02),
         legend,
+        x_ticks: crate::plot::tick_label,
+        y_ticks: crate::plot::tick_label,
     })
 }
