@@ -200,13 +200,7 @@ pub fn bench_training(
         bar.finish_and_clear();
     }
     let parameters = sessions[0].parameter_count();
-    let network = crate::diffusion::train::network_config(
-        &study.training,
-        dataset
-            .demos
-            .first()
-            .map_or(0, crate::diffusion::data::observation_dim),
-    );
+    let network = sessions[0].network().clone();
     Ok(race(
         schedules,
         &phases,

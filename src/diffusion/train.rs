@@ -230,6 +230,11 @@ impl<'a> Session<'a> {
     pub(crate) fn parameter_count(&self) -> usize {
         self.state.model.parameter_count()
     }
+
+    /// The network being trained.
+    pub(crate) fn network(&self) -> &UnetConfig {
+        self.state.model.config()
+    }
 }
 
 /// Trains on `dataset` (read from `dataset_path`, checked against the study's task by
