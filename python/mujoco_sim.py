@@ -77,6 +77,9 @@ class SceneSim:
         self._free_qpos = [adr for _, free, _, adr in self._objects if free]
         self._ee_body = m.body(EE_BODY).id
         self._arm_act = np.array([self._actuator_for(n) for n in ARM_JOINTS])
+        # kv / kp of each arm servo (s): a position actuator's gain is kp, its bias
+        # [0, −kp, −kv].
+        self._velocity_lead = -m.actuator_biasprm[self._arm_act, 2] / m.actuator_gainprm[self._arm_act, 0]
         self._gripper_act = m.actuator(GRIPPER_ACTUATOR).id
         self._gripper_range = m.actuator_ctrlrange[self._gripper_act].copy()
         self._home_key = m.key(HOME_KEY).id
@@ -172,13 +175,21 @@ class SceneSim:
         q = np.array([d.qpos[self._arm_qpos] for d in self.data])
         return self.step_joints(q + self._ik_step(self.data, q, ee_targets), gripper)
 
-    def step_joints(self, q_targets: np.ndarray, gripper: np.ndarray) -> dict:
+    def step_joints(self, q_targets: np.ndarray, gripper: np.ndarray,
+                    qd_targets: np.ndarray | None = None) -> dict:
         """One control step with joint position targets (e.g. a planned joint trajectory).
 
-        q_targets: (N, 7) radians, clipped to the joint limits; gripper: (N,) in [-1, 1].
-        Returns observe().
+        q_targets: (N, 7) radians; gripper: (N,) in [-1, 1]; qd_targets: (N, 7) rad/s, the
+        trajectory's velocity at q_targets (None: a target at rest). A position servo exerts
+        kp (ctrl − q) − kv q̇, which lags a moving target; aiming it at
+        ctrl = q* + (kv / kp) q̇* makes that kp (q* − q) + kv (q̇* − q̇), a PD on position and
+        velocity, which follows a planned trajectory without the lag. The servo targets are
+        clipped to the joint limits. Returns observe().
         """
         q_targets = np.asarray(q_targets, dtype=float).reshape(self.n_envs, 7)
+        if qd_targets is not None:
+            q_targets = q_targets + self._velocity_lead * np.asarray(
+                qd_targets, dtype=float).reshape(self.n_envs, 7)
         q_targets = np.clip(q_targets, self._lower + self.LIMIT_MARGIN, self._upper - self.LIMIT_MARGIN)
         opening = self._gripper_ctrl(np.asarray(gripper, dtype=float).reshape(self.n_envs))
         for d, q, g in zip(self.data, q_targets, opening):

@@ -193,6 +193,27 @@ def test_step_joints_tracks_joint_targets():
     assert np.abs(obs["qpos_arm"] - q_target).max() < 1e-3
 
 
+def test_velocity_targets_remove_the_servos_lag_on_a_moving_target():
+    """A ramp of 0.3 rad/s on every joint: aimed at the point alone, the servos lag it by about
+    kv / kp seconds of motion; given its velocity too, they follow it about three times closer
+    (what is left: the target is held for a whole control step while the ramp moves on)."""
+    dt = 0.05
+    lead = np.array([0.1] * 7)  # kv / kp of every servo of the scene (e.g. 450 / 4500)
+    errors = {}
+    for with_velocity in (False, True):
+        sim = SceneSim(SCENE, n_envs=1)
+        sim.reset([0])
+        start = sim.home_q()
+        velocity = np.full(7, 0.3) * np.sign(np.arange(7) % 2 - 0.5)
+        for step in range(1, 21):
+            target = start + velocity * dt * step
+            obs = sim.step_joints(target[None], np.full(1, OPEN),
+                                  velocity[None] if with_velocity else None)
+        errors[with_velocity] = np.abs(obs["qpos_arm"][0] - target).max()
+    assert errors[False] > 0.5 * 0.3 * lead.max(), errors
+    assert errors[True] < 0.4 * errors[False], errors
+
+
 def test_joint_limits_hold_for_unreachable_targets():
     sim = SceneSim(SCENE, n_envs=1)
     sim.reset([0])

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use common::{episodes, legible};
 use legible::engine::DrakeArm;
-use legible::legibility::block_reach_score;
+use legible::legibility::{ObserverModel, block_reach_score, failure_cut, legibility};
 
 fn study_file() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/block_reach.toml")
@@ -120,19 +120,55 @@ fn a_quick_study_writes_its_files_and_reuses_them() {
             "success_step",
             "legibility_raw",
             "legibility",
+            "dragan_legibility",
+            "dragan_goals",
+            "dragan_end_step",
+            "scored",
             "settings",
         ] {
             assert!(line.get(field).is_some(), "{arm}: no field {field}");
         }
         for episode in &written {
             assert_eq!(episode.arm, arm);
-            let recomputed = block_reach_score(
-                &episode.ee_path,
-                episode.opposing_goal,
-                episode.success_step,
-                8,
-            );
+            // Eq. 8 until the lift, or for a failure until the authors' cut, against the
+            // block opposing the one approached.
+            let blocks = [episode.goal, episode.opposing_goal];
+            let (approached, last_step) = match episode.success_step {
+                Some(step) => (0, step),
+                None => {
+                    let cut = failure_cut(&episode.ee_path, &blocks, 8).unwrap();
+                    (cut.block, cut.last_step)
+                }
+            };
+            let recomputed =
+                block_reach_score(&episode.ee_path, blocks[1 - approached], Some(last_step), 8);
             assert!((recomputed - episode.legibility_raw).abs() < 1e-12);
+            let scored = episode.scored.as_ref().unwrap();
+            assert_eq!(scored.last_step, last_step);
+            assert_eq!(scored.approached == episode.target, approached == 0);
+            // Dragan's legibility of the reach to its first arrival above the target.
+            let goals = episode.dragan_goals.unwrap();
+            let end = episode.dragan_end_step.unwrap();
+            let distance = |p: &[f64; 3]| {
+                (0..3)
+                    .map(|i| (p[i] - goals.target[i]).powi(2))
+                    .sum::<f64>()
+                    .sqrt()
+            };
+            let first = episode.ee_path.iter().position(|p| distance(p) <= 0.02);
+            assert_eq!(end, first.unwrap_or(episode.ee_path.len() - 1).max(1));
+            let observer = ObserverModel {
+                rationality: 150.0,
+                priors: vec![1.0, 1.0],
+            };
+            let dragan = legibility(
+                &observer,
+                &[goals.target, goals.other],
+                0,
+                &episode.ee_path[..=end],
+                episode.control_dt,
+            );
+            assert!((dragan - episode.dragan_legibility.unwrap()).abs() < 1e-12);
             assert!(episode.legibility.is_some());
             replayable(episode, &drake);
         }
@@ -543,4 +579,40 @@ fn walk(dir: &Path) -> Vec<PathBuf> {
         }
     }
     found
+}
+
+/// With the blocks where the plan expects them (jitter 0), the oracle's executed reach, scored
+/// by Dragan's legibility like every rollout, scores within 2% of its plan's legibility: the
+/// rollout measure and the optimizer's objective are the same functional.
+#[test]
+fn the_oracles_executed_reach_scores_its_plans_dragan_legibility() {
+    let _serial = ONE_AT_A_TIME
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner());
+    let dir = tempfile::tempdir().unwrap();
+    let study = dir.path().join("still.toml");
+    let text = common::study_text().replace("jitter_m = 0.02", "jitter_m = 0.0");
+    assert!(text.contains("jitter_m = 0.0\n"));
+    std::fs::write(&study, text).unwrap();
+    let out = dir.path().join("run");
+    run_quick(&out, &study);
+    for episode in episodes(&out.join("rollouts/oracle.jsonl")) {
+        let short = episode.target.trim_start_matches("block_");
+        let plan: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(out.join(format!("oracle/plan_{short}.json"))).unwrap(),
+        )
+        .unwrap();
+        let planned = plan["legibility"].as_f64().unwrap();
+        let executed = episode.dragan_legibility.unwrap();
+        println!(
+            "seed {} ({short}): executed {executed:.4} to step {}, planned {planned:.4}",
+            episode.seed,
+            episode.dragan_end_step.unwrap()
+        );
+        assert!(
+            (executed - planned).abs() <= 0.02 * planned,
+            "seed {}: executed {executed}, planned {planned}",
+            episode.seed
+        );
+    }
 }

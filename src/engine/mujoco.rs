@@ -125,21 +125,26 @@ impl MujocoSim {
         })
     }
 
-    /// One control step toward joint targets `(N, 7)` (a planned trajectory) with gripper
-    /// commands `(N,)`.
+    /// One control step toward joint targets `(N, 7)` (a planned trajectory) moving at
+    /// `qd_targets` `(N, 7)` rad/s (the servos follow position and velocity; see
+    /// `SceneSim.step_joints`), with gripper commands `(N,)`.
     pub fn step_joints(
         &self,
         q_targets: &[Joints],
+        qd_targets: &[Joints],
         gripper: &[f64],
     ) -> Result<Observation, EngineError> {
         self.check_batch("step_joints", q_targets.len())?;
+        self.check_batch("step_joints", qd_targets.len())?;
         self.check_batch("step_joints", gripper.len())?;
         self.call_observing("step_joints", |py| {
-            Ok(
-                (arrays::matrix(py, q_targets)?, arrays::vector(py, gripper))
-                    .into_pyobject(py)?
-                    .into_any(),
+            Ok((
+                arrays::matrix(py, q_targets)?,
+                arrays::vector(py, gripper),
+                arrays::matrix(py, qd_targets)?,
             )
+                .into_pyobject(py)?
+                .into_any())
         })
     }
 

@@ -11,8 +11,9 @@ use crate::engine::Vec3;
 
 /// The version of the rollout line: part of every key of rollouts (a study's and a sweep's),
 /// so that files written before a field was added are rerun rather than reused. 2: with
-/// `joint_path` and `object_states`.
-pub const ROLLOUT_FORMAT: u32 = 2;
+/// `joint_path` and `object_states`; 3: failures scored to the authors' cut, with `scored`,
+/// and Dragan's legibility of every reach.
+pub const ROLLOUT_FORMAT: u32 = 3;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Episode {
@@ -39,6 +40,22 @@ pub struct Episode {
     pub success: bool,
     /// Control step of the lift, if any.
     pub success_step: Option<usize>,
+    /// Dragan's legibility (the oracle's functional, Eq. 1, with its observer) of the executed
+    /// reach, from the first control step to `dragan_end_step`; `None` where the task has no
+    /// reach to score or the path has fewer than two steps.
+    #[serde(default)]
+    pub dragan_legibility: Option<f64>,
+    /// The observer's goals it is scored with: the pre-grasp points above the target and the
+    /// block opposing it, at this episode's start.
+    #[serde(default)]
+    pub dragan_goals: Option<DraganGoals>,
+    /// The first control step within `score.reach_tolerance_m` of the target's pre-grasp
+    /// point (the last step if never); the reach's duration is this many control steps.
+    #[serde(default)]
+    pub dragan_end_step: Option<usize>,
+    /// What Eq. 8 scored; `None` in rollout files written before failures were cut.
+    #[serde(default)]
+    pub scored: Option<ScoredPath>,
     /// Eq. 8 before normalization.
     pub legibility_raw: f64,
     /// Eq. 8 normalized by the dataset's successful demos of the same target; `None` without a
@@ -46,6 +63,26 @@ pub struct Episode {
     pub legibility: Option<f64>,
     /// The arm's settings (w, α, γ, scheduler steps, or the oracle's), as given.
     pub settings: serde_json::Value,
+}
+
+/// The observer's goals of an episode's Dragan legibility (xyz, m).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct DraganGoals {
+    pub target: Vec3,
+    pub other: Vec3,
+}
+
+/// The part of a block-reach path Eq. 8 scores, and the goal it is scored as approaching.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ScoredPath {
+    /// The block the scored path goes for: the target of a success; for a failure the block
+    /// it came nearest in the second half of its recording (the authors' rule,
+    /// `legibility::failure_cut`). Its opposing block is the score's g⁻ and its demos
+    /// normalize it.
+    pub approached: String,
+    /// The last control step Eq. 8 samples: the lift of a success, the sample before the
+    /// closest approach of a failure.
+    pub last_step: usize,
 }
 
 /// A rollouts file that cannot be written or read back.

@@ -9,5 +9,7 @@ pub mod policy_rollout;
 pub mod recording;
 pub mod schedule;
 
-pub use episode::{Episode, EpisodeFileError, read_episodes, write_episodes};
+pub use episode::{
+    DraganGoals, Episode, EpisodeFileError, ScoredPath, read_episodes, write_episodes,
+};
 pub use recording::{JointState, Recording, Trajectory};

@@ -21,4 +21,6 @@ pub use observer::{
     DEFAULT_RATIONALITY, ObserverError, ObserverModel, cost_to_go, goal_probabilities,
     goal_probability_series,
 };
-pub use scores::{ScoreNormalization, block_reach_score, selective_interaction_score};
+pub use scores::{
+    FailureCut, ScoreNormalization, block_reach_score, failure_cut, selective_interaction_score,
+};

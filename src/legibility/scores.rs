@@ -40,6 +40,49 @@ pub fn block_reach_score(
         .sum()
 }
 
+/// Where the authors' evaluation (`evaluate_legibility.py`, branch RAL) cuts a failed
+/// block-reach rollout before scoring it with Eq. 8: at its closest approach to a block.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FailureCut {
+    /// The block the path came nearest, index into `blocks`: the score treats it as the goal
+    /// the rollout went for, and measures distance from the block opposing it.
+    pub block: usize,
+    /// The last control step Eq. 8 samples: the sample before the closest approach.
+    pub last_step: usize,
+}
+
+/// The authors' cut of a failed rollout. With Eq. 8's samples at control steps k·τ_a,
+/// k = 1 … K (as [`block_reach_score`] takes them, to the last recorded step), the xy distance
+/// from each sample of the second half (k > ⌊K/2⌋) to each block of `blocks`; the block with
+/// the smallest such distance (ties: the first) is the one approached, and the path is cut
+/// before that sample, as the authors' `trajectory[:index]` leaves the closest point out:
+/// `last_step` = (k_closest − 1)·τ_a. `None` for a path without a sample.
+///
+/// # Panics
+/// If `action_steps` is 0.
+pub fn failure_cut(
+    ee_path: &[[f64; 3]],
+    blocks: &[[f64; 3]],
+    action_steps: usize,
+) -> Option<FailureCut> {
+    assert!(action_steps > 0, "τ_a must be at least one control step");
+    let samples = ee_path.len().checked_sub(1)? / action_steps;
+    let mut closest: Option<(f64, usize, usize)> = None;
+    for (block, centre) in blocks.iter().enumerate() {
+        for k in samples / 2 + 1..=samples {
+            let position = ee_path[k * action_steps];
+            let distance = (centre[0] - position[0]).hypot(centre[1] - position[1]);
+            if closest.is_none_or(|(nearest, _, _)| distance < nearest) {
+                closest = Some((distance, block, k));
+            }
+        }
+    }
+    closest.map(|(_, block, k)| FailureCut {
+        block,
+        last_step: (k - 1) * action_steps,
+    })
+}
+
 /// Normalization of Eq. 8 scores, fitted on the raw scores of the successful demos with one
 /// target (the paper: "normalized based on the minimum and maximum values in the training
 /// dataset").
@@ -131,6 +174,59 @@ mod tests {
         // Lift before the first sample, or an empty path: nothing to score.
         assert_eq!(block_reach_score(&reach_path(), opposing, Some(1), 2), 0.0);
         assert_eq!(block_reach_score(&[], opposing, None, 2), 0.0);
+    }
+
+    #[test]
+    fn a_failure_is_cut_before_its_closest_approach_in_the_second_half() {
+        // τ_a = 1: samples at steps 1 … 7, the second half k = 4 … 7 (K = 7, ⌊K/2⌋ = 3).
+        // Step 2 passes over block 1 exactly, but lies in the first half and does not count.
+        let path: Vec<[f64; 3]> = vec![
+            [0.0, 0.0, 0.3],
+            [0.5, 0.0, 0.3],
+            [1.0, 1.0, 0.3],
+            [0.5, 0.0, 0.3],
+            [0.9, 0.0, 0.3],
+            [1.0, 0.1, 0.3],
+            [1.0, 0.05, 0.9],
+            [1.0, 0.2, 0.3],
+        ];
+        let blocks = [[1.0, 0.0, 0.0], [1.0, 1.0, 0.0]];
+        // Nearest in the second half: block 0 at step 6 (0.05 in xy; z ignored): cut after 5.
+        assert_eq!(
+            failure_cut(&path, &blocks, 1),
+            Some(FailureCut {
+                block: 0,
+                last_step: 5
+            })
+        );
+        // With block 0 gone, block 1's closest second-half sample is step 7 (0.8 away).
+        assert_eq!(
+            failure_cut(&path, &blocks[1..], 1),
+            Some(FailureCut {
+                block: 0,
+                last_step: 6
+            })
+        );
+        // τ_a = 2: samples at 2, 4, 6 (K = 3), second half k = 2, 3 (steps 4, 6); nearest
+        // block 0 at step 6 (k = 3): the score samples k = 1, 2, up to step 4.
+        assert_eq!(
+            failure_cut(&path, &blocks, 2),
+            Some(FailureCut {
+                block: 0,
+                last_step: 4
+            })
+        );
+        // One sample (K = 1): it is the second half, and the cut leaves nothing to score.
+        assert_eq!(
+            failure_cut(&path[..3], &blocks, 2),
+            Some(FailureCut {
+                block: 1,
+                last_step: 0
+            })
+        );
+        assert_eq!(block_reach_score(&path[..3], blocks[0], Some(0), 2), 0.0);
+        assert_eq!(failure_cut(&path[..2], &blocks, 2), None);
+        assert_eq!(failure_cut(&[], &blocks, 2), None);
     }
 
     #[test]

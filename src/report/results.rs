@@ -4,10 +4,18 @@
 //! Legibility statistics are over each arm's normalized Eq. 8 scores (`Episode::legibility`),
 //! one per episode; episodes without one (no dataset to normalize by) are left out of them.
 //! **Failed rollouts count**: as in the paper, which scores all 50 seeds, a rollout that never
-//! lifted its target keeps its Eq. 8 score, computed over its whole recorded path (see
-//! `legibility::block_reach_score`); it also counts as a failure in the success rate.
+//! lifted its target keeps an Eq. 8 score, computed as the authors' evaluation computes it: up
+//! to its closest approach to a block in the second half of its recording, as a reach for that
+//! block (`legibility::failure_cut`); it also counts as a failure in the success rate. Beside
+//! the mean over all episodes, `legibility_success_mean` is the mean over the successful ones
+//! alone, so that no arm looks legible by failing.
 //!
-//! Welch's two-sided t-tests compare the reference arm, Legibility Diffuser
+//! Dragan's legibility of every block-reach rollout (`Episode::dragan_legibility`, the
+//! oracle's functional with its observer) is summarized beside it, `dragan_legibility_mean`
+//! and `_std`, over every episode that has one, failures included (it needs no lift).
+//!
+//! Welch's two-sided t-tests, on each measure (`measure`: `eq8`, `dragan`), compare the
+//! reference arm, Legibility Diffuser
 //! ([`super::LEGIBILITY_DIFFUSER`]), with every other arm; without it the oracle
 //! ([`super::ORACLE`]) is the reference; without either there are no tests. A pair whose test
 //! is undefined (fewer than 2 scores on a side, or both constant) is left out.
@@ -51,6 +59,13 @@ pub struct ArmResult {
     pub legibility_ci95: Option<[f64; 2]>,
     /// Fraction of successful episodes; `None` for no episodes.
     pub success_rate: Option<f64>,
+    /// Mean and sample standard deviation of the normalized Eq. 8 scores of the successful
+    /// episodes alone; `None` as above.
+    pub legibility_success_mean: Option<f64>,
+    pub legibility_success_std: Option<f64>,
+    /// Mean and sample standard deviation of Dragan's legibility of the executed reaches.
+    pub dragan_legibility_mean: Option<f64>,
+    pub dragan_legibility_std: Option<f64>,
 }
 
 impl ArmResult {
@@ -63,19 +78,32 @@ impl ArmResult {
         rng: &mut impl Rng,
     ) -> Self {
         let outcomes: Vec<bool> = episodes.iter().map(|episode| episode.success).collect();
+        let successful: Vec<Episode> = episodes
+            .iter()
+            .filter(|episode| episode.success)
+            .cloned()
+            .collect();
+        let success_scores = normalized_scores(&successful);
+        let dragan = dragan_scores(episodes);
         ArmResult {
             n: episodes.len(),
             legibility_mean: mean(scores),
             legibility_std: sample_std(scores),
             legibility_ci95: bootstrap_mean_ci95(scores, bootstrap_resamples, rng),
             success_rate: success_rate(&outcomes),
+            legibility_success_mean: mean(&success_scores),
+            legibility_success_std: sample_std(&success_scores),
+            dragan_legibility_mean: mean(&dragan),
+            dragan_legibility_std: sample_std(&dragan),
         }
     }
 }
 
-/// Welch's two-sided test of mean legibility(a) = mean legibility(b).
+/// Welch's two-sided test of mean legibility(a) = mean legibility(b) on one measure.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TTestRow {
+    /// [`EQ8`] or [`DRAGAN`].
+    pub measure: String,
     pub a: String,
     pub b: String,
     pub t: f64,
@@ -98,6 +126,12 @@ pub fn compute_results(
         .iter()
         .map(|(arm, episodes)| (arm.as_str(), normalized_scores(episodes)))
         .collect();
+    let dragan: BTreeMap<&str, Vec<f64>> = arms
+        .iter()
+        .map(|(arm, episodes)| (arm.as_str(), dragan_scores(episodes)))
+        .collect();
+    let mut ttests = reference_ttests(EQ8, &scores);
+    ttests.extend(reference_ttests(DRAGAN, &dragan));
     let arm_results = arms
         .iter()
         .map(|(arm, episodes)| {
@@ -108,7 +142,7 @@ pub fn compute_results(
     Results {
         arms: arm_results,
         normalization: normalization.clone(),
-        ttests: reference_ttests(&scores),
+        ttests,
         seconds_per_stage,
     }
 }
@@ -137,8 +171,22 @@ pub fn normalized_scores(episodes: &[Episode]) -> Vec<f64> {
         .collect()
 }
 
-/// Welch's test of the reference arm against every other arm, in name order.
-fn reference_ttests(scores: &BTreeMap<&str, Vec<f64>>) -> Vec<TTestRow> {
+/// Dragan's legibility of the episodes that have one, in episode order.
+pub fn dragan_scores(episodes: &[Episode]) -> Vec<f64> {
+    episodes
+        .iter()
+        .filter_map(|episode| episode.dragan_legibility)
+        .collect()
+}
+
+/// The `measure` of a t-test on the normalized Eq. 8 scores.
+pub const EQ8: &str = "eq8";
+/// The `measure` of a t-test on Dragan's legibility.
+pub const DRAGAN: &str = "dragan";
+
+/// Welch's test on `measure` of the reference arm against every other arm, in name order;
+/// arms without scores are left out.
+fn reference_ttests(measure: &str, scores: &BTreeMap<&str, Vec<f64>>) -> Vec<TTestRow> {
     let Some(reference) = reference_arm(scores.keys().copied()) else {
         return Vec::new();
     };
@@ -148,6 +196,7 @@ fn reference_ttests(scores: &BTreeMap<&str, Vec<f64>>) -> Vec<TTestRow> {
         .filter_map(|(arm, values)| {
             let test = welch_t_test(&scores[reference], values)?;
             Some(TTestRow {
+                measure: measure.to_string(),
                 a: reference.to_string(),
                 b: arm.to_string(),
                 t: test.t,

@@ -31,10 +31,16 @@ pub fn write_tables(out_dir: &Path, results: &Results) -> Result<Vec<PathBuf>, W
 /// against the reference arm.
 fn legibility_table(results: &Results) -> Table {
     let reference = results.ttests.first().map(|test| test.a.as_str());
+    let test_of = |arm: &str, measure: &str| {
+        results
+            .ttests
+            .iter()
+            .find(|test| test.b == arm && test.measure == measure)
+    };
     let p_header = reference.map_or("Welch p".to_string(), |arm| format!("Welch p vs {arm}"));
     let rows = rows(results)
         .map(|(arm, ours, paper)| {
-            let p = match results.ttests.iter().find(|test| test.b == arm) {
+            let p = |measure: &str| match test_of(arm, measure) {
                 Some(test) => Cell::PValue(test.p),
                 None if Some(arm) == reference => Cell::Text("(reference)".into()),
                 None => Cell::Missing,
@@ -50,15 +56,26 @@ fn legibility_table(results: &Results) -> Table {
                     Cell::MeanStd(mean, ours.legibility_std)
                 }),
                 ours.legibility_ci95.map_or(Cell::Missing, Cell::Interval),
+                ours.legibility_success_mean.map_or(Cell::Missing, |mean| {
+                    Cell::MeanStd(mean, ours.legibility_success_std)
+                }),
                 Cell::Text(ours.n.to_string()),
-                p,
+                p(super::results::EQ8),
+                ours.dragan_legibility_mean.map_or(Cell::Missing, |mean| {
+                    Cell::MeanStd(mean, ours.dragan_legibility_std)
+                }),
+                p(super::results::DRAGAN),
             ]
         })
         .collect();
     Table {
         caption: "Table I, block reach (sim): legibility, the normalized Eq. 8 score, mean ± \
-                  sample std over seeds (failed rollouts keep their score). Paper: Bronars, \
-                  Cheng, Xu, Legibility Diffuser, Table I."
+                  sample std over seeds; a failed rollout is scored up to its closest approach \
+                  to a block, as the authors' evaluation scores it, and the successful \
+                  rollouts' mean stands beside. Dragan: the oracle's functional (Dragan & \
+                  Srinivasa 2013, with the oracle's observer) of each executed reach, up to \
+                  its arrival above the target. Paper: Bronars, Cheng, Xu, Legibility \
+                  Diffuser, Table I."
             .into(),
         label: "tab:legibility",
         header: [
@@ -67,8 +84,11 @@ fn legibility_table(results: &Results) -> Table {
             "paper",
             "ours",
             "ours, 95% bootstrap CI",
+            "ours, successes only",
             "n",
             &p_header,
+            "Dragan legibility, ours",
+            &format!("{p_header} (Dragan)"),
         ]
         .map(String::from)
         .to_vec(),

@@ -139,6 +139,10 @@ mod tests {
                 legibility_std: Some(0.1),
                 legibility_ci95: Some([legibility - 0.05, legibility + 0.05]),
                 success_rate: Some(success),
+                legibility_success_mean: Some(legibility),
+                legibility_success_std: Some(0.1),
+                dragan_legibility_mean: None,
+                dragan_legibility_std: None,
             },
             success_ci95: Some([success - 0.1, success.min(1.0)]),
         }

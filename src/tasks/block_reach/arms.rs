@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use indicatif::ProgressBar;
 
-use super::episode::{EpisodeContext, episode};
+use super::episode::{DraganObserver, EpisodeContext, episode};
 use super::open_loop::{Reach, episodes, execute_reach};
 use super::plan::write_plan;
 use super::script::grasp_and_lift;
@@ -71,7 +71,6 @@ pub fn policy_rollouts(
     let settings = policy.settings();
     let mut all = Vec::new();
     for (spec, recording) in specs.iter().zip(recordings) {
-        let normalization = normalization.get(blocks.name(spec.target));
         all.extend(episodes(
             policy.name(),
             vec![recording],
@@ -79,7 +78,7 @@ pub fn policy_rollouts(
             spec.target,
             &[spec.seed],
             study,
-            normalization,
+            Some(normalization),
             &settings,
         ));
     }
@@ -110,6 +109,7 @@ pub fn dataset_episodes(
             control_dt: study.scene.control_dt(),
             criteria: &criteria,
             action_steps: study.score.action_steps,
+            observer: DraganObserver::of(study),
             normalization: None,
             settings: serde_json::Value::Null,
         };
@@ -132,7 +132,11 @@ pub fn dataset_episodes(
         normalization.insert(name.to_string(), fitted);
     }
     for episode in &mut scored {
-        episode.legibility = Some(normalization[&episode.target].normalize(episode.legibility_raw));
+        let approached = episode
+            .scored
+            .as_ref()
+            .map_or(&episode.target, |s| &s.approached);
+        episode.legibility = Some(normalization[approached].normalize(episode.legibility_raw));
     }
     Ok((scored, normalization))
 }
@@ -183,7 +187,7 @@ pub fn oracle_rollouts(
             study,
             blocks,
             crate::arms::ORACLE,
-            Reach::Joints(&joint_path[1..]),
+            Reach::Joints(&joint_path),
             target,
             normalization,
             &settings,
@@ -263,7 +267,7 @@ fn run_open_loop(
         target,
         &seeds,
         study,
-        normalization.get(blocks.name(target)),
+        Some(normalization),
         settings,
     ))
 }

@@ -3,6 +3,8 @@
 //! the same descend–close–lift as every demo at the block's actual position, each recorded and
 //! scored as an [`Episode`] like any policy rollout.
 
+use std::collections::BTreeMap;
+
 use super::script::{GRIPPER_OPEN, grasp_and_lift};
 use super::{Blocks, Criteria, Target, positions};
 use crate::engine::{Action, EngineError, Joints, MujocoSim};
@@ -10,14 +12,15 @@ use crate::eval::Recording;
 use crate::legibility::ScoreNormalization;
 use crate::settings::Study;
 
-use super::episode::{EpisodeContext, episode};
+use super::episode::{DraganObserver, EpisodeContext, episode};
 use crate::eval::Episode;
 
 /// The reach before the grasp.
 #[derive(Debug, Clone, Copy)]
 pub enum Reach<'a> {
-    /// Joint targets, one per control step after the start (the oracle's plan without its
-    /// first waypoint, the home pose the environments reset to).
+    /// A joint path one control step per waypoint, from the start (the oracle's plan, whose
+    /// first waypoint is the home pose the environments reset to): control step s aims at
+    /// waypoint s + 1 and its velocity.
     Joints(&'a [Joints]),
     /// End-effector targets and gripper commands, one per control step (a demo's transit).
     Actions(&'a [Action]),
@@ -39,15 +42,18 @@ pub fn execute_reach(
     let mut recordings: Vec<Recording> = (0..n)
         .map(|_| Recording::empty(blocks.name(target)))
         .collect();
+    let dt = study.scene.control_dt();
     let steps = match reach {
-        Reach::Joints(path) => path.len(),
+        Reach::Joints(path) => path.len().saturating_sub(1),
         Reach::Actions(actions) => actions.len(),
     };
     for step in 0..steps {
         let before = observation.clone();
         let actions: Vec<Action> = match reach {
             Reach::Joints(path) => {
-                observation = sim.step_joints(&vec![path[step]; n], &vec![GRIPPER_OPEN; n])?;
+                let (target, velocity) = waypoint(path, step + 1, dt);
+                observation =
+                    sim.step_joints(&vec![target; n], &vec![velocity; n], &vec![GRIPPER_OPEN; n])?;
                 // The recorded action: where the end effector was sent, read off after the step.
                 observation
                     .ee_position
@@ -68,7 +74,6 @@ pub fn execute_reach(
             recording.push(&before, env, actions[env]);
         }
     }
-    let dt = study.scene.control_dt();
     let scripts: Vec<Vec<Action>> = (0..n)
         .map(|env| {
             let block = positions(&observation.objects[env])[target.index()];
@@ -87,6 +92,19 @@ pub fn execute_reach(
     Ok(recordings)
 }
 
+/// Waypoint `index` of a joint path one control step `dt` apart, and the path's velocity there:
+/// the central difference, zero at the last waypoint (the reach ends at rest).
+fn waypoint(path: &[Joints], index: usize, dt: f64) -> (Joints, Joints) {
+    let velocity = match path.get(index + 1) {
+        Some(next) => {
+            let previous = path[index - 1];
+            std::array::from_fn(|joint| (next[joint] - previous[joint]) / (2.0 * dt))
+        }
+        None => [0.0; 7],
+    };
+    (path[index], velocity)
+}
+
 /// Recordings judged and scored as episodes of `arm`, one per seed.
 #[allow(clippy::too_many_arguments)]
 pub fn episodes(
@@ -96,7 +114,7 @@ pub fn episodes(
     target: Target,
     seeds: &[u64],
     study: &Study,
-    normalization: Option<&ScoreNormalization>,
+    normalization: Option<&BTreeMap<String, ScoreNormalization>>,
     settings: &serde_json::Value,
 ) -> Vec<Episode> {
     let criteria = Criteria::of(study);
@@ -115,6 +133,7 @@ pub fn episodes(
                     control_dt: study.scene.control_dt(),
                     criteria: &criteria,
                     action_steps: study.score.action_steps,
+                    observer: DraganObserver::of(study),
                     normalization,
                     settings: settings.clone(),
                 },

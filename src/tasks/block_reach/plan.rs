@@ -110,7 +110,7 @@ pub fn plan_study(
     )?;
     let recordings = execute_reach(
         &sim,
-        Reach::Joints(&plan.outcome.joint_path[1..]),
+        Reach::Joints(&plan.outcome.joint_path),
         blocks,
         target,
         &[0],
