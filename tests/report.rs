@@ -288,9 +288,12 @@ fn results_json_has_exactly_the_documented_fields() {
     assert_eq!(
         keys(arm),
         [
+            "dragan_legibility_mean",
+            "dragan_legibility_std",
             "legibility_ci95",
             "legibility_mean",
             "legibility_std",
+            "legibility_success_mean",
             "n",
             "success_rate"
         ]
@@ -298,7 +301,10 @@ fn results_json_has_exactly_the_documented_fields() {
     assert_eq!(arm["legibility_ci95"].as_array().unwrap().len(), 2);
     assert_eq!(arm["n"], 6);
     assert_eq!(keys(&json["normalization"]["block_left"]), ["max", "min"]);
-    assert_eq!(keys(&json["ttests"][0]), ["a", "b", "df", "p", "t"]);
+    assert_eq!(
+        keys(&json["ttests"][0]),
+        ["a", "b", "df", "measure", "p", "t"]
+    );
     assert_eq!(json["seconds_per_stage"]["demos"], 12.5);
     // An arm of one failed, unscored episode: statistics are null, not missing.
     let mut arms = arms();

@@ -8,7 +8,8 @@
 //!   2013, `legibility::goal_probability_series`), per arm: mean and 25–75% range over the
 //!   episodes, against the fraction t / T of each path up to the lift.
 //! - `learned_vs_optimized`: per learned arm ([`super::is_learned`]), a histogram of each
-//!   rollout's discrete Fréchet distance to the oracle's plan for the same target.
+//!   rollout's discrete Fréchet distance to the oracle's plan for the same target, titled
+//!   with the arm's mean Dragan legibility beside the oracle's.
 //!
 //! "Up to the lift" is `ee_path[0..=success_step]`, or the whole path of a failed episode. The
 //! observer's goals are the pre-grasp poses above the g* and g⁻ blocks where the episode found
@@ -355,8 +356,25 @@ fn distance_view(inputs: &FigureInputs<'_>) -> HistogramView {
                 return None;
             }
             let median = Data::new(values.clone()).median();
+            let dragan = |arm: &str| {
+                inputs
+                    .results
+                    .arms
+                    .get(arm)
+                    .and_then(|result| result.dragan_legibility_mean)
+            };
+            let legibility = match (dragan(arm), dragan(super::ORACLE)) {
+                (Some(ours), Some(oracle)) => {
+                    format!("; Dragan legibility {ours:.2} (oracle {oracle:.2})")
+                }
+                (Some(ours), None) => format!("; Dragan legibility {ours:.2}"),
+                _ => String::new(),
+            };
             Some(HistogramPanel {
-                title: format!("{arm}: {} rollouts, median {median:.1} cm", values.len()),
+                title: format!(
+                    "{arm}: {} rollouts, median {median:.1} cm{legibility}",
+                    values.len()
+                ),
                 colour: arm_colour(arm),
                 values,
             })

@@ -59,10 +59,8 @@ pub struct ArmResult {
     pub legibility_ci95: Option<[f64; 2]>,
     /// Fraction of successful episodes; `None` for no episodes.
     pub success_rate: Option<f64>,
-    /// Mean and sample standard deviation of the normalized Eq. 8 scores of the successful
-    /// episodes alone; `None` as above.
+    /// Mean of the normalized Eq. 8 scores of the successful episodes alone; `None` without.
     pub legibility_success_mean: Option<f64>,
-    pub legibility_success_std: Option<f64>,
     /// Mean and sample standard deviation of Dragan's legibility of the executed reaches.
     pub dragan_legibility_mean: Option<f64>,
     pub dragan_legibility_std: Option<f64>,
@@ -92,7 +90,6 @@ impl ArmResult {
             legibility_ci95: bootstrap_mean_ci95(scores, bootstrap_resamples, rng),
             success_rate: success_rate(&outcomes),
             legibility_success_mean: mean(&success_scores),
-            legibility_success_std: sample_std(&success_scores),
             dragan_legibility_mean: mean(&dragan),
             dragan_legibility_std: sample_std(&dragan),
         }

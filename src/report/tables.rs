@@ -56,9 +56,8 @@ fn legibility_table(results: &Results) -> Table {
                     Cell::MeanStd(mean, ours.legibility_std)
                 }),
                 ours.legibility_ci95.map_or(Cell::Missing, Cell::Interval),
-                ours.legibility_success_mean.map_or(Cell::Missing, |mean| {
-                    Cell::MeanStd(mean, ours.legibility_success_std)
-                }),
+                ours.legibility_success_mean
+                    .map_or(Cell::Missing, |mean| Cell::MeanStd(mean, None)),
                 Cell::Text(ours.n.to_string()),
                 p(super::results::EQ8),
                 ours.dragan_legibility_mean.map_or(Cell::Missing, |mean| {

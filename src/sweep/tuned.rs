@@ -140,7 +140,6 @@ mod tests {
                 legibility_ci95: Some([legibility - 0.05, legibility + 0.05]),
                 success_rate: Some(success),
                 legibility_success_mean: Some(legibility),
-                legibility_success_std: Some(0.1),
                 dragan_legibility_mean: None,
                 dragan_legibility_std: None,
             },
