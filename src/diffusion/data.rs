@@ -208,4 +208,13 @@ mod tests {
             ]
         );
     }
+
+    #[test]
+    fn the_null_token_the_sampler_feeds_is_the_zeroed_goal_training_saw() {
+        let observations = Tensor::from_slice(&[0.1, -0.2, 0.3, 0.4, 0.5, -0.6]).reshape([1, 2, 3]);
+        let zeros = Tensor::zeros([1, 3], (Kind::Double, Device::Cpu));
+        let null = global_condition(&observations, None);
+        assert_eq!(null.size(), [1, 12]);
+        assert!(null.equal(&global_condition(&observations, Some(&zeros))));
+    }
 }

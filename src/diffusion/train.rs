@@ -3,7 +3,7 @@
 //!
 //! ```text
 //! window (s_{i..i+τ_s}, a_{i..i+τ_p}, g) ~ uniform,  k ~ U{0..K−1},  ε ~ N(0, I)
-//! g ← ∅ (zeros) with probability p_uncond
+//! g ← ∅ (zeros) with probability p_uncond (per sample, or per batch: `null_token_per`)
 //! loss = ‖ε − ε_θ(√ᾱ_k a + √(1 − ᾱ_k) ε, k, [s, g…g])‖² (mean)
 //! ```
 //!
@@ -39,7 +39,7 @@ use super::schedule::NoiseSchedule;
 use super::unet::UnetConfig;
 use crate::engine::ACTION_DIM;
 use crate::engine::{Dataset, Demonstration};
-use crate::settings::{Study, TrainingSettings};
+use crate::settings::{NullTokenPer, Study, TrainingSettings};
 
 /// How to run the stage.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -180,12 +180,7 @@ impl<'a> Session<'a> {
     pub(crate) fn advance(&mut self) -> [f64; 4] {
         let (settings, state) = (self.settings, &mut self.state);
         let started = Instant::now();
-        let batch = draw_batch(
-            &mut state.rng,
-            &self.training,
-            settings,
-            Some(settings.p_uncond),
-        );
+        let batch = draw_batch(&mut state.rng, &self.training, settings);
         let drawn = Instant::now();
         let loss = batch_loss(&state.model, &self.schedule, &batch);
         loss.backward();
@@ -574,15 +569,10 @@ fn state_tensors(
     tensors
 }
 
-/// B windows drawn uniformly with replacement, their diffusion steps and noise, and (with
-/// `p_uncond`) each goal replaced by the null token with that probability. Draw order: window
-/// indices, steps, masks, noise.
-fn draw_batch(
-    rng: &mut ChaCha8Rng,
-    windows: &Windows,
-    settings: &TrainingSettings,
-    p_uncond: Option<f64>,
-) -> Batch {
+/// B windows drawn uniformly with replacement, their diffusion steps and noise, and each
+/// goal, or the whole batch's (`null_token_per`), replaced by the null token with probability
+/// `p_uncond`. Draw order: window indices, steps, masks (B draws, or one per batch), noise.
+fn draw_batch(rng: &mut ChaCha8Rng, windows: &Windows, settings: &TrainingSettings) -> Batch {
     let size = settings.batch_size;
     let indices: Vec<i64> = (0..size)
         .map(|_| rng.random_range(0..windows.len()) as i64)
@@ -593,12 +583,18 @@ fn draw_batch(
     let device = windows.goals.device();
     let index = Tensor::from_slice(&indices).to_device(device);
     let mut goals = windows.goals.index_select(0, &index);
-    if let Some(p) = p_uncond {
-        let keep: Vec<f32> = (0..size)
-            .map(|_| if rng.random::<f64>() < p { 0.0 } else { 1.0 })
-            .collect();
-        goals *= Tensor::from_slice(&keep).to_device(device).unsqueeze(1);
-    }
+    let mut keep = |_: usize| {
+        if rng.random::<f64>() < settings.p_uncond {
+            0.0
+        } else {
+            1.0
+        }
+    };
+    let keep: Vec<f32> = match settings.null_token_per {
+        NullTokenPer::Sample => (0..size).map(&mut keep).collect(),
+        NullTokenPer::Batch => vec![keep(0); size],
+    };
+    goals *= Tensor::from_slice(&keep).to_device(device).unsqueeze(1);
     let actions = windows.actions.index_select(0, &index);
     let noise = gaussian(rng, &actions.size(), actions.kind(), device);
     Batch {
@@ -658,4 +654,74 @@ fn file_sha256(path: &Path) -> Result<String, DiffusionError> {
         path: path.to_path_buf(),
         message: format!("cannot read: {source}"),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+    use tch::{Device, Kind};
+
+    /// The rows of a batch whose goal was replaced by the null token, over `batches` batches.
+    fn dropped_rows(per: NullTokenPer, batches: usize) -> Vec<Vec<bool>> {
+        let demo = |end: f64| Demonstration {
+            target: "cube".into(),
+            mode: None,
+            ee_position: (0..6).map(|t| [end * t as f64, 1.0, 0.0]).collect(),
+            gripper_opening: vec![0.04; 6],
+            objects: vec![vec![0.5, 0.5, 0.5]; 6],
+            actions: (0..6).map(|t| [t as f64, 0.0, 0.0, -1.0]).collect(),
+        };
+        let demos = [demo(1.0), demo(2.0)];
+        let demos: Vec<&Demonstration> = demos.iter().collect();
+        let normalizer = fit_normalizer(&demos).unwrap();
+        let shape = WindowShape {
+            horizon: 4,
+            observation_steps: 2,
+            action_steps: 2,
+        };
+        let windows = Windows::build(&demos, shape, &normalizer, Kind::Double, Device::Cpu);
+        let settings = TrainingSettings {
+            batch_size: 32,
+            p_uncond: 0.5,
+            null_token_per: per,
+            ..TrainingSettings::default()
+        };
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        (0..batches)
+            .map(|_| {
+                let goals = draw_batch(&mut rng, &windows, &settings).goals;
+                // The demos' goals end at ee x = 5 and 10, normalized to −1 and 1: a dropped
+                // row is all zeros, a kept one is not.
+                (0..settings.batch_size as i64)
+                    .map(|row| goals.get(row).abs().sum(Kind::Double).double_value(&[]) == 0.0)
+                    .collect()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_null_token_drops_a_goal_per_sample_or_a_whole_batch() {
+        let per_batch = dropped_rows(NullTokenPer::Batch, 40);
+        assert!(
+            per_batch
+                .iter()
+                .all(|rows| rows.iter().all(|&d| d == rows[0]))
+        );
+        let whole = per_batch.iter().filter(|rows| rows[0]).count();
+        // Binomial(40, 0.5): 20 ± 3.2; 8..=32 is 3.8 std.
+        assert!((8..=32).contains(&whole), "{whole} of 40 batches dropped");
+        let per_sample = dropped_rows(NullTokenPer::Sample, 40);
+        let mixed = per_sample
+            .iter()
+            .filter(|rows| rows.iter().any(|&d| d) && rows.iter().any(|&d| !d))
+            .count();
+        assert_eq!(mixed, 40, "every batch of 32 mixes kept and dropped goals");
+        let dropped = per_sample.iter().flatten().filter(|&&d| d).count();
+        // Binomial(1280, 0.5): 640 ± 17.9.
+        assert!(
+            (570..=710).contains(&dropped),
+            "{dropped} of 1280 goals dropped"
+        );
+    }
 }

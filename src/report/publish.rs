@@ -2,7 +2,7 @@
 //! tables to `paper/tables/`, the 3-D replay of each arm's first seed written beside the
 //! figures (`figures/replay.html`, about 3.5 MB, so only here and not in every report), and
 //! `paper/README.md` regenerated: the setup, our tables beside the paper's, the figures, and
-//! every difference from the paper said plainly.
+//! every difference from the paper said plainly, followed by `paper/experiments.md`.
 
 use std::path::{Path, PathBuf};
 
@@ -22,6 +22,9 @@ pub enum PublishError {
 /// The replay page beside the figures, and a frame of it.
 pub const REPLAY_PAGE: &str = "replay.html";
 pub const REPLAY_FRAME: &str = "replay.png";
+/// `paper/experiments.md`: hand-written experiments, copied into `paper/README.md` after the
+/// differences from the paper.
+pub const EXPERIMENTS: &str = "experiments.md";
 
 /// Copies figures and tables of `run_dir` into `repository`, writes the replay page and
 /// `paper/README.md`.
@@ -79,6 +82,10 @@ pub fn publish(
             .unwrap_or_default()
     };
     let readme = repository.join("paper").join("README.md");
+    // The experiments behind the differences, written by hand with the runs that made them.
+    let experiments = std::fs::read_to_string(repository.join("paper").join(EXPERIMENTS))
+        .map(|text| format!("{}\n\n", text.trim_end()))
+        .unwrap_or_default();
     write_atomic(
         &readme,
         paper_readme(
@@ -86,6 +93,7 @@ pub fn publish(
             results,
             &read("table1_legibility.md"),
             &read("table2_success.md"),
+            &experiments,
         )
         .as_bytes(),
     )?;
@@ -105,6 +113,10 @@ fn learned_differences(study: &Study, results: &Results) -> String {
         0 => format!("DDPM over all {} steps", training.diffusion_steps),
         steps => format!("DDIM with {steps} steps"),
     };
+    let trained = match results.seconds_per_stage.get("train") {
+        Some(seconds) => format!("trained here in {:.0} minutes", seconds / 60.0),
+        None => "its training time is not in this run".into(),
+    };
     let success = |arm: &str| results.arms.get(arm).and_then(|a| a.success_rate);
     let drop = match (
         success(super::DIFFUSION_POLICY),
@@ -112,10 +124,10 @@ fn learned_differences(study: &Study, results: &Results) -> String {
     ) {
         (Some(dp), Some(ld)) if dp - ld > 0.05 => format!(
             "\n- **Guidance costs success here.** At the paper's setting Legibility Diffuser \
-             succeeds in {:.0}% of the seeds against Diffusion Policy's {:.0}%: the guided \
-             chunks swing wide of the other block (the rollouts figure) and end in states the \
-             demos never visit, where the small network fails to grasp or lift. \
-             `ablations.md` has the setting that keeps success within the margin.",
+             succeeds in {:.0}% of the seeds against Diffusion Policy's {:.0}%. The experiments \
+             below found the same loss with the narrow network `[32, 64, 128]` and none with \
+             `[64, 128, 256]`; `ablations.md` has the setting that keeps success within the \
+             margin.",
             100.0 * ld,
             100.0 * dp
         ),
@@ -123,7 +135,7 @@ fn learned_differences(study: &Study, results: &Results) -> String {
     };
     format!(
         "- **A smaller network, trained shorter.** The paper's ConditionalUnet1D has widths \
-         [256, 512, 1024]; ours has {:?} (a CPU trains it in about a quarter of an hour), \
+         [256, 512, 1024]; ours has {:?} ({trained}), \
          batch {}, {} steps at a peak learning rate of {:e}. Sampling: {sampler}; guidance \
          w = {}, α = {}, γ = {} (the paper's sim setting, Table III).",
         training.down_dims,
@@ -136,7 +148,13 @@ fn learned_differences(study: &Study, results: &Results) -> String {
     ) + &drop
 }
 
-fn paper_readme(study: &Study, results: &Results, table1: &str, table2: &str) -> String {
+fn paper_readme(
+    study: &Study,
+    results: &Results,
+    table1: &str,
+    table2: &str,
+    experiments: &str,
+) -> String {
     let stages: String = results
         .seconds_per_stage
         .iter()
@@ -213,7 +231,7 @@ makes one for any arm and seeds). A frame of it:
 {learned}
 - **CPU only.** Everything ran on a 2-core machine without a GPU.
 
-## Ablations
+{experiments}## Ablations
 
 The sweep over w × α × γ (the paper's Fig. 5–8 and Table III) is in
 [ablations.md](ablations.md) (`legible sweep`, merged by `legible report`).

@@ -24,14 +24,14 @@ use std::path::{Path, PathBuf};
 
 pub use dataset::DatasetKeys;
 pub use demos::{DemoModes, DemoSettings, ModeSettings};
-pub use evaluation::EvaluationSettings;
+pub use evaluation::{EvaluationSettings, GoalSource};
 pub use guidance::GuidanceSettings;
 pub use oracle::{FiniteDifference, OracleSettings, QpBackend};
 pub use problems::{Problem, Problems};
 pub use scene::{SceneSettings, TASKS};
 pub use score::ScoreSettings;
 pub use sweep::{FAMILIES, SweepSettings};
-pub use training::TrainingSettings;
+pub use training::{NullTokenPer, TrainingSettings};
 
 /// A whole study file.
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]

@@ -30,6 +30,9 @@ pub struct TrainingSettings {
     pub diffusion_steps: usize,
     /// p_uncond: probability that a training sample's goal is replaced by the null token.
     pub p_uncond: f64,
+    /// What one p_uncond draw drops: each sample's goal on its own (ours), or the whole
+    /// batch's at once (the authors' `compute_loss`, branch RAL).
+    pub null_token_per: NullTokenPer,
     /// Training windows per optimizer step.
     pub batch_size: usize,
     /// Optimizer steps in total.
@@ -57,6 +60,14 @@ pub struct TrainingSettings {
     pub device: String,
 }
 
+/// The unit of classifier-free guidance's goal dropout (`null_token_per = "sample" | "batch"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum NullTokenPer {
+    Sample,
+    Batch,
+}
+
 impl Default for TrainingSettings {
     fn default() -> Self {
         Self {
@@ -68,6 +79,7 @@ impl Default for TrainingSettings {
             observation_steps: 2,
             diffusion_steps: 100,
             p_uncond: 0.2,
+            null_token_per: NullTokenPer::Sample,
             batch_size: 128,
             steps: 10_000,
             learning_rate: 3e-4,

@@ -20,7 +20,7 @@ use crate::eval::{Episode, Trajectory};
 use crate::legibility::ScoreNormalization;
 use crate::policy::Policy;
 use crate::run_dir::RunDir;
-use crate::settings::Study;
+use crate::settings::{GoalSource, Study};
 use crate::tasks::{TaskError, read_plan_field};
 
 /// `policy` over the episodes `specs`, all in one batch of environments, scored with
@@ -48,13 +48,14 @@ pub fn policy_rollouts(
         study.scene.jitter_m,
     )?;
     // g* and g⁻ from where each episode's blocks lie after the reset.
+    let goal = |start: &[Vec3], target: Target| match study.evaluation.goals {
+        GoalSource::Synthesized => goal_observation(start, target, study, closed),
+        source => crate::diffusion::data::goal(demo_goal(demos, blocks, start, target, source)),
+    };
     let goals = |observation: &crate::engine::Observation, env: usize, target: Target| {
         let start = positions(&observation.objects[env]);
         let other = opposing(target, &start);
-        [
-            goal_observation(&start, target, study, closed),
-            goal_observation(&start, other, study, closed),
-        ]
+        [goal(&start, target), goal(&start, other)]
     };
     let target_name = |target: Target| blocks.name(target).to_string();
     let recordings = crate::eval::policy_rollout::rollout_policy(
@@ -83,6 +84,37 @@ pub fn policy_rollouts(
         ));
     }
     Ok(all)
+}
+
+/// The demo to `target` whose final observation is its goal under `source` (not
+/// [`GoalSource::Synthesized`]): the first in the dataset, or the one whose blocks started
+/// nearest `start`.
+fn demo_goal<'a>(
+    demos: &'a [Demonstration],
+    blocks: &Blocks,
+    start: &[Vec3],
+    target: Target,
+    source: GoalSource,
+) -> &'a Demonstration {
+    let distance = |demo: &Demonstration| {
+        let from = demo
+            .objects
+            .first()
+            .map(|objects| positions(objects))
+            .unwrap_or_default();
+        from.iter()
+            .zip(start)
+            .map(|(a, b)| (0..3).map(|i| (a[i] - b[i]).powi(2)).sum::<f64>())
+            .sum::<f64>()
+    };
+    let mut to_target = demos
+        .iter()
+        .filter(|demo| demo.target == blocks.name(target) && !demo.actions.is_empty());
+    let chosen = match source {
+        GoalSource::NearestDemo => to_target.min_by(|a, b| distance(a).total_cmp(&distance(b))),
+        _ => to_target.next(),
+    };
+    chosen.expect("every block has demos: Eq. 8's normalization was fitted on them per block")
 }
 
 /// The demos scored as episodes of the `dataset` arm (seed = demo index), and Eq. 8's
@@ -289,4 +321,44 @@ pub fn figure_scene(
     let positions =
         crate::engine::DrakeArm::load(&study.scene.mjcf, blocks.names())?.object_positions()?;
     Ok((oracle_paths, positions))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A two-step demo to `target` starting with the blocks at `left`, `right` and ending with
+    /// the end effector at `end`.
+    fn demo(target: &str, left: Vec3, right: Vec3, end: Vec3) -> Demonstration {
+        let objects: Vec<f64> = [left, right].into_iter().flatten().collect();
+        Demonstration {
+            target: target.into(),
+            mode: None,
+            ee_position: vec![[0.0; 3], end],
+            gripper_opening: vec![0.08, 0.05],
+            objects: vec![objects.clone(), objects],
+            actions: vec![[0.0, 0.0, 0.0, -1.0]; 2],
+        }
+    }
+
+    #[test]
+    fn a_demo_goal_is_the_first_or_the_nearest_started_demo_to_the_block() {
+        let blocks = Blocks {
+            names: vec!["block_left".into(), "block_right".into()],
+        };
+        let (left, right) = ([0.5, 0.2, 0.025], [0.5, -0.2, 0.025]);
+        let shifted = |block: Vec3, dy: f64| [block[0], block[1] + dy, block[2]];
+        let demos = [
+            demo("block_right", right, left, [9.0; 3]),
+            demo("block_left", shifted(left, 0.03), right, [1.0; 3]),
+            demo("block_left", shifted(left, 0.01), right, [2.0; 3]),
+            demo("block_left", shifted(left, -0.02), right, [3.0; 3]),
+        ];
+        let start = [left, right];
+        let chosen = |source| demo_goal(&demos, &blocks, &start, Target(0), source).ee_position[1];
+        assert_eq!(chosen(GoalSource::FirstDemo), [1.0; 3]);
+        assert_eq!(chosen(GoalSource::NearestDemo), [2.0; 3]);
+        let right_goal = demo_goal(&demos, &blocks, &start, Target(1), GoalSource::NearestDemo);
+        assert_eq!(right_goal.ee_position[1], [9.0; 3]);
+    }
 }
