@@ -154,7 +154,7 @@ fn bench_diffusion_times_every_side_and_leaves_out_the_weightless_term() {
     let dir = tempfile::tempdir().unwrap();
     let text = common::study_text();
     let tiny = text
-        .replace("down_dims = [32, 64, 128]", "down_dims = [8, 16]")
+        .replace("down_dims = [64, 128, 256]", "down_dims = [8, 16]")
         .replace("diffusion_steps = 100", "diffusion_steps = 4")
         // The sweep's DDIM cannot take more steps than the network has.
         .replace("ddim_steps = 10 ", "ddim_steps = 2 ");

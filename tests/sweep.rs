@@ -184,7 +184,7 @@ fn shards_merge_to_the_whole_sweep_and_bad_shard_sets_are_named() {
     let notice = String::from_utf8_lossy(&output.stderr).to_string();
     assert!(
         notice.contains("was trained with other [training] settings")
-            && notice.contains("training.down_dims: [16,32,64] ≠ [32,64,128]"),
+            && notice.contains("training.down_dims: [16,32,64] ≠ [64,128,256]"),
         "{notice}"
     );
     let report = json_of(output);

@@ -1,12 +1,13 @@
 //! `[training]`: the learned arms' network, diffusion schedule and optimizer (`legible train`,
 //! `crate::diffusion`). Defaults follow Diffusion Policy's low-dimensional configuration except
-//! the width, the batch and the schedule, sized so that the default study trains in about a
-//! quarter of an hour on a 2-core CPU: the paper's `down_dims = [256, 512, 1024]` (65.8 M
-//! parameters) takes about 13 s per training step at batch 256 there, `[64, 128, 256]` (4.2 M)
-//! about 0.35 s, and the default `[32, 64, 128]` (1.1 M) at batch 128 about 0.08 s. The default
-//! schedule, 10 000 steps at a peak learning rate of 3e-4, reaches a lower validation loss than
-//! Diffusion Policy's 1e-4 did in 20 000 steps, in under half the time (`legible bench
-//! training`, README "Training time").
+//! the width, the batch and the schedule, sized so that the default study trains in about half
+//! an hour on a 2-core CPU: the paper's `down_dims = [256, 512, 1024]` (65.8 M parameters)
+//! takes about 13 s per training step at batch 256 there, and the default `[64, 128, 256]`
+//! (4.2 M) about 0.18 s at batch 128. The narrower `[32, 64, 128]` (1.1 M, 0.08 s) trains in
+//! half that time but loses a fifth of Legibility Diffuser's successes at the paper's guidance
+//! (`paper/experiments.md`). The default schedule, 10 000 steps at a peak learning rate of
+//! 3e-4, reaches a lower validation loss than Diffusion Policy's 1e-4 did in 20 000 steps, in
+//! under half the time (`legible bench training`, README "Training time").
 
 use super::{Problems, ScoreSettings};
 
@@ -71,7 +72,7 @@ pub enum NullTokenPer {
 impl Default for TrainingSettings {
     fn default() -> Self {
         Self {
-            down_dims: vec![32, 64, 128],
+            down_dims: vec![64, 128, 256],
             kernel_size: 5,
             n_groups: 8,
             diffusion_step_embed_dim: 64,
