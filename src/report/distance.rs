@@ -65,10 +65,7 @@ pub fn densify(path: &[Vec3], max_spacing: f64) -> Vec<Vec3> {
 
 /// ‖a − b‖.
 fn distance(a: Vec3, b: Vec3) -> f64 {
-    (0..3)
-        .map(|axis| (a[axis] - b[axis]).powi(2))
-        .sum::<f64>()
-        .sqrt()
+    crate::legibility::observer::squared_distance(a, b).sqrt()
 }
 
 #[cfg(test)]

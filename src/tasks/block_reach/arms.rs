@@ -104,7 +104,7 @@ fn demo_goal<'a>(
             .unwrap_or_default();
         from.iter()
             .zip(start)
-            .map(|(a, b)| (0..3).map(|i| (a[i] - b[i]).powi(2)).sum::<f64>())
+            .map(|(&a, &b)| crate::legibility::observer::squared_distance(a, b))
             .sum::<f64>()
     };
     let mut to_target = demos

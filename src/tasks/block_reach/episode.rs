@@ -9,6 +9,7 @@ use super::{Blocks, Criteria, Target, judge, opposing, positions};
 use crate::engine::Demonstration;
 use crate::engine::Vec3;
 use crate::eval::{DraganGoals, Episode, ScoredPath, Trajectory};
+use crate::legibility::observer::squared_distance;
 use crate::legibility::{
     ObserverModel, ScoreNormalization, block_reach_score, failure_cut, legibility,
 };
@@ -68,13 +69,8 @@ impl DraganObserver {
             .map(|&block| pregrasp(block, self.pregrasp_height_m))
             .collect();
         let goal = goals[target.index()];
-        let arrived = |position: &&Vec3| {
-            (0..3)
-                .map(|axis| (position[axis] - goal[axis]).powi(2))
-                .sum::<f64>()
-                .sqrt()
-                <= self.tolerance_m
-        };
+        let arrived =
+            |position: &&Vec3| squared_distance(**position, goal).sqrt() <= self.tolerance_m;
         let last = ee_path.len().checked_sub(1).filter(|&last| last >= 1)?;
         let end = ee_path
             .iter()
@@ -105,7 +101,8 @@ pub fn episode(
 ) -> Episode {
     let start = positions(&recording.objects[0]);
     let success_step = judge(recording, target, context.criteria).ok();
-    let opposing_goal = start[opposing(target, &start).index()];
+    let other = opposing(target, &start);
+    let opposing_goal = start[other.index()];
     let last_recorded = recording.ee_position.len().saturating_sub(1);
     let (approached, last_step) = match success_step {
         Some(step) => (target, step.min(last_recorded)),
@@ -125,7 +122,6 @@ pub fn episode(
     let dragan = context
         .observer
         .score(&recording.ee_position, &start, target, context.control_dt);
-    let other = opposing(target, &start);
     let height = context.observer.pregrasp_height_m;
     Episode {
         arm: context.arm.to_string(),

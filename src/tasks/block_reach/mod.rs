@@ -145,7 +145,7 @@ pub fn positions(objects: &[f64]) -> Vec<Vec3> {
 /// g⁻ for `target` with the blocks at `start`: the block nearest the target (ties: the first).
 pub fn opposing(target: Target, start: &[Vec3]) -> Target {
     let goal = start[target.0];
-    let distance = |block: &Vec3| (0..3).map(|i| (block[i] - goal[i]).powi(2)).sum::<f64>();
+    let distance = |block: &Vec3| crate::legibility::observer::squared_distance(*block, goal);
     let nearest = (0..start.len())
         .filter(|&index| index != target.0)
         .min_by(|&a, &b| distance(&start[a]).total_cmp(&distance(&start[b])))
