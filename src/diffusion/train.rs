@@ -583,7 +583,7 @@ fn draw_batch(rng: &mut ChaCha8Rng, windows: &Windows, settings: &TrainingSettin
     let device = windows.goals.device();
     let index = Tensor::from_slice(&indices).to_device(device);
     let mut goals = windows.goals.index_select(0, &index);
-    let mut keep = |_: usize| {
+    let mut kept = || {
         if rng.random::<f64>() < settings.p_uncond {
             0.0
         } else {
@@ -591,8 +591,8 @@ fn draw_batch(rng: &mut ChaCha8Rng, windows: &Windows, settings: &TrainingSettin
         }
     };
     let keep: Vec<f32> = match settings.null_token_per {
-        NullTokenPer::Sample => (0..size).map(&mut keep).collect(),
-        NullTokenPer::Batch => vec![keep(0); size],
+        NullTokenPer::Sample => (0..size).map(|_| kept()).collect(),
+        NullTokenPer::Batch => vec![kept(); size],
     };
     goals *= Tensor::from_slice(&keep).to_device(device).unsqueeze(1);
     let actions = windows.actions.index_select(0, &index);

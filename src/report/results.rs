@@ -76,12 +76,7 @@ impl ArmResult {
         rng: &mut impl Rng,
     ) -> Self {
         let outcomes: Vec<bool> = episodes.iter().map(|episode| episode.success).collect();
-        let successful: Vec<Episode> = episodes
-            .iter()
-            .filter(|episode| episode.success)
-            .cloned()
-            .collect();
-        let success_scores = normalized_scores(&successful);
+        let success_scores = normalized_scores(episodes.iter().filter(|episode| episode.success));
         let dragan = dragan_scores(episodes);
         ArmResult {
             n: episodes.len(),
@@ -161,9 +156,9 @@ pub fn write_results(path: &Path, results: &Results) -> Result<(), WriteError> {
 }
 
 /// The normalized Eq. 8 scores of the episodes that have one, in episode order.
-pub fn normalized_scores(episodes: &[Episode]) -> Vec<f64> {
+pub fn normalized_scores<'a>(episodes: impl IntoIterator<Item = &'a Episode>) -> Vec<f64> {
     episodes
-        .iter()
+        .into_iter()
         .filter_map(|episode| episode.legibility)
         .collect()
 }
