@@ -16,7 +16,8 @@ pub const DIFFUSION_POLICY: &str = "diffusion-policy";
 pub const DATASET_BEST: &str = "dataset-best";
 /// The demonstrations themselves, scored as episodes (the paper's "Dataset" row).
 pub const DATASET: &str = "dataset";
-/// The paper's other baselines, not built yet: their rows print the paper's values beside "—".
+/// The paper's other learned baselines: Implicit BC and the goal-conditioned Behavior
+/// Transformer (`crate::baselines`).
 pub const IBC: &str = "ibc";
 pub const C_BET: &str = "c-bet";
 
@@ -32,8 +33,10 @@ pub enum Source {
     /// The trained diffusion network, with the study's `[guidance]` (`guided`) or with w = 0;
     /// depends on the training and the guidance.
     Diffusion { guided: bool },
-    /// An arm of the paper this crate does not build yet.
-    NotBuilt,
+    /// The trained energy model of `[ibc]`; depends on its training.
+    Ibc,
+    /// The trained Behavior Transformer of `[c_bet]`; depends on its training.
+    CBet,
 }
 
 /// One arm of the study.
@@ -52,7 +55,10 @@ impl Arm {
     /// Whether it is learned from the demonstrations (what `learned_vs_optimized` compares
     /// with the oracle): not the optimizer, the replay or the dataset itself.
     pub fn is_learned(&self) -> bool {
-        matches!(self.source, Source::Diffusion { .. } | Source::NotBuilt)
+        matches!(
+            self.source,
+            Source::Diffusion { .. } | Source::Ibc | Source::CBet
+        )
     }
 
     /// Whether the study runs it over its episodes.
@@ -67,14 +73,14 @@ pub const ARMS: [Arm; 7] = [
     Arm {
         name: IBC,
         colour: (140, 86, 75),
-        source: Source::NotBuilt,
-        stage: None,
+        source: Source::Ibc,
+        stage: Some("rollouts-ibc"),
     },
     Arm {
         name: C_BET,
         colour: (227, 119, 194),
-        source: Source::NotBuilt,
-        stage: None,
+        source: Source::CBet,
+        stage: Some("rollouts-c-bet"),
     },
     Arm {
         name: DIFFUSION_POLICY,
@@ -131,9 +137,9 @@ pub fn run_order() -> Vec<&'static Arm> {
 }
 
 /// The names of the arms a trained checkpoint samples (`legible evaluate --arm`).
-pub fn diffusion_arms() -> Vec<&'static str> {
+pub fn learned_arms() -> Vec<&'static str> {
     ARMS.iter()
-        .filter(|arm| matches!(arm.source, Source::Diffusion { .. }))
+        .filter(|arm| arm.is_learned())
         .map(|arm| arm.name)
         .collect()
 }
@@ -160,9 +166,19 @@ mod tests {
         let names: Vec<&str> = run_order().iter().map(|arm| arm.name).collect();
         assert_eq!(
             names,
-            [ORACLE, DATASET_BEST, DIFFUSION_POLICY, LEGIBILITY_DIFFUSER]
+            [
+                ORACLE,
+                DATASET_BEST,
+                IBC,
+                C_BET,
+                DIFFUSION_POLICY,
+                LEGIBILITY_DIFFUSER
+            ]
         );
-        assert_eq!(diffusion_arms(), [DIFFUSION_POLICY, LEGIBILITY_DIFFUSER]);
+        assert_eq!(
+            learned_arms(),
+            [IBC, C_BET, DIFFUSION_POLICY, LEGIBILITY_DIFFUSER]
+        );
         let stages: Vec<_> = ARMS.iter().filter_map(|arm| arm.stage).collect();
         let mut unique = stages.clone();
         unique.dedup();

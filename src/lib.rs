@@ -32,6 +32,7 @@
 //! - [`cli`] on top.
 
 pub mod arms;
+pub mod baselines;
 pub mod bench;
 pub mod cli;
 pub mod demos;

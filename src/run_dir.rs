@@ -4,7 +4,9 @@
 //! ```text
 //! <run>/config.toml               resolved settings, with the project version and git commit
 //!       dataset.hdf5              robomimic layout
-//!       checkpoint.safetensors    each learned method's checkpoint (the diffusion network's)
+//!       checkpoint.safetensors    each learned method's checkpoint: the diffusion network's,
+//!       checkpoint-ibc.safetensors  IBC's energy MLP,
+//!       checkpoint-c-bet.safetensors  C-BeT's transformer and action bins
 //!       oracle/plan_<target>.json the oracle's plans
 //!       rollouts/<arm>.jsonl      one episode a line
 //!       results.json              statistics, t-tests, time per stage

@@ -80,6 +80,8 @@ fn a_quick_study_writes_its_files_and_reuses_them() {
         "config.toml",
         "dataset.hdf5",
         "checkpoint.safetensors",
+        "checkpoint-ibc.safetensors",
+        "checkpoint-c-bet.safetensors",
         "oracle/plan_left.json",
         "oracle/plan_right.json",
         "rollouts/oracle.jsonl",
@@ -93,6 +95,8 @@ fn a_quick_study_writes_its_files_and_reuses_them() {
     for arm in [
         "oracle",
         "dataset-best",
+        "ibc",
+        "c-bet",
         "diffusion-policy",
         "legibility-diffuser",
     ] {
@@ -199,7 +203,7 @@ fn a_quick_study_writes_its_files_and_reuses_them() {
     // A second run reuses every stage and writes the same results.json, byte for byte.
     let results = std::fs::read(out.join("results.json")).unwrap();
     let second = run_quick(&out, &study_file());
-    assert_eq!(second["reused"].as_array().unwrap().len(), 7, "{second}");
+    assert_eq!(second["reused"].as_array().unwrap().len(), 11, "{second}");
     assert_eq!(std::fs::read(out.join("results.json")).unwrap(), results);
     let log = log_of(run_quick_with(&out, &study_file(), &["--quiet"]));
     assert!(!log.contains("stage "), "--quiet, yet\n{log}");
@@ -221,7 +225,11 @@ fn a_quick_study_writes_its_files_and_reuses_them() {
     let changed_file = dir.path().join("block_reach.toml");
     std::fs::write(&changed_file, changed).unwrap();
     let third = run_quick(&out, &changed_file);
-    assert_eq!(reused(&third), ["demos", "train", "oracle"], "{third}");
+    assert_eq!(
+        reused(&third),
+        ["demos", "train-ibc", "train-c-bet", "train", "oracle"],
+        "{third}"
+    );
     let seeds: Vec<u64> = episodes(&out.join("rollouts/oracle.jsonl"))
         .iter()
         .map(|e| e.seed)
@@ -240,9 +248,13 @@ fn a_quick_study_writes_its_files_and_reuses_them() {
         reused(&fourth),
         [
             "demos",
+            "train-ibc",
+            "train-c-bet",
             "oracle",
             "rollouts-oracle",
-            "rollouts-dataset-best"
+            "rollouts-dataset-best",
+            "rollouts-ibc",
+            "rollouts-c-bet"
         ],
         "{fourth}"
     );

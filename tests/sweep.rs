@@ -183,7 +183,7 @@ fn shards_merge_to_the_whole_sweep_and_bad_shard_sets_are_named() {
     // The quick profile's network is not the study file's: said, and sampled as trained.
     let notice = String::from_utf8_lossy(&output.stderr).to_string();
     assert!(
-        notice.contains("was trained with other [training] settings")
+        notice.contains("was trained with other settings")
             && notice.contains("training.down_dims: [16,32,64] ≠ [64,128,256]"),
         "{notice}"
     );
@@ -199,6 +199,42 @@ fn shards_merge_to_the_whole_sweep_and_bad_shard_sets_are_named() {
         );
         assert!((a.legibility_raw - b.legibility_raw).abs() < 1e-9);
     }
+    // So do the baselines from their own checkpoints.
+    for arm in ["ibc", "c-bet"] {
+        let output = legible()
+            .args([
+                "evaluate",
+                "--json",
+                "--arm",
+                arm,
+                "--seeds",
+                "4",
+                "--checkpoint",
+            ])
+            .arg(run_dir.join(format!("checkpoint-{arm}.safetensors")))
+            .arg("--out")
+            .arg(&evaluated)
+            .arg(&study)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .unwrap();
+        assert_eq!(json_of(output)["n"], 4);
+        let file = format!("rollouts/{arm}.jsonl");
+        assert_eq!(
+            std::fs::read(evaluated.join(&file)).unwrap(),
+            std::fs::read(run_dir.join(&file)).unwrap(),
+            "{arm}: the study's rollouts, byte for byte"
+        );
+    }
+    let unguided = legible()
+        .args(["evaluate", "--arm", "ibc", "--w", "3", "--checkpoint"])
+        .arg(run_dir.join("checkpoint-ibc.safetensors"))
+        .arg("--out")
+        .arg(&evaluated)
+        .arg(&study)
+        .output()
+        .unwrap();
+    assert!(error(unguided).contains("not a diffusion arm"));
     let refused = legible()
         .args([
             "evaluate",

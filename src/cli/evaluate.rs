@@ -1,4 +1,6 @@
-//! `legible evaluate`: one learned arm of a study from a checkpoint, over N seeds.
+//! `legible evaluate`: one learned arm of a study from a checkpoint (the diffusion network's
+//! for its two arms, `checkpoint-ibc.safetensors` or `checkpoint-c-bet.safetensors` for the
+//! baselines), over N seeds.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -44,6 +46,17 @@ pub fn run(
     }
     let task = Task::of_study(&study)?;
     let entry = crate::arms::arm(arm).expect("clap checked the arm");
+    let guidable = matches!(entry.source, Source::Diffusion { .. });
+    let flagged = [flags.w, flags.alpha, flags.gamma]
+        .iter()
+        .any(Option::is_some)
+        || flags.ddim_steps.is_some();
+    if !guidable && flagged {
+        anyhow::bail!(
+            "--arm {arm} is not a diffusion arm: --w, --alpha, --gamma and --ddim-steps apply \
+             to the diffusion arms only"
+        );
+    }
     if entry.source == (Source::Diffusion { guided: false }) && flags.w.is_some_and(|w| w != 0.0) {
         let guided = crate::arms::ARMS
             .iter()
@@ -85,7 +98,7 @@ pub fn run(
     let differences = trained.differences(&study);
     if !differences.is_empty() {
         eprintln!(
-            "legible: note: {} was trained with other [training] settings than {} (checkpoint ≠ \
+            "legible: note: {} was trained with other settings than {} (checkpoint ≠ \
              study); its own network samples:\n  {}",
             checkpoint.display(),
             file.display(),
@@ -110,18 +123,19 @@ pub fn run(
     let success = crate::stats::success_rate(&successes);
     let mean = crate::stats::mean(&scores);
     let std = crate::stats::sample_std(&scores);
+    let schedule = guidable.then_some(learned.schedule);
     if json {
         println!(
             "{}",
             serde_json::json!({ "file": file, "n": episodes.len(), "success_rate": success,
-                "legibility_mean": mean, "legibility_std": std, "schedule": learned.schedule })
+                "legibility_mean": mean, "legibility_std": std, "schedule": schedule })
         );
     } else {
+        let guidance = schedule.map_or(String::new(), |s| {
+            format!(" (w {}, α {}, γ {})", s.w, s.alpha, s.gamma)
+        });
         println!(
-            "{arm} (w {}, α {}, γ {}): {} episodes, success {:.0}%, legibility (Eq. 8) {:.3} ± {:.3}",
-            learned.schedule.w,
-            learned.schedule.alpha,
-            learned.schedule.gamma,
+            "{arm}{guidance}: {} episodes, success {:.0}%, legibility (Eq. 8) {:.3} ± {:.3}",
             episodes.len(),
             100.0 * success.unwrap_or(f64::NAN),
             mean.unwrap_or(f64::NAN),

@@ -67,7 +67,7 @@ pub enum Command {
         study: PathBuf,
         #[arg(long)]
         checkpoint: PathBuf,
-        #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(crate::arms::diffusion_arms()))]
+        #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(crate::arms::learned_arms()))]
         arm: String,
         /// w_0 (default: the study's guidance.w).
         #[arg(long)]
@@ -119,14 +119,19 @@ pub enum Command {
         #[arg(long)]
         out: PathBuf,
     },
-    /// Train the goal-conditioned diffusion policy of STUDY on a robomimic-layout dataset:
-    /// DIR/checkpoint.safetensors (weights, EMA, normalizer, settings, training state).
+    /// Train a learned method of STUDY on a robomimic-layout dataset: the goal-conditioned
+    /// diffusion policy into DIR/checkpoint.safetensors (weights, EMA, normalizer, settings,
+    /// training state), IBC or C-BeT into DIR/checkpoint-<method>.safetensors.
     Train {
         study: PathBuf,
         #[arg(long)]
         dataset: PathBuf,
         #[arg(long)]
         out: PathBuf,
+        /// The method: the diffusion network of [training] (both diffusion arms), or the
+        /// baseline of [ibc] or [c_bet].
+        #[arg(long, default_value = "diffusion", value_parser = ["diffusion", crate::arms::IBC, crate::arms::C_BET])]
+        method: String,
         /// Continue the run in DIR from its last checkpoint (after an interruption).
         #[arg(long)]
         resume: bool,
@@ -396,7 +401,8 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             study,
             dataset,
             out,
+            method,
             resume,
-        } => train::run(&study, &dataset, &out, resume, cli.quiet, cli.json),
+        } => train::run(&study, &dataset, &out, &method, resume, cli.quiet, cli.json),
     }
 }

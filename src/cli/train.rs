@@ -12,10 +12,17 @@ pub fn run(
     file: &Path,
     dataset: &Path,
     out: &Path,
+    method: &str,
     resume: bool,
     quiet: bool,
     json: bool,
 ) -> anyhow::Result<ExitCode> {
+    use crate::policy::{LearnedMethod, baselines, method::DIFFUSION};
+    let method: &dyn LearnedMethod = match method {
+        crate::arms::IBC => &baselines::IBC,
+        crate::arms::C_BET => &baselines::C_BET,
+        _ => &DIFFUSION,
+    };
     let study = Study::load(file)?;
     let task = crate::tasks::Task::of_study(&study)?;
     let demos = task.read_dataset(dataset, &study.dataset)?;
@@ -26,7 +33,8 @@ pub fn run(
         resume,
         stop_after: None,
     };
-    let report = crate::diffusion::train(&study, &demos, dataset, out, options, &progress)
+    let report = method
+        .train(&study, &demos, dataset, out, options, &progress)
         .with_context(|| format!("training on {}", dataset.display()))?;
     progress.finish_and_clear();
     if json {

@@ -67,6 +67,33 @@ pub struct DatasetRecord {
     pub validation_demos: Vec<usize>,
 }
 
+/// Refuses to resume the checkpoint `file` when `differences` names settings it was trained
+/// with otherwise (`section.key: checkpoint …, study …`), or when it was trained on another
+/// dataset than `dataset_path` (SHA-256 `sha256`).
+pub fn check_resumable(
+    file: &TensorFile,
+    differences: &[String],
+    record: &DatasetRecord,
+    sha256: &str,
+    dataset_path: &Path,
+) -> Result<(), DiffusionError> {
+    if !differences.is_empty() {
+        return Err(file.error(format!(
+            "cannot resume: the checkpoint was trained with other settings ({}); use another --out",
+            differences.join("; ")
+        )));
+    }
+    if record.sha256 != sha256 {
+        return Err(file.error(format!(
+            "cannot resume: the checkpoint was trained on {} (SHA-256 {}), and {} differs",
+            record.path.display(),
+            record.sha256,
+            dataset_path.display()
+        )));
+    }
+    Ok(())
+}
+
 /// A safetensors file read into memory, for lookups that name the file in every error.
 #[derive(Debug)]
 pub struct TensorFile {

@@ -26,20 +26,36 @@ fn uniform(path: &nn::Path, name: &str, dims: &[i64], bound: f64, rng: &mut ChaC
 #[derive(Debug)]
 pub struct Linear {
     weight: Tensor,
-    bias: Tensor,
+    bias: Option<Tensor>,
 }
 
 impl Linear {
+    /// PyTorch's default initialization.
     pub fn new(path: &nn::Path, inputs: i64, outputs: i64, rng: &mut ChaCha8Rng) -> Self {
         let bound = 1.0 / (inputs as f64).sqrt();
         Self {
             weight: uniform(path, "weight", &[outputs, inputs], bound, rng),
-            bias: uniform(path, "bias", &[outputs], bound, rng),
+            bias: Some(uniform(path, "bias", &[outputs], bound, rng)),
+        }
+    }
+
+    /// minGPT's initialization: weights N(0, std²), biases zero (or none).
+    pub fn normal(
+        path: &nn::Path,
+        [inputs, outputs]: [i64; 2],
+        std: f64,
+        bias: bool,
+        rng: &mut ChaCha8Rng,
+    ) -> Self {
+        let weight = super::random::gaussian(rng, &[outputs, inputs], path.kind(), path.device());
+        Self {
+            weight: path.var_copy("weight", &(weight * std)),
+            bias: bias.then(|| path.zeros("bias", &[outputs])),
         }
     }
 
     pub fn forward(&self, x: &Tensor) -> Tensor {
-        x.linear(&self.weight, Some(&self.bias))
+        x.linear(&self.weight, self.bias.as_ref())
     }
 }
 

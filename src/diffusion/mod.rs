@@ -32,6 +32,7 @@ pub mod model;
 pub mod network;
 pub mod normalizer;
 pub mod optim;
+pub mod parameters;
 pub mod random;
 pub mod schedule;
 pub mod train;

@@ -37,22 +37,31 @@ impl AdamW {
 
     /// One update of every parameter from its gradient, at learning rate `lr`.
     pub fn step(&mut self, parameters: &[Tensor], lr: f64) {
+        self.step_decaying(parameters, lr, None);
+    }
+
+    /// [`AdamW::step`] with weight decay on the parameters `decayed` marks only (all when
+    /// `None`): PyTorch's two parameter groups, one with `weight_decay` and one without.
+    pub fn step_decaying(&mut self, parameters: &[Tensor], lr: f64, decayed: Option<&[bool]>) {
         self.steps += 1;
         let [beta1, beta2] = self.betas;
         let correction1 = 1.0 - beta1.powi(self.steps as i32);
         let correction2_sqrt = (1.0 - beta2.powi(self.steps as i32)).sqrt();
         tch::no_grad(|| {
-            for ((parameter, m), v) in parameters
+            for (index, ((parameter, m), v)) in parameters
                 .iter()
                 .zip(&mut self.exp_avg)
                 .zip(&mut self.exp_avg_sq)
+                .enumerate()
             {
                 let gradient = parameter.grad();
                 if !gradient.defined() {
                     continue;
                 }
                 let mut parameter = parameter.shallow_clone();
-                let _ = parameter.g_mul_scalar_(1.0 - lr * self.weight_decay);
+                if decayed.is_none_or(|decayed| decayed[index]) {
+                    let _ = parameter.g_mul_scalar_(1.0 - lr * self.weight_decay);
+                }
                 let _ = m.lerp_(&gradient, 1.0 - beta1);
                 let _ = v.g_mul_scalar_(beta2);
                 let _ = v.addcmul_(&gradient, &(&gradient * (1.0 - beta2)));
@@ -61,6 +70,35 @@ impl AdamW {
             }
         });
     }
+}
+
+/// PyTorch's `clip_grad_norm_`: when the gradients' total L2 norm exceeds `max_norm`, every
+/// gradient is scaled by max_norm / (norm + 1e-6). Returns the norm before clipping.
+pub fn clip_grad_norm(parameters: &[Tensor], max_norm: f64) -> f64 {
+    let gradients: Vec<Tensor> = parameters
+        .iter()
+        .map(Tensor::grad)
+        .filter(Tensor::defined)
+        .collect();
+    let norm = gradients
+        .iter()
+        .map(|g| {
+            g.to_kind(tch::Kind::Double)
+                .square()
+                .sum(tch::Kind::Double)
+                .double_value(&[])
+        })
+        .sum::<f64>()
+        .sqrt();
+    let coefficient = max_norm / (norm + 1e-6);
+    if coefficient < 1.0 {
+        tch::no_grad(|| {
+            for gradient in &gradients {
+                let _ = gradient.shallow_clone().g_mul_scalar_(coefficient);
+            }
+        });
+    }
+    norm
 }
 
 /// diffusers' `get_cosine_schedule_with_warmup` (half a cycle): the learning rate factor at

@@ -47,6 +47,41 @@ pub fn gaussian(rng: &mut ChaCha8Rng, shape: &[i64], kind: Kind, device: Device)
         .to_device(device)
 }
 
+/// `count` indices drawn with replacement from the weights `probabilities` (any positive
+/// scale), by inverting their cumulative sum at uniform draws of `rng`.
+pub fn multinomial(probabilities: &[f64], count: usize, rng: &mut ChaCha8Rng) -> Vec<usize> {
+    let mut cumulative = Vec::with_capacity(probabilities.len());
+    let mut total = 0.0;
+    for &p in probabilities {
+        total += p;
+        cumulative.push(total);
+    }
+    (0..count)
+        .map(|_| {
+            let u = rng.random::<f64>() * total;
+            cumulative
+                .partition_point(|&c| c <= u)
+                .min(probabilities.len() - 1)
+        })
+        .collect()
+}
+
+/// A tensor of values uniform in [low, high), row-major.
+pub fn uniform(
+    rng: &mut ChaCha8Rng,
+    shape: &[i64],
+    [low, high]: [f64; 2],
+    kind: Kind,
+    device: Device,
+) -> Tensor {
+    let count: i64 = shape.iter().product();
+    let values: Vec<f64> = (0..count).map(|_| rng.random_range(low..high)).collect();
+    Tensor::from_slice(&values)
+        .reshape(shape)
+        .to_kind(kind)
+        .to_device(device)
+}
+
 /// The generator's full state: seed (32 bytes), stream (8), word position (16), little-endian.
 pub fn state_bytes(rng: &ChaCha8Rng) -> Vec<u8> {
     let mut bytes = rng.get_seed().to_vec();
@@ -72,6 +107,16 @@ pub fn from_state_bytes(bytes: &[u8]) -> Option<ChaCha8Rng> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn multinomial_draws_in_proportion_and_never_a_zero_weight() {
+        let mut rng = generator(4, Stream::Batches);
+        let draws = multinomial(&[1.0, 0.0, 3.0], 4000, &mut rng);
+        let ones = draws.iter().filter(|&&i| i == 0).count();
+        assert!(!draws.contains(&1));
+        // Binomial(4000, 1/4): 1000 ± 27.
+        assert!((900..=1100).contains(&ones), "{ones}");
+    }
 
     #[test]
     fn a_restored_generator_continues_the_same_sequence() {

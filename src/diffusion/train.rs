@@ -503,36 +503,17 @@ fn check_same_run(
     };
     let theirs = serde_json::to_value(comparable(&meta.training)).expect("settings serialize");
     let ours = serde_json::to_value(comparable(settings)).expect("settings serialize");
-    let mut differences: Vec<String> = Vec::new();
-    if let (Some(theirs), Some(ours)) = (theirs.as_object(), ours.as_object()) {
-        for (key, value) in theirs {
-            if ours.get(key) != Some(value) {
-                let now = ours.get(key).map_or("nothing".into(), ToString::to_string);
-                differences.push(format!("training.{key}: checkpoint {value}, study {now}"));
-            }
-        }
-    }
+    let mut differences: Vec<String> = crate::settings::differing_keys(&theirs, &ours, &[])
+        .into_iter()
+        .map(|(key, theirs, ours)| format!("training.{key}: checkpoint {theirs}, study {ours}"))
+        .collect();
     if meta.action_steps != action_steps {
         differences.push(format!(
             "score.action_steps: checkpoint {}, study {action_steps}",
             meta.action_steps
         ));
     }
-    if !differences.is_empty() {
-        return Err(file.error(format!(
-            "cannot resume: the checkpoint was trained with other settings ({}); use another --out",
-            differences.join("; ")
-        )));
-    }
-    if meta.dataset.sha256 != sha256 {
-        return Err(file.error(format!(
-            "cannot resume: the checkpoint was trained on {} (SHA-256 {}), and {} differs",
-            meta.dataset.path.display(),
-            meta.dataset.sha256,
-            dataset_path.display()
-        )));
-    }
-    Ok(())
+    checkpoint::check_resumable(file, &differences, &meta.dataset, sha256, dataset_path)
 }
 
 fn state_tensors(
@@ -648,8 +629,8 @@ fn validation_loss(
     })
 }
 
-/// SHA-256 of a file's bytes, hex.
-fn file_sha256(path: &Path) -> Result<String, DiffusionError> {
+/// SHA-256 of a file's bytes, hex; an error names the dataset.
+pub(crate) fn file_sha256(path: &Path) -> Result<String, DiffusionError> {
     crate::files::file_sha256(path).map_err(|source| DiffusionError::Dataset {
         path: path.to_path_buf(),
         message: format!("cannot read: {source}"),

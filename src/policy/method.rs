@@ -1,7 +1,9 @@
 //! Learned methods behind one trait: a method trains from a dataset into its checkpoint in the
-//! run directory and loads a checkpoint into the policies of its arms. The diffusion network
-//! (`[training]`, `checkpoint.safetensors`) is the one method so far ([`DIFFUSION`]); the
-//! registry (`crate::arms`) says which method each learned arm samples.
+//! run directory and loads a checkpoint into the policies of its arms. The methods: the
+//! diffusion network (`[training]`, `checkpoint.safetensors`, [`DIFFUSION`]), IBC (`[ibc]`,
+//! `checkpoint-ibc.safetensors`) and C-BeT (`[c_bet]`, `checkpoint-c-bet.safetensors`), the
+//! last two in `super::baselines`; the registry (`crate::arms`) says which method each learned
+//! arm samples.
 
 use std::path::Path;
 
@@ -84,6 +86,8 @@ pub trait TrainedMethod {
 pub fn method_of(source: crate::arms::Source) -> Option<&'static dyn LearnedMethod> {
     match source {
         crate::arms::Source::Diffusion { .. } => Some(&DIFFUSION),
+        crate::arms::Source::Ibc => Some(&super::baselines::IBC),
+        crate::arms::Source::CBet => Some(&super::baselines::C_BET),
         _ => None,
     }
 }
@@ -138,13 +142,7 @@ impl LearnedMethod for Diffusion {
     ) -> Result<Box<dyn TrainedMethod>, MethodError> {
         let device = crate::diffusion::train::device(&study.training.device)?;
         let model = TrainedModel::load(checkpoint, device)?;
-        if model.observation_dim() != observation_dim {
-            return Err(MethodError::ObservationDim {
-                path: checkpoint.to_path_buf(),
-                trained: model.observation_dim(),
-                task: observation_dim,
-            });
-        }
+        check_observation_dim(checkpoint, model.observation_dim(), observation_dim)?;
         Ok(Box::new(model))
     }
 }
@@ -155,20 +153,13 @@ impl TrainedMethod for TrainedModel {
     }
 
     fn differences(&self, study: &Study) -> Vec<String> {
-        let as_map =
-            |settings: &crate::settings::TrainingSettings| match serde_json::to_value(settings) {
-                Ok(serde_json::Value::Object(map)) => map,
-                _ => serde_json::Map::new(),
-            };
-        let (trained, asked) = (as_map(&self.meta().training), as_map(&study.training));
-        trained
-            .iter()
-            .filter(|(key, value)| key.as_str() != "device" && asked.get(*key) != Some(value))
-            .map(|(key, value)| {
-                let asked = asked.get(key).map_or("-".to_string(), |v| v.to_string());
-                format!("training.{key}: {value} ≠ {asked}")
-            })
-            .collect()
+        let json = |settings| serde_json::to_value(settings).expect("settings serialize");
+        differences(
+            "training",
+            &json(&self.meta().training),
+            &json(&study.training),
+            &["device"],
+        )
     }
 
     fn policy<'a>(
@@ -186,4 +177,35 @@ impl TrainedMethod for TrainedModel {
             rngs,
         ))
     }
+}
+
+/// A checkpoint trained on observations of `trained` values refused for a task observing
+/// `task`.
+pub fn check_observation_dim(
+    checkpoint: &Path,
+    trained: usize,
+    task: usize,
+) -> Result<(), MethodError> {
+    if trained == task {
+        return Ok(());
+    }
+    Err(MethodError::ObservationDim {
+        path: checkpoint.to_path_buf(),
+        trained,
+        task,
+    })
+}
+
+/// The keys of study section `section` a checkpoint was trained with (`trained`) that the
+/// study sets otherwise (`asked`), but `skip`, as `section.key: checkpoint ≠ study` lines.
+pub fn differences(
+    section: &str,
+    trained: &serde_json::Value,
+    asked: &serde_json::Value,
+    skip: &[&str],
+) -> Vec<String> {
+    crate::settings::differing_keys(trained, asked, skip)
+        .into_iter()
+        .map(|(key, trained, asked)| format!("{section}.{key}: {trained} ≠ {asked}"))
+        .collect()
 }

@@ -2,6 +2,7 @@
 //! batch of environments (Diffusion Policy's fixed interface `obs (B, τ_s, D_o) → action
 //! (B, τ_a, D_a)`). A new arm implements [`Policy`]; `eval::policy_rollout` runs any of them.
 
+pub mod baselines;
 pub mod diffusion;
 pub mod method;
 

@@ -8,6 +8,7 @@
 //! Adding a section is one field on [`Study`] (a type with `Default`, `Deserialize` and a
 //! `validate(&self, &mut Problems)` that reports keys relative to its table), plus its line in [`Study::validate`].
 
+mod baselines;
 mod dataset;
 mod demos;
 mod evaluation;
@@ -22,6 +23,7 @@ mod training;
 
 use std::path::{Path, PathBuf};
 
+pub use baselines::{CBetSettings, IbcSettings};
 pub use dataset::DatasetKeys;
 pub use demos::{DemoModes, DemoSettings, ModeSettings};
 pub use evaluation::{EvaluationSettings, GoalSource};
@@ -53,6 +55,10 @@ pub struct Study {
     pub guidance: GuidanceSettings,
     /// `[training]`: the learned arms' network, schedule and optimizer.
     pub training: TrainingSettings,
+    /// `[ibc]`: the Implicit BC baseline.
+    pub ibc: IbcSettings,
+    /// `[c_bet]`: the C-BeT baseline.
+    pub c_bet: CBetSettings,
     /// `[sweep]`: the ablation grid of `legible sweep`.
     pub sweep: SweepSettings,
 }
@@ -147,6 +153,8 @@ impl Study {
         self.score.validate(&mut problems.section("score"));
         self.training
             .validate(&self.score, &mut problems.section("training"));
+        self.ibc.validate(&mut problems.section("ibc"));
+        self.c_bet.validate(&mut problems.section("c_bet"));
         self.oracle.validate(&mut problems.section("oracle"));
         self.evaluation
             .validate(&mut problems.section("evaluation"));
@@ -160,4 +168,26 @@ impl Study {
         );
         found
     }
+}
+
+/// The keys of a settings section (as JSON objects) that `trained` sets otherwise than
+/// `asked`, but those in `skip`: (key, trained value, asked value, "nothing" where `asked` has
+/// no such key).
+pub fn differing_keys(
+    trained: &serde_json::Value,
+    asked: &serde_json::Value,
+    skip: &[&str],
+) -> Vec<(String, String, String)> {
+    let empty = serde_json::Map::new();
+    let asked = asked.as_object().unwrap_or(&empty);
+    trained
+        .as_object()
+        .unwrap_or(&empty)
+        .iter()
+        .filter(|(key, value)| !skip.contains(&key.as_str()) && asked.get(*key) != Some(value))
+        .map(|(key, value)| {
+            let now = asked.get(key).map_or("nothing".into(), ToString::to_string);
+            (key.clone(), value.to_string(), now)
+        })
+        .collect()
 }

@@ -91,8 +91,8 @@ pub struct StudyRun {
 }
 
 /// The `--quick` smoke profile: the same pipeline on 8 demos, 4 seeds, a shorter optimizer, a
-/// tiny network trained for 20 steps and sampled with 10 DDIM steps. It checks the plumbing, not
-/// the learned arms' skill.
+/// tiny network trained for 20 steps and sampled with 10 DDIM steps, and tiny baselines trained
+/// for 20 steps. It checks the plumbing, not the learned arms' skill.
 pub fn quick_profile(study: &mut Study) {
     study.demos.count = 8;
     study.evaluation.seeds = 4;
@@ -106,6 +106,20 @@ pub fn quick_profile(study: &mut Study) {
     study.training.validation_every = 10;
     study.training.checkpoint_every = 10;
     study.guidance.ddim_steps = 10;
+    let ibc = &mut study.ibc;
+    ibc.width = 32;
+    ibc.negatives = 16;
+    ibc.batch_size = 16;
+    ibc.steps = 20;
+    ibc.warmup_steps = 2;
+    ibc.samples = 32;
+    ibc.checkpoint_every = 10;
+    let c_bet = &mut study.c_bet;
+    c_bet.layers = 1;
+    c_bet.width = 16;
+    c_bet.batch_size = 16;
+    c_bet.steps = 20;
+    c_bet.checkpoint_every = 10;
 }
 
 /// The study at `path` as it runs: with the `--quick` profile if asked, the scene by absolute

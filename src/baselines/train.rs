@@ -1,0 +1,470 @@
+//! Training of the baselines (`legible train --method ibc|c-bet`, the study's `train-ibc` and
+//! `train-c-bet` stages), one loop for both behind [`Baseline`]:
+//!
+//! ```text
+//! B windows ~ uniform with replacement;  libtorch's generator seeded from the stream (dropout)
+//! loss = the method's (InfoNCE, or focal + offset);  backward;  clip the gradients' norm
+//! AdamW at the method's learning rate (IBC: cosine after a warm-up; C-BeT: constant)
+//! ```
+//!
+//! Every demo is trained on (no validation split: neither peer validates these policies).
+//! Every draw comes from ChaCha8 streams of the section's `seed` (weights and the method's own
+//! start, such as C-BeT's k-means, from `Weights`; batches, negatives and the dropout seeds from
+//! `Batches`), so the same seed gives the same weights on the CPU, and a run resumed from its
+//! checkpoint — after `kill -9` too — continues bit for bit.
+//!
+//! The checkpoint (`checkpoint-<method>.safetensors`, written atomically with checksums as the
+//! diffusion network's) holds `meta.json` ([`BaselineMeta`]), `model.<name>`,
+//! `optimizer.exp_avg.<name>`, `optimizer.exp_avg_sq.<name>`, the normalizer, `state.rng`,
+//! `history.loss` and the method's own tensors (C-BeT: `bins.centres`).
+
+use std::fmt::Debug;
+use std::path::Path;
+use std::time::Instant;
+
+use indicatif::ProgressBar;
+use rand::Rng;
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+use serde::de::DeserializeOwned;
+use tch::{Device, Kind, Tensor, nn};
+
+use crate::diffusion::checkpoint::{self, DatasetRecord, TensorFile, normalizer_tensors};
+use crate::diffusion::data::{WindowShape, Windows, fit_normalizer, observation_dim};
+use crate::diffusion::normalizer::Normalizer;
+use crate::diffusion::optim::{AdamW, clip_grad_norm, cosine_with_warmup};
+use crate::diffusion::parameters::{Parameters, for_file};
+use crate::diffusion::random::{self, Stream};
+use crate::diffusion::{DiffusionError, TrainOptions, TrainingReport};
+use crate::engine::{ACTION_DIM, Dataset, Demonstration};
+use crate::settings::Study;
+
+/// Version of the checkpoint layout above.
+pub const FORMAT: u32 = 1;
+
+/// How a baseline is optimized.
+#[derive(Debug, Clone, Copy)]
+pub struct Optimization {
+    pub batch_size: usize,
+    pub steps: usize,
+    pub learning_rate: f64,
+    /// Linear warm-up steps before a cosine decay; `None`: a constant rate.
+    pub cosine_warmup: Option<usize>,
+    pub weight_decay: f64,
+    pub adam_betas: [f64; 2],
+    /// The gradients' total norm is clipped to this, if set.
+    pub grad_clip: Option<f64>,
+    pub checkpoint_every: usize,
+    pub seed: u64,
+}
+
+/// A baseline method: its model, loss and sampler over normalized windows.
+pub trait Baseline: Sized {
+    /// Its name: its arm's.
+    const NAME: &'static str;
+    /// Its checkpoint's file name in a run directory, `checkpoint-<NAME>.safetensors`.
+    const CHECKPOINT: &'static str;
+    /// Its study section's name (`ibc`, `c_bet`).
+    const SECTION: &'static str;
+    type Settings: Clone + PartialEq + Debug + Serialize + DeserializeOwned;
+    fn settings(study: &Study) -> &Self::Settings;
+    fn optimization(settings: &Self::Settings) -> Optimization;
+    /// The training windows: τ_s (or W) observations and the actions at the same steps.
+    fn window_shape(settings: &Self::Settings) -> WindowShape;
+    /// A fresh model on `path` for observations of D_o = `observation_dim`, drawing its
+    /// weights, and whatever it fits to the data first, from `rng`.
+    fn fresh(
+        settings: &Self::Settings,
+        observation_dim: usize,
+        windows: &Windows,
+        path: &nn::Path,
+        rng: &mut ChaCha8Rng,
+    ) -> Result<Self, DiffusionError>;
+    /// The model `file` holds, built on `path` (its weights are loaded afterwards).
+    fn restored(
+        settings: &Self::Settings,
+        observation_dim: usize,
+        file: &TensorFile,
+        path: &nn::Path,
+    ) -> Result<Self, DiffusionError>;
+    /// Its tensors that are not parameters, as the checkpoint names them.
+    fn extra_tensors(&self) -> Vec<(String, Tensor)>;
+    /// Whether AdamW decays the parameter `name`.
+    fn decayed(name: &str) -> bool;
+    /// The training loss of the windows at `index`, drawing what else it needs from `rng`.
+    fn loss(
+        &self,
+        settings: &Self::Settings,
+        windows: &Windows,
+        index: &Tensor,
+        rng: &mut ChaCha8Rng,
+    ) -> Tensor;
+    /// One normalized action (D_a) per environment from normalized observation windows
+    /// (B, τ_s, D_o) and goals (B, D_o), environment b drawing only from `rngs[b]`.
+    fn act(
+        &self,
+        settings: &Self::Settings,
+        observations: &Tensor,
+        goals: &Tensor,
+        rngs: &mut [ChaCha8Rng],
+    ) -> Vec<Vec<f64>>;
+}
+
+/// What a baseline's checkpoint says about itself (`meta.json`).
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
+pub struct BaselineMeta {
+    pub format: u32,
+    pub legible_version: String,
+    /// `ibc` or `c-bet`.
+    pub method: String,
+    /// The study section that trained it.
+    pub settings: serde_json::Value,
+    pub observation_dim: usize,
+    pub action_dim: usize,
+    /// Optimizer steps done.
+    pub step: usize,
+    pub dataset: DatasetRecord,
+}
+
+/// A model and its parameters.
+pub struct Model<M> {
+    pub model: M,
+    pub parameters: Parameters,
+}
+
+impl<M: Baseline> Model<M> {
+    fn fresh(
+        settings: &M::Settings,
+        observation_dim: usize,
+        windows: &Windows,
+        device: Device,
+    ) -> Result<Self, DiffusionError> {
+        let store = Parameters::store(device, Kind::Float);
+        let mut rng = random::generator(M::optimization(settings).seed, Stream::Weights);
+        let model = M::fresh(settings, observation_dim, windows, &store.root(), &mut rng)?;
+        Ok(Self {
+            model,
+            parameters: Parameters::of(store),
+        })
+    }
+
+    fn restored(
+        settings: &M::Settings,
+        observation_dim: usize,
+        file: &TensorFile,
+        device: Device,
+    ) -> Result<Self, DiffusionError> {
+        let store = Parameters::store(device, Kind::Float);
+        let model = M::restored(settings, observation_dim, file, &store.root())?;
+        let parameters = Parameters::of(store);
+        parameters.load(file, "model.")?;
+        Ok(Self { model, parameters })
+    }
+}
+
+/// A loaded checkpoint, for rollouts.
+pub struct Trained<M: Baseline> {
+    pub model: M,
+    pub parameters: Parameters,
+    pub normalizer: Normalizer,
+    pub settings: M::Settings,
+    pub meta: BaselineMeta,
+}
+
+impl<M: Baseline> Trained<M> {
+    /// The model, normalizer and settings of `path`, on `device`, frozen.
+    pub fn load(path: &Path, device: Device) -> Result<Self, DiffusionError> {
+        let file = TensorFile::open(path)?;
+        let meta = read_meta(&file, M::NAME)?;
+        let settings: M::Settings = serde_json::from_value(meta.settings.clone())
+            .map_err(|error| file.error(format!("`meta.json` settings: {error}")))?;
+        let normalizer = file.normalizer(meta.observation_dim, meta.action_dim)?;
+        let Model {
+            model,
+            mut parameters,
+        } = Model::<M>::restored(&settings, meta.observation_dim, &file, device)?;
+        parameters.freeze();
+        Ok(Self {
+            model,
+            parameters,
+            normalizer,
+            settings,
+            meta,
+        })
+    }
+}
+
+fn read_meta(file: &TensorFile, method: &str) -> Result<BaselineMeta, DiffusionError> {
+    let bytes = file.bytes("meta.json")?;
+    let meta: BaselineMeta = serde_json::from_slice(&bytes).map_err(|error| {
+        file.error(format!(
+            "`meta.json` is not a {method} checkpoint's: {error}"
+        ))
+    })?;
+    if meta.method != method {
+        return Err(file.error(format!("a {} checkpoint, not {method}'s", meta.method)));
+    }
+    if meta.format != FORMAT {
+        return Err(file.error(format!(
+            "checkpoint format {}, this build reads format {FORMAT}",
+            meta.format
+        )));
+    }
+    Ok(meta)
+}
+
+/// Everything that changes from step to step.
+struct State<M> {
+    model: Model<M>,
+    optimizer: AdamW,
+    rng: ChaCha8Rng,
+    step: usize,
+    losses: Vec<f32>,
+}
+
+/// Trains baseline `M` of `study` on `dataset` (read from `dataset_path`) into
+/// `out/checkpoint-<M::NAME>.safetensors`; with `options.resume`, continues the checkpoint
+/// there bit for bit.
+pub fn train<M: Baseline>(
+    study: &Study,
+    dataset: &Dataset,
+    dataset_path: &Path,
+    out: &Path,
+    options: TrainOptions,
+    progress: &ProgressBar,
+) -> Result<TrainingReport, DiffusionError> {
+    let settings = M::settings(study);
+    let optimization = M::optimization(settings);
+    let device = crate::diffusion::device(&study.training.device)?;
+    let sha256 = crate::diffusion::train::file_sha256(dataset_path)?;
+    let path = out.join(M::CHECKPOINT);
+    let dim = dataset.demos.first().map_or(0, observation_dim);
+    let demos: Vec<&Demonstration> = dataset.demos.iter().collect();
+    let no_demos = || DiffusionError::Dataset {
+        path: dataset_path.to_path_buf(),
+        message: "holds no demonstrations".into(),
+    };
+    let windows_of = |normalizer: &Normalizer| {
+        Windows::build(
+            &demos,
+            M::window_shape(settings),
+            normalizer,
+            Kind::Float,
+            device,
+        )
+    };
+    let (state, normalizer, windows, record, resumed_from) = if path.exists() {
+        if !options.resume {
+            return Err(DiffusionError::Input(format!(
+                "{} exists: pass --resume to continue that run, or choose another --out",
+                path.display()
+            )));
+        }
+        let file = TensorFile::open(&path)?;
+        let meta = read_meta(&file, M::NAME)?;
+        check_same_run::<M>(&file, &meta, settings, &sha256, dataset_path)?;
+        let normalizer = file.normalizer(dim, ACTION_DIM)?;
+        let windows = windows_of(&normalizer);
+        let model = Model::<M>::restored(settings, dim, &file, device)?;
+        let mut optimizer = optimizer_of(&model.parameters, &optimization);
+        let moments = |kind: &str| -> Result<Vec<Tensor>, DiffusionError> {
+            model
+                .parameters
+                .named()
+                .iter()
+                .map(|(name, parameter)| {
+                    let values =
+                        file.values(&format!("optimizer.{kind}.{name}"), &parameter.size())?;
+                    Ok(Tensor::from_slice(&values)
+                        .reshape(parameter.size())
+                        .to_kind(parameter.kind())
+                        .to_device(device))
+                })
+                .collect()
+        };
+        optimizer.exp_avg = moments("exp_avg")?;
+        optimizer.exp_avg_sq = moments("exp_avg_sq")?;
+        optimizer.steps = meta.step as i64;
+        let rng = random::from_state_bytes(&file.bytes("state.rng")?).ok_or_else(|| {
+            file.error("tensor `state.rng` is not a ChaCha8 state (56 bytes)".into())
+        })?;
+        let losses = file
+            .values("history.loss", &[meta.step as i64])?
+            .into_iter()
+            .map(|v| v as f32)
+            .collect();
+        let state = State {
+            model,
+            optimizer,
+            rng,
+            step: meta.step,
+            losses,
+        };
+        (state, normalizer, windows, meta.dataset, Some(meta.step))
+    } else {
+        let normalizer = fit_normalizer(&demos).ok_or_else(no_demos)?;
+        let windows = windows_of(&normalizer);
+        if windows.is_empty() {
+            return Err(DiffusionError::Dataset {
+                path: dataset_path.to_path_buf(),
+                message: "no training window: every demo is too short".into(),
+            });
+        }
+        let model = Model::<M>::fresh(settings, dim, &windows, device)?;
+        let optimizer = optimizer_of(&model.parameters, &optimization);
+        let state = State {
+            model,
+            optimizer,
+            rng: random::generator(optimization.seed, Stream::Batches),
+            step: 0,
+            losses: Vec::new(),
+        };
+        let record = DatasetRecord {
+            path: dataset_path.to_path_buf(),
+            sha256,
+            training_demos: (0..dataset.demos.len()).collect(),
+            validation_demos: Vec::new(),
+        };
+        (state, normalizer, windows, record, None)
+    };
+    let mut state = state;
+    let decayed: Vec<bool> = state
+        .model
+        .parameters
+        .named()
+        .iter()
+        .map(|(name, _)| M::decayed(name))
+        .collect();
+    let tensors = state.model.parameters.tensors();
+    let save = |state: &State<M>| -> Result<(), DiffusionError> {
+        let meta = BaselineMeta {
+            format: FORMAT,
+            legible_version: env!("CARGO_PKG_VERSION").into(),
+            method: M::NAME.into(),
+            settings: serde_json::to_value(settings).expect("settings serialize"),
+            observation_dim: dim,
+            action_dim: ACTION_DIM,
+            step: state.step,
+            dataset: record.clone(),
+        };
+        checkpoint::write(&path, &state_tensors(state, &meta, &normalizer))
+    };
+    let stop = options
+        .stop_after
+        .map_or(optimization.steps, |stop| stop.min(optimization.steps));
+    progress.set_length(optimization.steps as u64);
+    progress.set_position(state.step as u64);
+    let started = Instant::now();
+    let first_step = state.step;
+    while state.step < stop {
+        let indices: Vec<i64> = (0..optimization.batch_size)
+            .map(|_| state.rng.random_range(0..windows.len()) as i64)
+            .collect();
+        let index = Tensor::from_slice(&indices).to_device(device);
+        // Dropout's masks come from libtorch's generator, seeded from the stream each step.
+        tch::manual_seed(state.rng.random::<u32>() as i64);
+        let loss = state
+            .model
+            .model
+            .loss(settings, &windows, &index, &mut state.rng);
+        loss.backward();
+        if let Some(max) = optimization.grad_clip {
+            clip_grad_norm(&tensors, max);
+        }
+        let lr = optimization.learning_rate
+            * optimization.cosine_warmup.map_or(1.0, |warmup| {
+                cosine_with_warmup(state.step, warmup, optimization.steps)
+            });
+        state.optimizer.step_decaying(&tensors, lr, Some(&decayed));
+        state.model.parameters.zero_grad();
+        state.losses.push(loss.double_value(&[]) as f32);
+        state.step += 1;
+        if state.step % optimization.checkpoint_every == 0 || state.step == stop {
+            save(&state)?;
+        }
+        progress.set_position(state.step as u64);
+        progress.set_message(format!(
+            "loss {:.4} · {:.2} steps/s",
+            state.losses.last().copied().unwrap_or(f32::NAN),
+            (state.step - first_step) as f64 / started.elapsed().as_secs_f64().max(1e-9),
+        ));
+    }
+    if state.step == first_step && resumed_from.is_none() {
+        save(&state)?;
+    }
+    let seconds = started.elapsed().as_secs_f64();
+    let mean =
+        |values: &[f32]| values.iter().map(|&v| v as f64).sum::<f64>() / values.len().max(1) as f64;
+    let losses = &state.losses;
+    Ok(TrainingReport {
+        checkpoint: path,
+        step: state.step,
+        steps: optimization.steps,
+        resumed_from,
+        parameters: state.model.parameters.count(),
+        training_demos: record.training_demos.len(),
+        validation_demos: 0,
+        training_windows: windows.len(),
+        validation_windows: 0,
+        first_loss: mean(&losses[..losses.len().min(10)]),
+        final_loss: mean(&losses[losses.len().saturating_sub(100)..]),
+        validation_loss: None,
+        seconds,
+        steps_per_second: (state.step - first_step) as f64 / seconds.max(1e-9),
+        device: format!("{device:?}"),
+    })
+}
+
+fn optimizer_of(parameters: &Parameters, optimization: &Optimization) -> AdamW {
+    AdamW::new(
+        &parameters.tensors(),
+        optimization.adam_betas,
+        optimization.weight_decay,
+    )
+}
+
+/// Refuses to resume a checkpoint of other settings or another dataset, naming what differs.
+fn check_same_run<M: Baseline>(
+    file: &TensorFile,
+    meta: &BaselineMeta,
+    settings: &M::Settings,
+    sha256: &str,
+    dataset_path: &Path,
+) -> Result<(), DiffusionError> {
+    let ours = serde_json::to_value(settings).expect("settings serialize");
+    let differences: Vec<String> =
+        crate::settings::differing_keys(&meta.settings, &ours, &["checkpoint_every"])
+            .into_iter()
+            .map(|(key, theirs, ours)| {
+                format!("{}.{key}: checkpoint {theirs}, study {ours}", M::SECTION)
+            })
+            .collect();
+    checkpoint::check_resumable(file, &differences, &meta.dataset, sha256, dataset_path)
+}
+
+fn state_tensors<M: Baseline>(
+    state: &State<M>,
+    meta: &BaselineMeta,
+    normalizer: &Normalizer,
+) -> Vec<(String, Tensor)> {
+    let meta_json = serde_json::to_vec_pretty(meta).expect("the meta serializes");
+    let mut tensors = vec![("meta.json".to_string(), Tensor::from_slice(&meta_json))];
+    let parameters = &state.model.parameters;
+    tensors.extend(parameters.named_for_file("model."));
+    for (kind, moments) in [
+        ("exp_avg", &state.optimizer.exp_avg),
+        ("exp_avg_sq", &state.optimizer.exp_avg_sq),
+    ] {
+        for ((name, _), moment) in parameters.named().iter().zip(moments) {
+            tensors.push((format!("optimizer.{kind}.{name}"), for_file(moment)));
+        }
+    }
+    tensors.extend(normalizer_tensors(normalizer));
+    tensors.extend(state.model.model.extra_tensors());
+    tensors.push((
+        "state.rng".into(),
+        Tensor::from_slice(&random::state_bytes(&state.rng)),
+    ));
+    tensors.push(("history.loss".into(), Tensor::from_slice(&state.losses)));
+    tensors
+}

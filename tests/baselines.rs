@@ -1,0 +1,553 @@
+//! The baselines (`legible::baselines`): IBC's energy MLP and loss and C-BeT's transformer and
+//! loss against the PyTorch reference, k-means against scipy (`python/test_baselines_reference.py`
+//! writes the golden files), each method recovering both modes of a bimodal toy dataset (an
+//! untrained one does not), seeded sampling, and resuming training bit for bit, after
+//! `kill -9` too.
+
+use std::path::{Path, PathBuf};
+
+use indicatif::ProgressBar;
+use legible::baselines::kmeans;
+use legible::baselines::{Baseline, BehaviorTransformer, EnergyMlp, Trained};
+use legible::diffusion::parameters::Parameters;
+use legible::diffusion::{TensorFile, TrainOptions, TrainingReport};
+use legible::engine::dataset::{self, Dataset, Demonstration};
+use legible::policy::{Goals, TrainedMethod};
+use legible::settings::Study;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use tch::{Device, Kind, Tensor};
+
+fn data(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data")
+        .join(name)
+}
+
+fn values(tensor: &Tensor) -> Vec<f64> {
+    Vec::try_from(tensor.to_kind(Kind::Double).flatten(0, -1)).unwrap()
+}
+
+/// max |a − b| / max |b|, the scale at least `floor`.
+fn error_above(a: &Tensor, b: &Tensor, floor: f64) -> f64 {
+    let (a, b) = (values(a), values(b));
+    assert_eq!(a.len(), b.len());
+    let scale = b.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(floor);
+    let difference = a
+        .iter()
+        .zip(&b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+    difference / scale
+}
+
+/// max |a − b| / max |b|.
+fn relative_error(a: &Tensor, b: &Tensor) -> f64 {
+    error_above(a, b, 1e-300)
+}
+
+/// Every gradient of `parameters` against the file's `grad.<name>`, to 1e-9 relative (of at
+/// least 1e-6: the last bias of an InfoNCE energy has a zero gradient, Σ softmax − 1, which
+/// both sides compute as rounding noise).
+fn check_gradients(parameters: &Parameters, file: &TensorFile) {
+    assert!(!parameters.named().is_empty());
+    for (name, parameter) in parameters.named() {
+        let error = error_above(
+            &parameter.grad(),
+            file.tensor(&format!("grad.{name}")).unwrap(),
+            1e-6,
+        );
+        assert!(
+            error <= 1e-9,
+            "gradient of {name}: relative error {error:e}"
+        );
+    }
+}
+
+// --- Against PyTorch and scipy ------------------------------------------------------------------
+
+#[test]
+fn ibc_energy_and_info_nce_match_pytorch_with_every_gradient() {
+    let file = TensorFile::open(&data("ibc_golden.safetensors")).unwrap();
+    let store = Parameters::store(Device::Cpu, Kind::Double);
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    // [2 observations of 3 | the goal twice] and one action of 2.
+    let model = EnergyMlp::new(&store.root(), 2 * 2 * 3 + 2, 16, 4, 0.0, &mut rng);
+    let parameters = Parameters::of(store);
+    parameters.load(&file, "param.").unwrap();
+    let tensor = |name: &str| file.tensor(name).unwrap().shallow_clone();
+    let condition =
+        legible::diffusion::data::global_condition(&tensor("obs"), Some(&tensor("goal")));
+    let positive = tensor("positive").squeeze_dim(1);
+    let negatives = tensor("negatives").squeeze_dim(2);
+    let samples = Tensor::cat(&[positive.unsqueeze(1), negatives.shallow_clone()], 1);
+    let logits = model.forward(&condition, &samples, false);
+    let error = relative_error(&logits, &tensor("logits"));
+    assert!(error <= 1e-12, "logits: relative error {error:e}");
+    let loss = model.info_nce(&condition, &positive, &negatives, false);
+    let error = relative_error(&loss.reshape([1]), &tensor("loss"));
+    assert!(error <= 1e-12, "loss: relative error {error:e}");
+    loss.backward();
+    check_gradients(&parameters, &file);
+}
+
+#[test]
+fn the_behavior_transformer_and_its_loss_match_pytorch_with_every_gradient() {
+    let file = TensorFile::open(&data("cbet_golden.safetensors")).unwrap();
+    let tensor = |name: &str| file.tensor(name).unwrap().shallow_clone();
+    let store = Parameters::store(Device::Cpu, Kind::Double);
+    let shape = legible::baselines::cbet::BetShape {
+        observation_dim: 3,
+        window: 3,
+        width: 8,
+        heads: 2,
+        layers: 2,
+    };
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    let model = BehaviorTransformer::new(&store.root(), shape, tensor("centers"), 0.0, &mut rng);
+    let parameters = Parameters::of(store);
+    parameters.load(&file, "param.").unwrap();
+    let (logits, offsets) = model.forward(&tensor("obs"), &tensor("goal"), false);
+    for (name, ours) in [("logits", &logits), ("offsets", &offsets)] {
+        let error = relative_error(ours, &tensor(name));
+        assert!(error <= 1e-12, "{name}: relative error {error:e}");
+    }
+    let actions = tensor("actions");
+    assert_eq!(
+        values(&model.bins_of(&actions.reshape([-1, 2]))),
+        values(&tensor("bins"))
+    );
+    let loss = model.loss(&tensor("obs"), &tensor("goal"), &actions, 2.0, 10.0, false);
+    let error = relative_error(&loss.reshape([1]), &tensor("loss"));
+    assert!(error <= 1e-12, "loss: relative error {error:e}");
+    loss.backward();
+    check_gradients(&parameters, &file);
+}
+
+#[test]
+fn kmeans_matches_scipys_lloyd_iterations() {
+    let file = TensorFile::open(&data("kmeans_golden.safetensors")).unwrap();
+    let rows = |name: &str| -> Vec<Vec<f64>> {
+        values(file.tensor(name).unwrap())
+            .chunks(2)
+            .map(<[f64]>::to_vec)
+            .collect()
+    };
+    let mut rng = ChaCha8Rng::seed_from_u64(0);
+    let (centres, labels) = kmeans::lloyd(&rows("points"), rows("initial"), 50, &mut rng);
+    let expected = rows("centers");
+    for (ours, theirs) in centres.iter().zip(&expected) {
+        for (a, b) in ours.iter().zip(theirs) {
+            assert!((a - b).abs() < 1e-12, "{centres:?} vs {expected:?}");
+        }
+    }
+    let expected: Vec<usize> = values(file.tensor("labels").unwrap())
+        .iter()
+        .map(|&l| l as usize)
+        .collect();
+    assert_eq!(labels, expected);
+}
+
+// --- Learning a bimodal toy ---------------------------------------------------------------------
+
+/// Two goals; under goal A the demos move x to +0.5 or −0.5 (y at 0), under goal B y to
+/// +0.5 or −0.5 (x at 0), with uniform noise of ±0.03. Observations carry the goal's objects.
+fn toy_demo(index: usize, rng: &mut ChaCha8Rng) -> Demonstration {
+    let goal_a = index % 2 == 0;
+    let sign = if (index / 2) % 2 == 0 { 1.0 } else { -1.0 };
+    let steps = 16;
+    let objects = if goal_a {
+        vec![0.6, 0.15, 0.02, 0.6, -0.15, 0.02]
+    } else {
+        vec![0.6, -0.15, 0.02, 0.6, 0.15, 0.02]
+    };
+    let ee = (0..steps)
+        .map(|t| [0.3 + 0.005 * t as f64, 0.0, 0.3])
+        .collect();
+    let actions = (0..steps)
+        .map(|_| {
+            let mut noise = || 0.03 * (rng.random::<f64>() * 2.0 - 1.0);
+            let (x, y) = if goal_a {
+                (0.5 * sign, 0.0)
+            } else {
+                (0.0, 0.5 * sign)
+            };
+            [x + noise(), y + noise(), 0.3, -1.0]
+        })
+        .collect();
+    Demonstration {
+        target: if goal_a { "block_left" } else { "block_right" }.into(),
+        mode: None,
+        ee_position: ee,
+        gripper_opening: vec![0.08; steps],
+        objects: vec![objects; steps],
+        actions,
+    }
+}
+
+fn toy_dataset(demos: usize) -> (PathBuf, PathBuf, Dataset) {
+    let folder = tempfile::tempdir().unwrap().keep();
+    let path = folder.join("dataset.hdf5");
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let dataset = Dataset {
+        demos: (0..demos).map(|i| toy_demo(i, &mut rng)).collect(),
+        env_args: serde_json::json!({ "env_name": "block_reach" }),
+    };
+    dataset::write(&path, &dataset).unwrap();
+    (folder, path, dataset)
+}
+
+/// Small baselines on the CPU, one libtorch thread (faster for models this small on 2 cores).
+fn toy_study(steps: usize) -> Study {
+    tch::set_num_threads(1);
+    let mut study = Study::default();
+    study.training.device = "cpu".into();
+    let ibc = &mut study.ibc;
+    ibc.width = 64;
+    ibc.layers = 2;
+    ibc.negatives = 128;
+    ibc.batch_size = 64;
+    ibc.steps = steps;
+    ibc.warmup_steps = 20;
+    ibc.learning_rate = 1e-3;
+    ibc.samples = 256;
+    ibc.checkpoint_every = 50;
+    ibc.seed = 2;
+    let c_bet = &mut study.c_bet;
+    c_bet.bins = 8;
+    c_bet.window = 2;
+    c_bet.layers = 2;
+    c_bet.heads = 2;
+    c_bet.width = 32;
+    c_bet.batch_size = 64;
+    c_bet.steps = steps;
+    c_bet.learning_rate = 1e-3;
+    c_bet.checkpoint_every = 50;
+    c_bet.seed = 2;
+    assert!(study.validate().is_empty(), "{:?}", study.validate());
+    study
+}
+
+fn train<M: Baseline>(
+    study: &Study,
+    dataset: &Path,
+    demos: &Dataset,
+    out: &Path,
+    options: TrainOptions,
+) -> TrainingReport {
+    legible::baselines::train::train::<M>(
+        study,
+        demos,
+        dataset,
+        out,
+        options,
+        &ProgressBar::hidden(),
+    )
+    .unwrap()
+}
+
+/// 200 actions of the trained `M` at goal A's first observations (seeds 0..200).
+fn sampled_actions<M: Baseline + 'static>(
+    checkpoint: &Path,
+    demos: &Dataset,
+    arm: &str,
+) -> Vec<[f64; 4]>
+where
+    Trained<M>: TrainedMethod,
+{
+    let trained = Trained::<M>::load(checkpoint, Device::Cpu).unwrap();
+    let demo = &demos.demos[0];
+    let observations = legible::diffusion::data::observations(demo);
+    let goal = legible::diffusion::data::goal(demo);
+    let study = Study::default();
+    let arm = legible::arms::arm(arm).unwrap();
+    let rngs = (0..200).map(ChaCha8Rng::seed_from_u64).collect();
+    let mut policy = trained.policy(arm, &study, rngs);
+    let window = vec![observations[0].clone(); policy.observation_steps()];
+    let targets = vec![goal.clone(); 200];
+    let actions = policy
+        .act(
+            &vec![window; 200],
+            &Goals {
+                target: &targets,
+                opposing: &targets,
+            },
+        )
+        .unwrap();
+    assert!(actions.iter().all(|chunk| chunk.len() == 1));
+    actions.into_iter().map(|chunk| chunk[0]).collect()
+}
+
+/// What goal A's samples look like: the shares with x beyond +0.25 and beyond −0.25 (both
+/// with |y| < 0.2, goal A's y), and the share in the gap between the modes, |x| < 0.1, where a
+/// unimodal regression would put its mean.
+fn mode_shares(actions: &[[f64; 4]]) -> [f64; 3] {
+    let share = |keep: &dyn Fn(&[f64; 4]) -> bool| {
+        actions.iter().filter(|a| keep(a)).count() as f64 / actions.len() as f64
+    };
+    [
+        share(&|a| a[0] > 0.25 && a[1].abs() < 0.2),
+        share(&|a| a[0] < -0.25 && a[1].abs() < 0.2),
+        share(&|a| a[0].abs() < 0.1),
+    ]
+}
+
+/// Both modes at ≥ 25% each, ≤ 15% in the gap. (IBC's samples stay broad around its modes:
+/// its last draw is from the energies' softmax; C-BeT's untrained bins already sit on the
+/// data, at both goals' modes, so its untrained samples fill the gap with goal B's.)
+fn bimodal([plus, minus, gap]: [f64; 3]) -> bool {
+    plus >= 0.25 && minus >= 0.25 && gap <= 0.15
+}
+
+fn recovers_both_modes<M: Baseline + 'static>(arm: &str)
+where
+    Trained<M>: TrainedMethod,
+{
+    let (folder, path, demos) = toy_dataset(16);
+    let mut study = toy_study(1000);
+    // IBC's energy sharpens slowly: its final draw is from the softmax of the energies.
+    study.ibc.steps = 1500;
+    let untrained = folder.join("untrained");
+    train::<M>(
+        &study,
+        &path,
+        &demos,
+        &untrained,
+        TrainOptions {
+            resume: false,
+            stop_after: Some(0),
+        },
+    );
+    let trained = folder.join("trained");
+    let report = train::<M>(&study, &path, &demos, &trained, TrainOptions::default());
+    assert!(report.final_loss < report.first_loss, "{report:?}");
+    let file = <M as Baseline>::CHECKPOINT;
+    let shares = mode_shares(&sampled_actions::<M>(&trained.join(file), &demos, arm));
+    println!("{arm}: trained, [x > 0.25, x < −0.25, |x| < 0.1] shares {shares:.2?}");
+    assert!(bimodal(shares), "{arm} trained: {shares:?}");
+    let shares = mode_shares(&sampled_actions::<M>(&untrained.join(file), &demos, arm));
+    println!("{arm}: untrained, shares {shares:.2?}");
+    assert!(!bimodal(shares), "an untrained {arm} passes: {shares:?}");
+}
+
+#[test]
+fn ibc_recovers_both_modes_of_a_bimodal_toy() {
+    recovers_both_modes::<EnergyMlp>(legible::arms::IBC);
+}
+
+#[test]
+fn c_bet_recovers_both_modes_of_a_bimodal_toy() {
+    recovers_both_modes::<BehaviorTransformer>(legible::arms::C_BET);
+}
+
+#[test]
+fn sampling_is_reproducible_from_the_seeds_and_independent_of_batch_mates() {
+    let (folder, path, demos) = toy_dataset(8);
+    let study = toy_study(20);
+    for (arm, file) in [
+        (legible::arms::IBC, EnergyMlp::CHECKPOINT),
+        (legible::arms::C_BET, BehaviorTransformer::CHECKPOINT),
+    ] {
+        let out = folder.join(arm);
+        if arm == legible::arms::IBC {
+            train::<EnergyMlp>(&study, &path, &demos, &out, TrainOptions::default());
+        } else {
+            train::<BehaviorTransformer>(&study, &path, &demos, &out, TrainOptions::default());
+        }
+        let sample = |seeds: &[u64]| {
+            let trained: Box<dyn TrainedMethod> = if arm == legible::arms::IBC {
+                Box::new(Trained::<EnergyMlp>::load(&out.join(file), Device::Cpu).unwrap())
+            } else {
+                Box::new(
+                    Trained::<BehaviorTransformer>::load(&out.join(file), Device::Cpu).unwrap(),
+                )
+            };
+            let demo = &demos.demos[0];
+            let observations = legible::diffusion::data::observations(demo);
+            let goal = legible::diffusion::data::goal(demo);
+            let rngs = seeds
+                .iter()
+                .map(|&s| ChaCha8Rng::seed_from_u64(s))
+                .collect();
+            let mut policy = trained.policy(legible::arms::arm(arm).unwrap(), &study, rngs);
+            let window = vec![observations[3].clone(); policy.observation_steps()];
+            let targets = vec![goal; seeds.len()];
+            policy
+                .act(
+                    &vec![window; seeds.len()],
+                    &Goals {
+                        target: &targets,
+                        opposing: &targets,
+                    },
+                )
+                .unwrap()
+        };
+        let first = sample(&[5, 6, 7]);
+        assert_eq!(first, sample(&[5, 6, 7]), "{arm}: same seeds");
+        assert_eq!(first[1], sample(&[6])[0], "{arm}: seed 6 alone");
+        assert_ne!(first[0], first[2], "{arm}: different seeds");
+    }
+}
+
+// --- Resuming -------------------------------------------------------------------------------------
+
+/// Every tensor of a checkpoint but its meta, as bytes.
+fn checkpoint_tensors(path: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut tensors: Vec<(String, Tensor)> = Tensor::read_safetensors(path).unwrap();
+    tensors.sort_by(|a, b| a.0.cmp(&b.0));
+    tensors
+        .into_iter()
+        .filter(|(name, _)| name != "meta.json")
+        .map(|(name, tensor)| {
+            let mut bytes = vec![0u8; tensor.numel() * tensor.kind().elt_size_in_bytes()];
+            tensor.copy_data_u8(&mut bytes, tensor.numel());
+            (name, bytes)
+        })
+        .collect()
+}
+
+fn resumes_bitwise<M: Baseline>() {
+    let (folder, path, demos) = toy_dataset(8);
+    let study = toy_study(30);
+    let whole = train::<M>(
+        &study,
+        &path,
+        &demos,
+        &folder.join("whole"),
+        TrainOptions::default(),
+    );
+    let out = folder.join("pieces");
+    let stop = TrainOptions {
+        resume: false,
+        stop_after: Some(17),
+    };
+    assert_eq!(train::<M>(&study, &path, &demos, &out, stop).step, 17);
+    let error = legible::baselines::train::train::<M>(
+        &study,
+        &demos,
+        &path,
+        &out,
+        TrainOptions::default(),
+        &ProgressBar::hidden(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(error.contains("pass --resume"), "{error}");
+    let resume = TrainOptions {
+        resume: true,
+        stop_after: None,
+    };
+    let second = train::<M>(&study, &path, &demos, &out, resume);
+    assert_eq!((second.resumed_from, second.step), (Some(17), 30));
+    assert!(checkpoint_tensors(&whole.checkpoint) == checkpoint_tensors(&second.checkpoint));
+    // Another seed trains other weights.
+    let mut other = study.clone();
+    other.ibc.seed += 1;
+    other.c_bet.seed += 1;
+    let third = train::<M>(
+        &other,
+        &path,
+        &demos,
+        &folder.join("other"),
+        TrainOptions::default(),
+    );
+    assert!(checkpoint_tensors(&whole.checkpoint) != checkpoint_tensors(&third.checkpoint));
+    // Other settings refuse to resume, naming the key.
+    let mut changed = study.clone();
+    changed.ibc.learning_rate *= 2.0;
+    changed.c_bet.learning_rate *= 2.0;
+    let error = legible::baselines::train::train::<M>(
+        &changed,
+        &demos,
+        &path,
+        &out,
+        resume,
+        &ProgressBar::hidden(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        error.contains(&format!("{}.learning_rate", M::SECTION)),
+        "{error}"
+    );
+}
+
+#[test]
+fn an_interrupted_ibc_run_resumed_equals_the_uninterrupted_run_bitwise() {
+    resumes_bitwise::<EnergyMlp>();
+}
+
+#[test]
+fn an_interrupted_c_bet_run_resumed_equals_the_uninterrupted_run_bitwise() {
+    resumes_bitwise::<BehaviorTransformer>();
+}
+
+#[test]
+fn legible_train_c_bet_killed_and_resumed_equals_the_uninterrupted_run() {
+    let (folder, dataset, _) = toy_dataset(8);
+    let study = folder.join("study.toml");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/scenes/block_reach.xml");
+    std::fs::write(
+        &study,
+        format!(
+            "[scene]\nmjcf = \"{}\"\n\n[training]\ndevice = \"cpu\"\n\n[c_bet]\nbins = 8\n\
+             window = 2\nlayers = 2\nheads = 2\nwidth = 32\nbatch_size = 64\nsteps = 400\n\
+             checkpoint_every = 10\n",
+            scene.display()
+        ),
+    )
+    .unwrap();
+    let legible = |out: &Path, resume: bool| {
+        let mut command = std::process::Command::new(env!("CARGO_BIN_EXE_legible"));
+        command
+            .args(["--quiet", "train"])
+            .arg(&study)
+            .arg("--dataset")
+            .arg(&dataset)
+            .arg("--out")
+            .arg(out)
+            .args(["--method", "c-bet"])
+            .env("OMP_NUM_THREADS", "1");
+        if resume {
+            command.arg("--resume");
+        }
+        command
+    };
+    let whole = folder.join("whole");
+    assert!(legible(&whole, false).status().unwrap().success());
+    let killed = folder.join("killed");
+    let mut child = legible(&killed, false)
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let checkpoint = killed.join(BehaviorTransformer::CHECKPOINT);
+    let started = std::time::Instant::now();
+    while !checkpoint.exists() && started.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    child.kill().unwrap(); // SIGKILL
+    child.wait().unwrap();
+    let meta: serde_json::Value = serde_json::from_slice(
+        &TensorFile::open(&checkpoint)
+            .unwrap()
+            .bytes("meta.json")
+            .unwrap(),
+    )
+    .unwrap();
+    let step = meta["step"].as_u64().unwrap();
+    assert!(step < 400, "the run finished before it was killed");
+    let output = legible(&killed, true).output().unwrap();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let text = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        text.contains(&format!("step 400/400, resumed from step {step}")),
+        "{text}"
+    );
+    assert!(
+        checkpoint_tensors(&checkpoint)
+            == checkpoint_tensors(&whole.join(BehaviorTransformer::CHECKPOINT))
+    );
+}
