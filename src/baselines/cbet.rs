@@ -84,13 +84,19 @@ impl BehaviorTransformer {
         self.window as usize
     }
 
-    /// observations (B, W, D_o), goals (B, D_o) → logits (B, W, k), offsets (B, W, k, D_a).
-    pub fn forward(&self, observations: &Tensor, goals: &Tensor, train: bool) -> (Tensor, Tensor) {
+    /// observations (B, W, D_o), goals (B, D_o) → logits (B, W, k), offsets (B, W, k, D_a);
+    /// dropout with masks from `rng` (training) or none.
+    pub fn forward(
+        &self,
+        observations: &Tensor,
+        goals: &Tensor,
+        rng: Option<&mut ChaCha8Rng>,
+    ) -> (Tensor, Tensor) {
         let size = observations.size();
         let (batch, window) = (size[0], size[1]);
         let goal_tokens = goals.unsqueeze(1).expand([batch, window, -1], false);
         let tokens = Tensor::cat(&[goal_tokens, observations.shallow_clone()], 1);
-        let out = self.gpt.forward(&tokens, train).narrow(1, window, window);
+        let out = self.gpt.forward(&tokens, rng).narrow(1, window, window);
         let centres = self.centres.size();
         let (bins, action_dim) = (centres[0], centres[1]);
         let logits = out.narrow(2, 0, bins);
@@ -117,9 +123,9 @@ impl BehaviorTransformer {
         actions: &Tensor,
         focal_gamma: f64,
         offset_scale: f64,
-        train: bool,
+        rng: Option<&mut ChaCha8Rng>,
     ) -> Tensor {
-        let (logits, offsets) = self.forward(observations, goals, train);
+        let (logits, offsets) = self.forward(observations, goals, rng);
         let centres = self.centres.size();
         let (bins, action_dim) = (centres[0], centres[1]);
         let flat = actions.reshape([-1, action_dim]);
@@ -159,7 +165,7 @@ impl BehaviorTransformer {
         rngs: &mut [ChaCha8Rng],
     ) -> Vec<Vec<f64>> {
         tch::no_grad(|| {
-            let (logits, offsets) = self.forward(observations, goals, false);
+            let (logits, offsets) = self.forward(observations, goals, None);
             let last = logits.size()[1] - 1;
             let cpu = |t: Tensor| t.to_kind(Kind::Double).to_device(tch::Device::Cpu);
             let probabilities = cpu(logits.select(1, last).softmax(-1, Kind::Double));
@@ -285,7 +291,7 @@ impl super::train::Baseline for BehaviorTransformer {
         settings: &CBetSettings,
         windows: &Windows,
         index: &Tensor,
-        _rng: &mut ChaCha8Rng,
+        rng: &mut ChaCha8Rng,
     ) -> Tensor {
         self.loss(
             &windows.observations.index_select(0, index),
@@ -293,7 +299,7 @@ impl super::train::Baseline for BehaviorTransformer {
             &windows.actions.index_select(0, index),
             settings.focal_gamma,
             settings.offset_loss_scale,
-            true,
+            Some(rng),
         )
     }
 

@@ -6,13 +6,14 @@
 //!
 //! Weights start as minGPT's `_init_weights`: linear weights N(0, 0.02²), biases zero,
 //! LayerNorms one and zero, the position embedding zero; drawn from the generator passed in.
-//! Dropout draws from libtorch's generator, which the trainer seeds from its own stream before
-//! every step (`crate::baselines::train`).
+//! Dropout's masks come from the generator passed to `forward` while training (none:
+//! evaluation), `crate::diffusion::random::dropout`.
 
 use rand_chacha::ChaCha8Rng;
 use tch::{Kind, Tensor, nn};
 
 use crate::diffusion::layers::Linear;
+use crate::diffusion::random::dropout;
 
 /// minGPT's initial weight std.
 const INIT_STD: f64 = 0.02;
@@ -82,8 +83,14 @@ impl Block {
         }
     }
 
-    /// x (B, L, W) → (B, L, W); `dropout` > 0 only while training.
-    fn forward(&self, x: &Tensor, mask: &Tensor, dropout: f64, train: bool) -> Tensor {
+    /// x (B, L, W) → (B, L, W); dropout `p` with masks from `rng` while training.
+    fn forward(
+        &self,
+        x: &Tensor,
+        mask: &Tensor,
+        p: f64,
+        mut rng: Option<&mut ChaCha8Rng>,
+    ) -> Tensor {
         let size = x.size();
         let (batch, length, width) = (size[0], size[1], size[2]);
         let head = width / self.heads;
@@ -95,18 +102,21 @@ impl Block {
                 .transpose(1, 2)
         };
         let (k, q, v) = (split(&self.key), split(&self.query), split(&self.value));
-        let attention = (q.matmul(&k.transpose(-2, -1)) * (1.0 / (head as f64).sqrt()))
-            .masked_fill(mask, f64::NEG_INFINITY)
-            .softmax(-1, x.kind())
-            .dropout(dropout, train);
+        let attention = dropout(
+            &(q.matmul(&k.transpose(-2, -1)) * (1.0 / (head as f64).sqrt()))
+                .masked_fill(mask, f64::NEG_INFINITY)
+                .softmax(-1, x.kind()),
+            p,
+            rng.as_deref_mut(),
+        );
         let y = attention
             .matmul(&v)
             .transpose(1, 2)
             .contiguous()
             .view([batch, length, width]);
-        let x = x + self.proj.forward(&y).dropout(dropout, train);
+        let x = x + dropout(&self.proj.forward(&y), p, rng.as_deref_mut());
         let hidden = self.expand.forward(&self.ln2.forward(&x)).gelu("none");
-        &x + self.contract.forward(&hidden).dropout(dropout, train)
+        &x + dropout(&self.contract.forward(&hidden), p, rng)
     }
 }
 
@@ -151,15 +161,18 @@ impl Gpt {
     }
 
     /// tokens (B, L, input_dim), L ≤ block → (B, L, output_dim); position t attends to
-    /// positions ≤ t.
-    pub fn forward(&self, tokens: &Tensor, train: bool) -> Tensor {
+    /// positions ≤ t. Dropout only with a generator (training).
+    pub fn forward(&self, tokens: &Tensor, mut rng: Option<&mut ChaCha8Rng>) -> Tensor {
         let length = tokens.size()[1];
         // True above the diagonal: the future each position may not see.
         let mask = Tensor::ones([length, length], (Kind::Bool, tokens.device())).triu(1);
-        let mut x = (self.tok_emb.forward(tokens) + self.pos_emb.narrow(1, 0, length))
-            .dropout(self.dropout, train);
+        let mut x = dropout(
+            &(self.tok_emb.forward(tokens) + self.pos_emb.narrow(1, 0, length)),
+            self.dropout,
+            rng.as_deref_mut(),
+        );
         for block in &self.blocks {
-            x = block.forward(&x, &mask, self.dropout, train);
+            x = block.forward(&x, &mask, self.dropout, rng.as_deref_mut());
         }
         self.head.forward(&self.ln_f.forward(&x))
     }

@@ -59,15 +59,21 @@ impl EnergyMlp {
         }
     }
 
-    /// condition (B, C), actions (B, N, D_a) → logits (B, N).
-    pub fn forward(&self, condition: &Tensor, actions: &Tensor, train: bool) -> Tensor {
+    /// condition (B, C), actions (B, N, D_a) → logits (B, N); dropout with masks from `rng`
+    /// (training) or none.
+    pub fn forward(
+        &self,
+        condition: &Tensor,
+        actions: &Tensor,
+        mut rng: Option<&mut ChaCha8Rng>,
+    ) -> Tensor {
         let size = actions.size();
         let (batch, count) = (size[0], size[1]);
         let condition = condition.unsqueeze(1).expand([batch, count, -1], false);
         let mut x = Tensor::cat(&[condition, actions.reshape([batch, count, -1])], -1)
             .reshape([batch * count, -1]);
         for layer in &self.hidden {
-            x = layer.forward(&x).relu().dropout(self.dropout, train);
+            x = random::dropout(&layer.forward(&x).relu(), self.dropout, rng.as_deref_mut());
         }
         self.output.forward(&x).reshape([batch, count])
     }
@@ -79,10 +85,10 @@ impl EnergyMlp {
         condition: &Tensor,
         positive: &Tensor,
         negatives: &Tensor,
-        train: bool,
+        rng: Option<&mut ChaCha8Rng>,
     ) -> Tensor {
         let samples = Tensor::cat(&[positive.unsqueeze(1), negatives.shallow_clone()], 1);
-        let logits = self.forward(condition, &samples, train);
+        let logits = self.forward(condition, &samples, rng);
         (logits.logsumexp([1], false) - logits.select(1, 0)).mean(None)
     }
 }
@@ -127,7 +133,7 @@ pub fn sample_actions(
                 .to_device(device);
             let probabilities: Vec<f64> = Vec::try_from(
                 model
-                    .forward(condition, &actions, false)
+                    .forward(condition, &actions, None)
                     .softmax(-1, Kind::Double)
                     .to_device(tch::Device::Cpu)
                     .flatten(0, -1),
@@ -248,7 +254,7 @@ impl super::train::Baseline for EnergyMlp {
             device,
         );
         let condition = global_condition(&observations, Some(&goals));
-        self.info_nce(&condition, &positive, &negatives, true)
+        self.info_nce(&condition, &positive, &negatives, Some(rng))
     }
 
     fn act(

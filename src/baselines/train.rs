@@ -2,7 +2,7 @@
 //! `train-c-bet` stages), one loop for both behind [`Baseline`]:
 //!
 //! ```text
-//! B windows ~ uniform with replacement;  libtorch's generator seeded from the stream (dropout)
+//! B windows ~ uniform with replacement;  the method's draws (negatives), dropout masks
 //! loss = the method's (InfoNCE, or focal + offset);  backward;  clip the gradients' norm
 //! AdamW at the method's learning rate (IBC: cosine after a warm-up; C-BeT: constant)
 //! ```
@@ -10,7 +10,7 @@
 //! Every demo is trained on (no validation split: neither peer validates these policies).
 //! Every draw comes from ChaCha8 streams of the section's `seed` (weights and the method's own
 //! start, such as C-BeT's k-means, from `Weights`; batches, negatives and the dropout seeds from
-//! `Batches`), so the same seed gives the same weights on the CPU, and a run resumed from its
+//! `Batches`; never libtorch's generator), so the same seed gives the same weights on the CPU, and a run resumed from its
 //! checkpoint — after `kill -9` too — continues bit for bit.
 //!
 //! The checkpoint (`checkpoint-<method>.safetensors`, written atomically with checksums as the
@@ -91,7 +91,8 @@ pub trait Baseline: Sized {
     fn extra_tensors(&self) -> Vec<(String, Tensor)>;
     /// Whether AdamW decays the parameter `name`.
     fn decayed(name: &str) -> bool;
-    /// The training loss of the windows at `index`, drawing what else it needs from `rng`.
+    /// The training loss of the windows at `index`, drawing what else it needs (negatives,
+    /// dropout masks) from `rng`.
     fn loss(
         &self,
         settings: &Self::Settings,
@@ -361,8 +362,6 @@ pub fn train<M: Baseline>(
             .map(|_| state.rng.random_range(0..windows.len()) as i64)
             .collect();
         let index = Tensor::from_slice(&indices).to_device(device);
-        // Dropout's masks come from libtorch's generator, seeded from the stream each step.
-        tch::manual_seed(state.rng.random::<u32>() as i64);
         let loss = state
             .model
             .model

@@ -2,7 +2,7 @@
 //! seed gives the same numbers on every device, and a generator's position can be saved in a
 //! checkpoint and restored.
 
-use rand::{Rng, SeedableRng};
+use rand::{Rng, RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use tch::{Device, Kind, Tensor};
 
@@ -80,6 +80,24 @@ pub fn uniform(
         .reshape(shape)
         .to_kind(kind)
         .to_device(device)
+}
+
+/// Dropout with its mask drawn from `rng`: each element kept unless its random byte falls
+/// below round(256 p) (so p is rounded to a multiple of 1/256: 0.1 drops 26/256), the kept ones
+/// scaled by 256 / (256 − round(256 p)). Without a generator (evaluation), `x` itself.
+pub fn dropout(x: &Tensor, p: f64, rng: Option<&mut ChaCha8Rng>) -> Tensor {
+    let threshold = (256.0 * p).round() as i64;
+    let Some(rng) = rng.filter(|_| threshold > 0) else {
+        return x.shallow_clone();
+    };
+    let mut bytes = vec![0u8; x.numel()];
+    rng.fill_bytes(&mut bytes);
+    let keep = Tensor::from_slice(&bytes)
+        .to_device(x.device())
+        .reshape(x.size())
+        .ge(threshold)
+        .to_kind(x.kind());
+    x * keep * (256.0 / (256 - threshold) as f64)
 }
 
 /// The generator's full state: seed (32 bytes), stream (8), word position (16), little-endian.
