@@ -63,7 +63,7 @@ fn a_quick_study_writes_its_files_and_reuses_them() {
     }
     assert!(
         log.lines()
-            .any(|l| l.trim_start().starts_with("train ") && l.contains("/20")),
+            .any(|l| l.trim_start().starts_with("train") && l.contains("/20")),
         "no line of the training bar in\n{log}"
     );
     assert!(
@@ -316,9 +316,10 @@ fn replay_and_export(run: &Path, scratch: &Path) {
         "--out",
         page.to_str().unwrap(),
     ]));
+    // One per arm with rollouts: the oracle, the replay, IBC, C-BeT and the two diffusion arms.
     assert_eq!(
         replayed["rollouts"].as_array().unwrap().len(),
-        4,
+        6,
         "{replayed}"
     );
     let html = std::fs::read_to_string(&page).unwrap();
@@ -381,12 +382,12 @@ fn replay_and_export(run: &Path, scratch: &Path) {
             "has no rollouts",
         ),
         (
-            vec!["replay", run_arg, "--arm", "ibc", "--out", html_out],
-            "--arm ibc: ",
+            vec!["replay", run_arg, "--arm", "nobody", "--out", html_out],
+            "--arm nobody: ",
         ),
         (
             vec!["replay", run_arg, "--seeds", "0,99", "--out", html_out],
-            "seed 99: diffusion-policy has no episode of that seed",
+            "seed 99: ibc has no episode of that seed",
         ),
         (
             vec!["replay", run_arg, "--out", "/proc/no/page.html"],

@@ -199,31 +199,24 @@ fn shards_merge_to_the_whole_sweep_and_bad_shard_sets_are_named() {
         );
         assert!((a.legibility_raw - b.legibility_raw).abs() < 1e-9);
     }
-    // So do the baselines from their own checkpoints.
+    // So do the baselines from their own checkpoints, byte for byte, with the run's settings
+    // (its config.toml: IBC's inference keys are the study's, not the checkpoint's).
     for arm in ["ibc", "c-bet"] {
         let output = legible()
-            .args([
-                "evaluate",
-                "--json",
-                "--arm",
-                arm,
-                "--seeds",
-                "4",
-                "--checkpoint",
-            ])
+            .args(["evaluate", "--json", "--arm", arm, "--checkpoint"])
             .arg(run_dir.join(format!("checkpoint-{arm}.safetensors")))
             .arg("--out")
             .arg(&evaluated)
-            .arg(&study)
+            .arg(run_dir.join("config.toml"))
             .current_dir(env!("CARGO_MANIFEST_DIR"))
             .output()
             .unwrap();
         assert_eq!(json_of(output)["n"], 4);
         let file = format!("rollouts/{arm}.jsonl");
-        assert_eq!(
-            std::fs::read(evaluated.join(&file)).unwrap(),
-            std::fs::read(run_dir.join(&file)).unwrap(),
-            "{arm}: the study's rollouts, byte for byte"
+        assert!(
+            std::fs::read(evaluated.join(&file)).unwrap()
+                == std::fs::read(run_dir.join(&file)).unwrap(),
+            "{arm}: not the study's rollouts, byte for byte"
         );
     }
     let unguided = legible()

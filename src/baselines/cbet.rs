@@ -189,6 +189,7 @@ impl super::train::Baseline for BehaviorTransformer {
     const NAME: &'static str = crate::arms::C_BET;
     const CHECKPOINT: &'static str = "checkpoint-c-bet.safetensors";
     const SECTION: &'static str = "c_bet";
+    const ACTING_KEYS: &'static [&'static str] = &[];
     type Settings = CBetSettings;
 
     fn settings(study: &Study) -> &CBetSettings {

@@ -8,7 +8,7 @@
 //! E(c, a) = dense_L(drop(relu(dense_{L−1}( … drop(relu(dense_0([c, a]))) … ))))   (a logit)
 //! loss = −log softmax_j(E(c, a_j))_0,  a_0 = a* + N(0, (10⁻⁴)²),  a_1..a_N ~ U[−1, 1]^D_a
 //! inference: a ~ U[−1, 1]^(M × D_a); repeat: p = softmax(E(c, a)); (not last) a ← a[multinomial(p, M)] + N(0, σ²)
-//!            finally one draw of multinomial(p)
+//!            finally one draw of multinomial(p) (`selection = "sample"`), or argmax p
 //! ```
 
 use rand::Rng;
@@ -22,7 +22,7 @@ use crate::diffusion::data::{WindowShape, Windows, global_condition, global_cond
 use crate::diffusion::layers::Linear;
 use crate::diffusion::random::{self, gaussian, multinomial};
 use crate::engine::ACTION_DIM;
-use crate::settings::{IbcSettings, Study};
+use crate::settings::{IbcSettings, Selection, Study};
 
 /// Std of the noise added to the positive action (upstream's).
 pub const POSITIVE_NOISE: f64 = 1e-4;
@@ -110,6 +110,7 @@ pub struct Dfo {
     pub samples: usize,
     pub iterations: usize,
     pub resample_std: f64,
+    pub selection: Selection,
 }
 
 /// One normalized action (B, D_a) per condition row (B, C), environment b drawing only from
@@ -147,7 +148,13 @@ pub fn sample_actions(
                     &samples[(b * m + index) * action_dim..(b * m + index + 1) * action_dim]
                 };
                 if last {
-                    chosen[b] = of(multinomial(row, 1, rng)[0]).to_vec();
+                    let index = match dfo.selection {
+                        Selection::Sample => multinomial(row, 1, rng)[0],
+                        Selection::Argmax => (0..m)
+                            .max_by(|&i, &j| row[i].total_cmp(&row[j]).then(j.cmp(&i)))
+                            .expect("at least one sample"),
+                    };
+                    chosen[b] = of(index).to_vec();
                     continue;
                 }
                 let picked = multinomial(row, m, rng);
@@ -176,6 +183,8 @@ impl super::train::Baseline for EnergyMlp {
     const NAME: &'static str = crate::arms::IBC;
     const CHECKPOINT: &'static str = "checkpoint-ibc.safetensors";
     const SECTION: &'static str = "ibc";
+    const ACTING_KEYS: &'static [&'static str] =
+        &["samples", "iterations", "resample_std", "selection"];
     type Settings = IbcSettings;
 
     fn settings(study: &Study) -> &IbcSettings {
@@ -269,6 +278,7 @@ impl super::train::Baseline for EnergyMlp {
             samples: settings.samples,
             iterations: settings.iterations,
             resample_std: settings.resample_std,
+            selection: settings.selection,
         };
         sample_actions(self, &condition, ACTION_DIM, dfo, rngs)
     }

@@ -66,6 +66,9 @@ pub trait Baseline: Sized {
     const CHECKPOINT: &'static str;
     /// Its study section's name (`ibc`, `c_bet`).
     const SECTION: &'static str;
+    /// The keys of its section that change how it acts, not what it learns: a rollout takes
+    /// them from the study, a resumed training does not compare them.
+    const ACTING_KEYS: &'static [&'static str];
     type Settings: Clone + PartialEq + Debug + Serialize + DeserializeOwned;
     fn settings(study: &Study) -> &Self::Settings;
     fn optimization(settings: &Self::Settings) -> Optimization;
@@ -422,6 +425,24 @@ fn optimizer_of(parameters: &Parameters, optimization: &Optimization) -> AdamW {
     )
 }
 
+/// The keys a resumed training does not compare: the acting ones and `checkpoint_every`.
+fn skipped<M: Baseline>() -> Vec<&'static str> {
+    let mut keys = M::ACTING_KEYS.to_vec();
+    keys.push("checkpoint_every");
+    keys
+}
+
+/// The settings a trained model acts with: `trained`'s, its acting keys taken from `asked`
+/// (the study's).
+pub fn acting_settings<M: Baseline>(trained: &M::Settings, asked: &M::Settings) -> M::Settings {
+    let mut merged = serde_json::to_value(trained).expect("settings serialize");
+    let asked = serde_json::to_value(asked).expect("settings serialize");
+    for key in M::ACTING_KEYS {
+        merged[*key] = asked[*key].clone();
+    }
+    serde_json::from_value(merged).expect("the same section's keys")
+}
+
 /// Refuses to resume a checkpoint of other settings or another dataset, naming what differs.
 fn check_same_run<M: Baseline>(
     file: &TensorFile,
@@ -432,7 +453,7 @@ fn check_same_run<M: Baseline>(
 ) -> Result<(), DiffusionError> {
     let ours = serde_json::to_value(settings).expect("settings serialize");
     let differences: Vec<String> =
-        crate::settings::differing_keys(&meta.settings, &ours, &["checkpoint_every"])
+        crate::settings::differing_keys(&meta.settings, &ours, &skipped::<M>())
             .into_iter()
             .map(|(key, theirs, ours)| {
                 format!("{}.{key}: checkpoint {theirs}, study {ours}", M::SECTION)

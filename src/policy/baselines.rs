@@ -12,6 +12,7 @@ use tch::{Kind, Tensor};
 use super::method::{LearnedMethod, MethodError, TrainedMethod};
 use super::{Goals, Policy, PolicyError};
 use crate::arms::Arm;
+use crate::baselines::train::acting_settings;
 use crate::baselines::{Baseline, BehaviorTransformer, EnergyMlp, Trained};
 use crate::diffusion::{TrainOptions, TrainingReport};
 use crate::engine::{Action, Dataset};
@@ -88,27 +89,31 @@ impl<M: Baseline + 'static> TrainedMethod for Trained<M> {
 
     fn differences(&self, study: &Study) -> Vec<String> {
         let asked = serde_json::to_value(M::settings(study)).expect("settings serialize");
-        super::method::differences(M::SECTION, &self.meta.settings, &asked, &[])
+        // The acting keys are the study's in every rollout (`BaselinePolicy`).
+        super::method::differences(M::SECTION, &self.meta.settings, &asked, M::ACTING_KEYS)
     }
 
     fn policy<'a>(
         &'a self,
         arm: &Arm,
-        _study: &Study,
+        study: &Study,
         rngs: Vec<ChaCha8Rng>,
     ) -> Box<dyn Policy + 'a> {
         Box::new(BaselinePolicy {
             name: arm.name,
             trained: self,
+            settings: acting_settings::<M>(&self.settings, M::settings(study)),
             rngs,
         })
     }
 }
 
-/// A trained baseline acting for a batch of environments, one generator each.
+/// A trained baseline acting for a batch of environments, one generator each, with the
+/// checkpoint's settings but the study's acting keys (`Baseline::ACTING_KEYS`).
 pub struct BaselinePolicy<'a, M: Baseline> {
     name: &'static str,
     trained: &'a Trained<M>,
+    settings: M::Settings,
     rngs: Vec<ChaCha8Rng>,
 }
 
@@ -118,7 +123,7 @@ impl<M: Baseline> Policy for BaselinePolicy<'_, M> {
     }
 
     fn observation_steps(&self) -> usize {
-        M::window_shape(&self.trained.settings).observation_steps
+        M::window_shape(&self.settings).observation_steps
     }
 
     fn act(
@@ -147,7 +152,7 @@ impl<M: Baseline> Policy for BaselinePolicy<'_, M> {
         let goals = normalized(tensor(target, &[batch, dim]), &trained.normalizer.goal);
         let actions = trained
             .model
-            .act(&trained.settings, &observations, &goals, &mut self.rngs);
+            .act(&self.settings, &observations, &goals, &mut self.rngs);
         let actions = trained
             .normalizer
             .action
@@ -160,6 +165,6 @@ impl<M: Baseline> Policy for BaselinePolicy<'_, M> {
     }
 
     fn settings(&self) -> serde_json::Value {
-        serde_json::json!({ M::SECTION: self.trained.settings })
+        serde_json::json!({ M::SECTION: self.settings })
     }
 }

@@ -32,8 +32,11 @@ pub struct IbcSettings {
     pub samples: usize,
     /// ... scored, resampled by their softmax and perturbed this many times (upstream 5) ...
     pub iterations: usize,
-    /// ... with Gaussian noise of this std in the normalized action range (upstream 0.03).
+    /// ... with Gaussian noise of this std in the normalized action range (upstream 0.03) ...
     pub resample_std: f64,
+    /// ... and the action taken from the last pass's samples: drawn from their softmax (the
+    /// authors' and upstream's default inference) or the most likely one.
+    pub selection: Selection,
     pub checkpoint_every: usize,
     /// Seed of the weights, the batches, the negatives and the dropout.
     pub seed: u64,
@@ -48,7 +51,7 @@ impl Default for IbcSettings {
             observation_steps: 2,
             negatives: 128,
             batch_size: 64,
-            steps: 3000,
+            steps: 2000,
             learning_rate: 5e-4,
             warmup_steps: 500,
             weight_decay: 1e-6,
@@ -56,10 +59,21 @@ impl Default for IbcSettings {
             samples: 256,
             iterations: 5,
             resample_std: 0.03,
+            selection: Selection::Sample,
             checkpoint_every: 500,
             seed: 0,
         }
     }
+}
+
+/// How IBC picks its action from the last pass's samples (`ibc.selection`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Selection {
+    /// One draw from the samples' softmax.
+    Sample,
+    /// The sample of the highest energy logit.
+    Argmax,
 }
 
 /// C-BeT (Cui et al. 2022) as play-to-policy's goal-conditioned Behavior Transformer: k-means

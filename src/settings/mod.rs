@@ -23,7 +23,7 @@ mod training;
 
 use std::path::{Path, PathBuf};
 
-pub use baselines::{CBetSettings, IbcSettings};
+pub use baselines::{CBetSettings, IbcSettings, Selection};
 pub use dataset::DatasetKeys;
 pub use demos::{DemoModes, DemoSettings, ModeSettings};
 pub use evaluation::{EvaluationSettings, GoalSource};

@@ -218,10 +218,9 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
     let (dataset_episodes, normalization) =
         task.score_demos(&dataset.demos, &dataset_path, &study)?;
 
-    // Training: the network both learned arms share. An interrupted run resumes from its last
-    // checkpoint; a checkpoint left by other training settings is removed and training starts
-    // over.
-    // One training per learned method the arms sample (the diffusion network: `train`).
+    // One training per learned method the arms sample (the diffusion network: `train`; IBC and
+    // C-BeT: `train-ibc`, `train-c-bet`). An interrupted run resumes from its last checkpoint;
+    // a checkpoint left by other settings of its method is removed and training starts over.
     let mut trainings: BTreeMap<&str, (String, PathBuf)> = BTreeMap::new();
     for method in crate::arms::run_order()
         .into_iter()
@@ -239,9 +238,11 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
             vec![checkpoint.clone()],
         );
         timed(&mut run, &overall, &train_stage, || {
-            let bar = bars.add(ProgressBar::new(0).with_style(style(
-                "  train {bar:30} {pos}/{len} {elapsed} (eta {eta}) {msg}",
-            )));
+            // `train` for the diffusion network, `train-ibc` and `train-c-bet` for the baselines.
+            let bar = bars.add(ProgressBar::new(0).with_style(style(&format!(
+                "  {} {{bar:30}} {{pos}}/{{len}} {{elapsed}} (eta {{eta}}) {{msg}}",
+                method.stage()
+            ))));
             if !train_stage.begin()? && checkpoint.exists() {
                 std::fs::remove_file(&checkpoint).map_err(|source| WriteError {
                     path: checkpoint.clone(),
