@@ -31,7 +31,6 @@ pub struct BehaviorTransformer {
     gpt: Gpt,
     /// (k, D_a) normalized bin centres.
     centres: Tensor,
-    window: i64,
 }
 
 /// The shape of a Behavior Transformer.
@@ -68,20 +67,7 @@ impl BehaviorTransformer {
             dropout,
             rng,
         );
-        Self {
-            gpt,
-            centres,
-            window: shape.window,
-        }
-    }
-
-    pub fn centres(&self) -> &Tensor {
-        &self.centres
-    }
-
-    /// W, the observations of a sequence.
-    pub fn window(&self) -> usize {
-        self.window as usize
+        Self { gpt, centres }
     }
 
     /// observations (B, W, D_o), goals (B, D_o) → logits (B, W, k), offsets (B, W, k, D_a);
