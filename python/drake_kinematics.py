@@ -155,7 +155,8 @@ class DrakeArm:
             self._q_full[plant.GetJointByName(name).position_start()] = finger_position
         plant.SetPositions(self._context, self._q_full)
 
-        self._make_pairs(scene_graph.model_inspector())
+        self._inspector = scene_graph.model_inspector()
+        self._make_pairs(self._inspector)
 
     def _make_pairs(self, inspector) -> None:
         """Builds the fixed pair list: every (arm geometry, world geometry) pair that SceneGraph
@@ -361,6 +362,35 @@ class DrakeArm:
         """World positions of the K free-body objects' origins, in objects order: (K, 3)."""
         return np.array([self._plant.EvalBodyPoseInWorld(self._context, b).translation()
                          for b in self._free_objects]).reshape(len(self._free_objects), 3)
+
+    def handle_path(self, obj: str, geom: str, positions) -> np.ndarray:
+        """Where geometry `geom` (an object's handle) lies with body `obj`'s joint at each of
+        `positions` (rad or m), the other joints as in the shared context: (K, 3) world
+        positions of the geometry's frame (the Drake counterpart of SceneSim.handle_path;
+        a free body's positions are ignored but their count). The context is restored after."""
+        plant, inspector = self._plant, self._inspector
+        if not plant.HasBodyNamed(obj):
+            raise ValueError(f"no body {obj!r}")
+        body = plant.GetBodyByName(obj)
+        frame = plant.GetBodyFrameIdOrThrow(body.index())
+        ids = [g for g in inspector.GetGeometries(frame)
+               if inspector.GetName(g).rsplit("::", 1)[-1] == geom]
+        if not ids:
+            raise ValueError(f"geom {geom!r} is not on body {obj!r}")
+        X_BG = inspector.GetPoseInFrame(ids[0])
+        joints = [plant.get_joint(j) for j in plant.GetJointIndices()
+                  if plant.get_joint(j).child_body().index() == body.index()
+                  and plant.get_joint(j).num_positions() == 1]
+        saved = plant.GetPositions(self._context).copy()
+        out = []
+        for value in np.atleast_1d(np.asarray(positions, dtype=float)):
+            q = saved.copy()
+            if joints:
+                q[joints[0].position_start()] = value
+            plant.SetPositions(self._context, q)
+            out.append((plant.EvalBodyPoseInWorld(self._context, body) @ X_BG).translation())
+        plant.SetPositions(self._context, saved)
+        return np.array(out).reshape(-1, 3)
 
     def parser_warnings(self) -> list[str]:
         """The warnings Drake's MJCF parser gave for the scene (about elements it ignores)."""

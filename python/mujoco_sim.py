@@ -298,6 +298,32 @@ class SceneSim:
             jac[i] = jacp[:, self._arm_dof]
         return pos, jac
 
+    def handle_path(self, obj: str, geom: str, positions) -> np.ndarray:
+        """Where geom `geom` (an object's handle) lies with object `obj`'s first joint at each
+        of `positions` (rad or m), the rest of the scene at the home keyframe: (K, 3) world
+        positions of the geom's centre. For a free object, positions are ignored but their
+        count: its handle at home. Raises ValueError naming an unknown body or geom, or a geom
+        not on that body."""
+        m, d = self.model, self._scratch
+        body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, obj)
+        if body < 0:
+            raise ValueError(f"no body {obj!r}")
+        g = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, geom)
+        if g < 0:
+            raise ValueError(f"no geom {geom!r}")
+        if m.geom_bodyid[g] != body:
+            raise ValueError(f"geom {geom!r} is not on body {obj!r}")
+        kind = _first_joint_type(m, body)
+        adr = int(m.jnt_qposadr[m.body_jntadr[body]]) if kind is not None else None
+        out = []
+        for value in np.atleast_1d(np.asarray(positions, dtype=float)):
+            d.qpos[:] = m.key_qpos[self._home_key]
+            if kind in (mujoco.mjtJoint.mjJNT_HINGE, mujoco.mjtJoint.mjJNT_SLIDE):
+                d.qpos[adr] = value
+            mujoco.mj_kinematics(m, d)
+            out.append(d.geom_xpos[g].copy())
+        return np.array(out).reshape(-1, 3)
+
     def scene_geometry(self, q: np.ndarray) -> list[dict]:
         """Every geom in the world frame with the arm at q (7,), the rest at the home keyframe,
         for drawing the scene to scale.
