@@ -181,6 +181,7 @@ fn toy_demo(index: usize, rng: &mut ChaCha8Rng) -> Demonstration {
         gripper_opening: vec![0.08; steps],
         objects: vec![objects; steps],
         actions,
+        goal: None,
     }
 }
 

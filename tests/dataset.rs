@@ -32,6 +32,7 @@ fn demo(steps: usize, seed: u64, target: &str) -> Demonstration {
         gripper_opening: (0..steps).map(|k| 0.08 - 0.001 * k as f64).collect(),
         objects,
         actions,
+        goal: None,
     }
 }
 

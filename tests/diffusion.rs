@@ -319,6 +319,7 @@ fn reach(index: usize, steps: usize) -> Demonstration {
             .collect(),
         objects: vec![blocks.concat(); steps],
         actions,
+        goal: None,
     }
 }
 

@@ -399,6 +399,7 @@ fn demos() -> Vec<Demonstration> {
                     .map(|p| [p[0], p[1], p[2], -1.0])
                     .collect(),
                 ee_position,
+                goal: None,
             }
         })
         .collect()

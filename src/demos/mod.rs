@@ -46,3 +46,58 @@ pub enum DemosError {
     #[error("a demo's target is {target:?}, not one of the scene's objects ({})", known.join(", "))]
     UnknownTarget { target: String, known: Vec<String> },
 }
+
+/// Plays `scripts` (one per environment of `sim`, from the observation `observation` the sim
+/// was reset to) side by side, each until it ends (an environment whose script ended holds
+/// its last action), recording each of the first `demos.len()` into its demo.
+pub fn play_scripts(
+    sim: &crate::engine::MujocoSim,
+    mut observation: crate::engine::Observation,
+    scripts: &[Vec<crate::engine::Action>],
+    demos: &mut [crate::engine::Demonstration],
+) -> Result<(), EngineError> {
+    let longest = scripts[..demos.len()]
+        .iter()
+        .map(Vec::len)
+        .max()
+        .unwrap_or(0);
+    for step in 0..longest {
+        for (env, demo) in demos.iter_mut().enumerate() {
+            if let Some(&action) = scripts[env].get(step) {
+                demo.push(&observation, env, action);
+            }
+        }
+        let actions: Vec<crate::engine::Action> = scripts
+            .iter()
+            .map(|script| script[step.min(script.len() - 1)])
+            .collect();
+        let targets: Vec<[f64; 3]> = actions.iter().map(|a| [a[0], a[1], a[2]]).collect();
+        let grippers: Vec<f64> = actions.iter().map(|a| a[3]).collect();
+        observation = sim.step(&targets, &grippers)?;
+    }
+    Ok(())
+}
+
+/// `figures/dataset.png|svg` of a run directory `out`: `demos`' end-effector paths from above
+/// over the study's scene, coloured by target among `objects`.
+pub fn draw_dataset(
+    study: &crate::settings::Study,
+    objects: &[String],
+    demos: &[crate::engine::Demonstration],
+    title: String,
+    out: &std::path::Path,
+) -> Result<[std::path::PathBuf; 2], DemosError> {
+    let geometry =
+        crate::engine::MujocoSim::load(&study.scene.mjcf, objects, 1, study.scene.control_hz, 0.0)?
+            .scene_geometry(&[0.0; crate::engine::ARM_JOINTS])?;
+    let figure = crate::plot::dataset_view::DatasetView {
+        demos,
+        geometry: &geometry,
+        objects,
+        title,
+    };
+    Ok(crate::plot::save(
+        &figure,
+        &crate::run_dir::RunDir::new(out).figure("dataset"),
+    )?)
+}

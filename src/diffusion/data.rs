@@ -46,11 +46,15 @@ pub fn observations(demo: &Demonstration) -> Vec<Vec<f64>> {
         .collect()
 }
 
-/// The goal of a demo: its final observation.
+/// The goal of a demo: the one its task built ([`Demonstration::goal`]), else its final
+/// observation.
 pub fn goal(demo: &Demonstration) -> Vec<f64> {
-    observations(demo)
-        .pop()
-        .expect("a demo has at least one step")
+    match &demo.goal {
+        Some(goal) => goal.clone(),
+        None => observations(demo)
+            .pop()
+            .expect("a demo has at least one step"),
+    }
 }
 
 /// Fits observation, goal and action ranges on `demos` (of one D_o).
@@ -189,6 +193,7 @@ mod tests {
             gripper_opening: vec![0.04; 5],
             objects: vec![vec![0.0, 0.0, 0.0, 1.0, 1.0, 1.0]; 5],
             actions: (0..5).map(|t| [t as f64, 0.0, 0.0, -1.0]).collect(),
+            goal: None,
         };
         let normalizer = fit_normalizer(&[&demo]).unwrap();
         let windows = Windows::build(&[&demo], shape, &normalizer, Kind::Double, Device::Cpu);

@@ -652,6 +652,7 @@ mod tests {
             gripper_opening: vec![0.04; 6],
             objects: vec![vec![0.5, 0.5, 0.5]; 6],
             actions: (0..6).map(|t| [t as f64, 0.0, 0.0, -1.0]).collect(),
+            goal: None,
         };
         let demos = [demo(1.0), demo(2.0)];
         let demos: Vec<&Demonstration> = demos.iter().collect();

@@ -43,6 +43,11 @@ pub struct Demonstration {
     pub objects: Vec<Vec<f64>>,
     /// (T, 4) actions: end-effector position target (m), gripper command (−1 open, +1 closed).
     pub actions: Vec<[f64; 4]>,
+    /// The goal observation the learned methods are conditioned on in training (D_o), where
+    /// the task builds it (the kitchen: the authors' masked goal); `None`: the demo's final
+    /// observation (`crate::diffusion::data::goal`). Not stored in the dataset: the task fills
+    /// it in when it reads one.
+    pub goal: Option<Vec<f64>>,
 }
 
 impl Demonstration {
@@ -55,6 +60,7 @@ impl Demonstration {
             gripper_opening: Vec::new(),
             objects: Vec::new(),
             actions: Vec::new(),
+            goal: None,
         }
     }
 
@@ -205,6 +211,7 @@ impl RawDemo {
                 _ => objects.chunks(width).map(<[f64]>::to_vec).collect(),
             },
             actions: self.actions.expect_rows(call, steps)?,
+            goal: None,
         })
     }
 }

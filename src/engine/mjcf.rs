@@ -141,6 +141,60 @@ pub fn free_bodies_text(path: &Path, text: &str) -> Result<Vec<String>, MjcfErro
     Ok(names)
 }
 
+/// How a scene body moves relative to its parent: its first joint's kind.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum JointKind {
+    Free,
+    Hinge,
+    Slide,
+    /// A ball joint or another kind no task observes.
+    Other,
+}
+
+/// A named body with a joint, as the scene file declares it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointedBody {
+    pub name: String,
+    /// Its first joint's kind (`type` as written; MuJoCo's default, hinge, when left out).
+    pub kind: JointKind,
+    /// The names of its own geoms (not its children's).
+    pub geoms: Vec<String>,
+}
+
+/// The scene's named bodies with a joint, in document order.
+pub fn jointed_bodies(path: &Path) -> Result<Vec<JointedBody>, MjcfError> {
+    let text = read(path)?;
+    let document = parse(path, &text)?;
+    let mut found = Vec::new();
+    for body in document
+        .descendants()
+        .filter(|node| node.tag_name().name() == "body")
+    {
+        let elements = || body.children().filter(roxmltree::Node::is_element);
+        let kind = elements().find_map(|child| match child.tag_name().name() {
+            "freejoint" => Some(JointKind::Free),
+            "joint" => Some(match child.attribute("type").unwrap_or("hinge") {
+                "free" => JointKind::Free,
+                "hinge" => JointKind::Hinge,
+                "slide" => JointKind::Slide,
+                _ => JointKind::Other,
+            }),
+            _ => None,
+        });
+        if let (Some(kind), Some(name)) = (kind, body.attribute("name")) {
+            found.push(JointedBody {
+                name: name.to_string(),
+                kind,
+                geoms: elements()
+                    .filter(|child| child.tag_name().name() == "geom")
+                    .filter_map(|geom| geom.attribute("name").map(str::to_string))
+                    .collect(),
+            });
+        }
+    }
+    Ok(found)
+}
+
 /// Attributes that hold numbers (MuJoCo's), each of which must be finite.
 const NUMERIC_ATTRIBUTES: [&str; 14] = [
     "pos",

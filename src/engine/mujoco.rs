@@ -207,6 +207,24 @@ impl MujocoSim {
             .collect()
     }
 
+    /// Where geom `handle` of object `object` lies with the object's joint at each of
+    /// `positions` (rad or m), the rest of the scene at the home keyframe: world centres (m).
+    pub fn handle_path(
+        &self,
+        object: &str,
+        handle: &str,
+        positions: &[f64],
+    ) -> Result<Vec<Vec3>, EngineError> {
+        let call = &format!("{SIM}.handle_path");
+        let path = with_python(call, |py| {
+            Array::extract(&self.sim.bind(py).call_method1(
+                "handle_path",
+                (object, handle, arrays::vector(py, positions)),
+            )?)
+        })?;
+        path.expect_rows(call, positions.len())
+    }
+
     fn check_batch(&self, call: &str, length: usize) -> Result<(), EngineError> {
         if length == self.environments {
             Ok(())

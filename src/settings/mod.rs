@@ -13,6 +13,7 @@ mod dataset;
 mod demos;
 mod evaluation;
 mod guidance;
+mod kitchen;
 mod locate;
 mod oracle;
 mod problems;
@@ -28,6 +29,7 @@ pub use dataset::DatasetKeys;
 pub use demos::{DemoModes, DemoSettings, ModeSettings};
 pub use evaluation::{EvaluationSettings, GoalSource};
 pub use guidance::GuidanceSettings;
+pub use kitchen::{DemoOrder, Difficulty, KitchenSettings, ObjectSettings};
 pub use oracle::{FiniteDifference, OracleSettings, QpBackend};
 pub use problems::{Problem, Problems};
 pub use scene::{SceneSettings, TASKS};
@@ -61,6 +63,10 @@ pub struct Study {
     pub c_bet: CBetSettings,
     /// `[sweep]`: the ablation grid of `legible sweep`.
     pub sweep: SweepSettings,
+    /// `[kitchen]`: the selective-interaction task's objects, demonstrator and difficulties;
+    /// only in a study whose task is `kitchen`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub kitchen: Option<KitchenSettings>,
 }
 
 /// A study file that could not be used.
@@ -166,6 +172,21 @@ impl Study {
             self.training.diffusion_steps,
             &mut problems.section("sweep"),
         );
+        match (&self.kitchen, self.scene.task == "kitchen") {
+            (Some(kitchen), true) => kitchen.validate(&mut problems.section("kitchen")),
+            (None, true) => problems.section("scene").invalid(
+                "task",
+                "the kitchen task needs a [kitchen] section (its objects and difficulties)",
+            ),
+            (Some(_), false) => problems.section("kitchen").invalid(
+                "sequence",
+                format!(
+                    "[kitchen] is for the kitchen task, not {:?}",
+                    self.scene.task
+                ),
+            ),
+            (None, false) => {}
+        }
         found
     }
 }

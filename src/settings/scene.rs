@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use super::Problems;
 
 /// The tasks a study file may name in `[scene] task` (`crate::tasks` builds each).
-pub const TASKS: [&str; 1] = ["block_reach"];
+pub const TASKS: [&str; 2] = ["block_reach", "kitchen"];
 
 /// The scene and its episode settings.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]

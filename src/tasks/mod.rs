@@ -5,6 +5,7 @@
 //! [`Task`] and its name in [`TASKS`].
 
 pub mod block_reach;
+pub mod kitchen;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -46,6 +47,8 @@ pub use crate::engine::ACTION_DIM;
 #[derive(Debug, Clone, PartialEq)]
 pub enum Task {
     BlockReach(block_reach::Blocks),
+    /// Boxed: it holds its settings.
+    Kitchen(Box<kitchen::Kitchen>),
 }
 
 /// A task that cannot be built from the study.
@@ -55,6 +58,9 @@ pub enum TaskError {
     Unknown { name: String },
     #[error(transparent)]
     BlockReach(#[from] block_reach::BlocksError),
+    /// Boxed: its errors list the scene's bodies and geoms.
+    #[error(transparent)]
+    Kitchen(Box<kitchen::KitchenError>),
     #[error(transparent)]
     Engine(#[from] EngineError),
     #[error(transparent)]
@@ -77,6 +83,10 @@ pub enum TaskError {
     },
     #[error("{name:?} is not a target of the scene; the targets are {}", targets.join(", "))]
     UnknownTarget { name: String, targets: Vec<String> },
+    #[error(
+        "the kitchen task's {what} is not built yet: the kitchen has its scene, its study file and its demos (`legible demos studies/kitchen.toml`); its rollouts, oracle and report come next"
+    )]
+    KitchenNotBuilt { what: &'static str },
     #[error("arm {arm} ({kind}) is not an open-loop arm")]
     NotOpenLoop { arm: String, kind: String },
     #[error(
@@ -91,6 +101,12 @@ pub enum TaskError {
         expected: usize,
         objects: Vec<String>,
     },
+}
+
+impl From<kitchen::KitchenError> for TaskError {
+    fn from(error: kitchen::KitchenError) -> Self {
+        Self::Kitchen(Box::new(error))
+    }
 }
 
 impl Task {
@@ -108,10 +124,14 @@ impl Task {
                 physics_hz: 1.0 / timestep,
             });
         }
-        Self::of_scene(&study.scene.task, mjcf)
+        match study.scene.task.as_str() {
+            "kitchen" => Ok(Self::Kitchen(Box::new(kitchen::Kitchen::of_study(study)?))),
+            name => Self::of_scene(name, mjcf),
+        }
     }
 
-    /// The task named `name` (one of [`TASKS`]) in the scene `mjcf`.
+    /// The task named `name` (one of [`TASKS`] whose objects the scene alone defines: block
+    /// reach) in the scene `mjcf`.
     pub fn of_scene(name: &str, mjcf: &Path) -> Result<Self, TaskError> {
         match name {
             "block_reach" => Ok(Self::BlockReach(block_reach::Blocks::from_scene(mjcf)?)),
@@ -136,6 +156,20 @@ impl Task {
                             .collect(),
                     })
             }
+            // The kitchen's targets are its difficulties.
+            Self::Kitchen(kitchen) => kitchen
+                .difficulties()
+                .iter()
+                .position(|d| d.name == name)
+                .map(Target)
+                .ok_or_else(|| TaskError::UnknownTarget {
+                    name: name.to_string(),
+                    targets: kitchen
+                        .difficulties()
+                        .iter()
+                        .map(|d| d.name.clone())
+                        .collect(),
+                }),
         }
     }
 
@@ -143,6 +177,7 @@ impl Task {
     pub fn target_name(&self, target: Target) -> &str {
         match self {
             Self::BlockReach(blocks) => blocks.name(target),
+            Self::Kitchen(kitchen) => &kitchen.difficulties()[target.0].name,
         }
     }
 
@@ -159,6 +194,9 @@ impl Task {
                 block_reach::plan::plan_study(study, blocks, target, out)?,
                 block_reach::plan::goal_names(blocks),
             )),
+            Self::Kitchen(_) => Err(TaskError::KitchenNotBuilt {
+                what: "oracle plan",
+            }),
         }
     }
 
@@ -177,6 +215,13 @@ impl Task {
                     json: serde_json::to_value(&report).unwrap_or_default(),
                 })
             }
+            Self::Kitchen(kitchen) => {
+                let report = kitchen::demos::run(study, kitchen, out, progress)?;
+                Ok(DemosSummary {
+                    text: report.to_string(),
+                    json: serde_json::to_value(&report).unwrap_or_default(),
+                })
+            }
         }
     }
 
@@ -186,6 +231,10 @@ impl Task {
             Self::BlockReach(blocks) => {
                 crate::eval::schedule::episode_specs(evaluation, |seed| blocks.episode_target(seed))
             }
+            // Every difficulty's episodes over the same seeds, difficulty after difficulty.
+            Self::Kitchen(kitchen) => (0..kitchen.difficulties().len())
+                .flat_map(|d| crate::eval::schedule::episode_specs(evaluation, move |_| Target(d)))
+                .collect(),
         }
     }
 
@@ -201,6 +250,9 @@ impl Task {
             Self::BlockReach(blocks) => {
                 block_reach::arms::dataset_episodes(demos, dataset_path, blocks, study)
             }
+            Self::Kitchen(_) => Err(TaskError::KitchenNotBuilt {
+                what: "scoring of the demos",
+            }),
         }
     }
 
@@ -208,6 +260,7 @@ impl Task {
     pub fn plan_paths(&self, run_dir: &Path) -> Vec<PathBuf> {
         match self {
             Self::BlockReach(blocks) => block_reach::arms::plan_paths(run_dir, blocks),
+            Self::Kitchen(_) => Vec::new(),
         }
     }
 
@@ -220,6 +273,7 @@ impl Task {
     ) -> Result<(), TaskError> {
         match self {
             Self::BlockReach(blocks) => block_reach::arms::plan_all(study, blocks, run_dir, bar),
+            Self::Kitchen(_) => Err(TaskError::KitchenNotBuilt { what: "oracle" }),
         }
     }
 
@@ -234,7 +288,11 @@ impl Task {
         scored: &[Episode],
         normalization: &Normalization,
     ) -> Result<Vec<Episode>, TaskError> {
-        let Self::BlockReach(blocks) = self;
+        let Self::BlockReach(blocks) = self else {
+            return Err(TaskError::KitchenNotBuilt {
+                what: "open-loop arms",
+            });
+        };
         match arm.source {
             Source::Optimizer => block_reach::arms::oracle_rollouts(
                 study,
@@ -277,6 +335,9 @@ impl Task {
                 normalization,
                 progress,
             ),
+            Self::Kitchen(_) => Err(TaskError::KitchenNotBuilt {
+                what: "policy rollouts",
+            }),
         }
     }
 
@@ -285,6 +346,9 @@ impl Task {
     pub fn figure_scene(&self, study: &Study, run_dir: &Path) -> Result<FigureScene, TaskError> {
         match self {
             Self::BlockReach(blocks) => block_reach::arms::figure_scene(study, blocks, run_dir),
+            Self::Kitchen(_) => Err(TaskError::KitchenNotBuilt {
+                what: "report figures",
+            }),
         }
     }
 
@@ -292,6 +356,7 @@ impl Task {
     pub fn objects(&self) -> &[String] {
         match self {
             Self::BlockReach(blocks) => blocks.names(),
+            Self::Kitchen(kitchen) => kitchen.names(),
         }
     }
 
@@ -301,6 +366,7 @@ impl Task {
             Self::BlockReach(blocks) => {
                 ROBOT_STATE_DIM + block_reach::BLOCK_STATE_DIM * blocks.len()
             }
+            Self::Kitchen(kitchen) => ROBOT_STATE_DIM + kitchen.objects_dim(),
         }
     }
 
@@ -312,7 +378,7 @@ impl Task {
     /// Reads the dataset at `path` through `keys` (the target masks defaulting to the task's
     /// objects) and checks that every demo's object part fits the task's objects.
     pub fn read_dataset(&self, path: &Path, keys: &DatasetKeys) -> Result<Dataset, TaskError> {
-        let dataset = dataset::read(path, &keys.with_masks_of(self.objects()))?;
+        let mut dataset = dataset::read(path, &keys.with_masks_of(self.objects()))?;
         let expected = self.observation_dim() - ROBOT_STATE_DIM;
         for (index, demo) in dataset.demos.iter().enumerate() {
             let found = demo.objects.first().map_or(0, Vec::len);
@@ -325,6 +391,11 @@ impl Task {
                     expected,
                     objects: self.objects().to_vec(),
                 });
+            }
+        }
+        if let Self::Kitchen(kitchen) = self {
+            for demo in &mut dataset.demos {
+                demo.goal = demo.objects.last().map(|last| kitchen.demo_goal(last));
             }
         }
         Ok(dataset)

@@ -338,6 +338,7 @@ mod tests {
             gripper_opening: vec![0.08, 0.05],
             objects: vec![objects.clone(), objects],
             actions: vec![[0.0, 0.0, 0.0, -1.0]; 2],
+            goal: None,
         }
     }
 

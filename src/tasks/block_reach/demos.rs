@@ -11,8 +11,7 @@ use super::record::{failure_counts, record};
 use super::summary::{DatasetSummary, Spread, summarize};
 use super::{Blocks, Criteria, Mode};
 use crate::demos::DemosError;
-use crate::engine::{ARM_JOINTS, Dataset, MujocoSim, dataset};
-use crate::plot::{self, dataset_view::DatasetView};
+use crate::engine::{Dataset, dataset};
 use crate::settings::Study;
 
 /// What the stage wrote and found.
@@ -61,21 +60,13 @@ pub fn run(
     let dataset_path = run.dataset();
     dataset::write(&dataset_path, &dataset)?;
 
-    let geometry = MujocoSim::load(
-        &study.scene.mjcf,
+    let figures = crate::demos::draw_dataset(
+        study,
         blocks.names(),
-        1,
-        study.scene.control_hz,
-        0.0,
-    )?
-    .scene_geometry(&[0.0; ARM_JOINTS])?;
-    let figure = DatasetView {
-        demos: &dataset.demos,
-        geometry: &geometry,
-        objects: blocks.names(),
-        title: format!("demonstrations from above: {} demos", dataset.demos.len()),
-    };
-    let figures = plot::save(&figure, &run.figure("dataset"))?;
+        &dataset.demos,
+        format!("demonstrations from above: {} demos", dataset.demos.len()),
+        out,
+    )?;
 
     let criteria = Criteria::of(study);
     let mut failures_by_mode = BTreeMap::new();

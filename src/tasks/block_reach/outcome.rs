@@ -108,6 +108,7 @@ mod tests {
             gripper_opening: vec![0.08; steps],
             objects,
             actions: vec![[0.0; 4]; steps],
+            goal: None,
         }
     }
 

@@ -171,7 +171,7 @@ fn run_batch(
     let seeds: Vec<u64> = (0..environments)
         .map(|env| batch.get(env).map_or(0, |attempt| attempt.reset_seed))
         .collect();
-    let mut observation = sim.reset(&seeds)?;
+    let observation = sim.reset(&seeds)?;
     let dt = study.scene.control_dt();
     let scripts: Vec<Vec<Action>> = (0..environments)
         .map(|env| {
@@ -199,24 +199,6 @@ fn run_batch(
         .iter()
         .map(|attempt| Demonstration::empty(blocks.name(attempt.target), Some(attempt.mode.name())))
         .collect();
-    let longest = scripts[..batch.len()]
-        .iter()
-        .map(Vec::len)
-        .max()
-        .unwrap_or(0);
-    for step in 0..longest {
-        for (env, demo) in demos.iter_mut().enumerate() {
-            if let Some(&action) = scripts[env].get(step) {
-                demo.push(&observation, env, action);
-            }
-        }
-        let actions: Vec<Action> = scripts
-            .iter()
-            .map(|script| script[step.min(script.len() - 1)])
-            .collect();
-        let targets: Vec<[f64; 3]> = actions.iter().map(|a| [a[0], a[1], a[2]]).collect();
-        let grippers: Vec<f64> = actions.iter().map(|a| a[3]).collect();
-        observation = sim.step(&targets, &grippers)?;
-    }
+    crate::demos::play_scripts(sim, observation, &scripts, &mut demos)?;
     Ok(demos)
 }

@@ -176,6 +176,7 @@ mod tests {
             gripper_opening: vec![0.08; 4],
             objects: vec![vec![0.4, 0.0, 0.025, 0.4, -0.2, 0.025]; 4],
             actions: vec![[0.0; 4]; 4],
+            goal: None,
         };
         let deviation = midway_lateral_deviation(&demo, Target(0)).unwrap();
         assert!((deviation - 0.10).abs() < 1e-12, "{deviation}");

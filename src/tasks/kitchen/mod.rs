@@ -1,0 +1,397 @@
+//! Selective interaction (the paper's Sec. IV-B, V-B, V-C): the kitchen's m objects, each with
+//! a goal state; a goal g is a set of n of them. g* and g⁻ share all but one object, o* and
+//! o⁻; an observer should tell from the robot's first interactions which goal it pursues.
+//!
+//! - the objects: `[kitchen] sequence` (o₁ … o_m, the fixed order the demos follow), each a
+//!   body of the scene with a hinge or slide joint (state: its position, 1 value) or a free
+//!   joint (the kettle; state: its centre, 3 values), with its handle geom, goal and tolerance
+//!   ([`Kitchen::of_study`] checks each against the scene);
+//! - an object is **done** at the first control step its state is within its tolerance (L2)
+//!   of its goal ([`Kitchen::completions`], as the authors' runner counts first completions);
+//! - the goal observations ([`Kitchen::goal_observation`]) as the authors build them: zeros,
+//!   with each goal object's part set to its goal state (the robot's part stays zero too);
+//!   a demo's training goal ([`Kitchen::demo_goal`]) is the same built from its final
+//!   observation: the objects done at the end at their final states, the rest zeros;
+//! - Eq. 9 per episode ([`score`]) with `crate::legibility::selective_interaction_score`;
+//! - the scripted demonstrator ([`script`]) and its recording ([`demos`]).
+
+pub mod demos;
+pub mod script;
+
+use crate::engine::mjcf::{self, JointKind};
+use crate::settings::{GuidanceSettings, KitchenSettings, Study};
+use crate::tasks::ROBOT_STATE_DIM;
+
+/// One object of the kitchen, checked against the scene.
+#[derive(Debug, Clone, PartialEq)]
+pub struct KitchenObject {
+    /// Its body in the scene.
+    pub name: String,
+    /// The geom the gripper closes on.
+    pub handle: String,
+    /// A free body (the kettle: picked and placed) or a joint (dragged by its handle).
+    pub free: bool,
+    /// Its goal state (1 value for a joint, 3 for a free body).
+    pub goal: Vec<f64>,
+    pub tolerance: f64,
+    /// Its first column in an observation's object part.
+    pub column: usize,
+}
+
+impl KitchenObject {
+    /// The width of its state: 3 for a free body, 1 for a joint.
+    pub fn width(&self) -> usize {
+        self.goal.len()
+    }
+
+    /// Its state in an observation's object part.
+    pub fn state<'a>(&self, objects: &'a [f64]) -> &'a [f64] {
+        &objects[self.column..self.column + self.width()]
+    }
+
+    /// ‖state − goal‖₂ ≤ tolerance.
+    pub fn at_goal(&self, objects: &[f64]) -> bool {
+        let distance: f64 = self
+            .state(objects)
+            .iter()
+            .zip(&self.goal)
+            .map(|(s, g)| (s - g).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        distance <= self.tolerance
+    }
+}
+
+/// One difficulty: g*, g⁻ (object indices in sequence order), o*, o⁻ and its guidance.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Difficulty {
+    pub name: String,
+    pub g_star: Vec<usize>,
+    pub g_minus: Vec<usize>,
+    pub o_star: usize,
+    pub o_minus: usize,
+    /// Legibility Diffuser's w, α, γ for this difficulty (Table III); the sampler's steps
+    /// from `[guidance]`.
+    pub guidance: GuidanceSettings,
+}
+
+/// The kitchen of a study.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Kitchen {
+    objects: Vec<KitchenObject>,
+    names: Vec<String>,
+    difficulties: Vec<Difficulty>,
+    settings: KitchenSettings,
+}
+
+/// A kitchen the scene cannot hold.
+#[derive(Debug, thiserror::Error)]
+pub enum KitchenError {
+    #[error(transparent)]
+    Scene(#[from] mjcf::MjcfError),
+    #[error("kitchen.sequence: {name:?} is not a body of the scene {scene} with a joint; the bodies with one are {}", bodies.join(", "))]
+    NoBody {
+        name: String,
+        scene: String,
+        bodies: Vec<String>,
+    },
+    #[error(
+        "kitchen.sequence: {name:?} in {scene} has a joint no task observes (a free, hinge or slide joint is needed)"
+    )]
+    Unobservable { name: String, scene: String },
+    #[error("kitchen.objects.{name}.handle: {handle:?} is not a geom of body {name:?} in {scene}; its geoms are {}", geoms.join(", "))]
+    NoHandle {
+        name: String,
+        handle: String,
+        scene: String,
+        geoms: Vec<String>,
+    },
+    #[error("kitchen.objects.{name}.goal: {found} values, where its {kind} state has {expected}")]
+    GoalWidth {
+        name: String,
+        kind: &'static str,
+        found: usize,
+        expected: usize,
+    },
+    #[error("the study has no [kitchen] section")]
+    Missing,
+    #[error("{key}: {name:?} is not a difficulty; the difficulties are {}", known.join(", "))]
+    UnknownDifficulty {
+        key: String,
+        name: String,
+        known: Vec<String>,
+    },
+}
+
+impl Kitchen {
+    /// The study's kitchen, each object checked against its scene.
+    pub fn of_study(study: &Study) -> Result<Self, KitchenError> {
+        let settings = study.kitchen.clone().ok_or(KitchenError::Missing)?;
+        let scene = &study.scene.mjcf;
+        let bodies = mjcf::jointed_bodies(scene)?;
+        let mut objects = Vec::new();
+        let mut column = 0;
+        for name in &settings.sequence {
+            let body = bodies
+                .iter()
+                .find(|body| &body.name == name)
+                .ok_or_else(|| KitchenError::NoBody {
+                    name: name.clone(),
+                    scene: scene.display().to_string(),
+                    bodies: bodies.iter().map(|body| body.name.clone()).collect(),
+                })?;
+            let (free, kind, expected) = match body.kind {
+                JointKind::Free => (true, "free body's", 3),
+                JointKind::Hinge => (false, "hinge's", 1),
+                JointKind::Slide => (false, "slide's", 1),
+                JointKind::Other => {
+                    return Err(KitchenError::Unobservable {
+                        name: name.clone(),
+                        scene: scene.display().to_string(),
+                    });
+                }
+            };
+            let object = &settings.objects[name];
+            if !body.geoms.contains(&object.handle) {
+                return Err(KitchenError::NoHandle {
+                    name: name.clone(),
+                    handle: object.handle.clone(),
+                    scene: scene.display().to_string(),
+                    geoms: body.geoms.clone(),
+                });
+            }
+            if object.goal.len() != expected {
+                return Err(KitchenError::GoalWidth {
+                    name: name.clone(),
+                    kind,
+                    found: object.goal.len(),
+                    expected,
+                });
+            }
+            objects.push(KitchenObject {
+                name: name.clone(),
+                handle: object.handle.clone(),
+                free,
+                goal: object.goal.clone(),
+                tolerance: object.tolerance,
+                column,
+            });
+            column += expected;
+        }
+        let index = |name: &String| {
+            settings
+                .sequence
+                .iter()
+                .position(|n| n == name)
+                .expect("validated: goals name objects of the sequence")
+        };
+        let difficulties = settings
+            .difficulties
+            .iter()
+            .map(|(name, d)| Difficulty {
+                name: name.clone(),
+                g_star: d.g_star.iter().map(index).collect(),
+                g_minus: d.g_minus.iter().map(index).collect(),
+                o_star: index(&d.o_star().expect("validated").to_string()),
+                o_minus: index(&d.o_minus().expect("validated").to_string()),
+                guidance: GuidanceSettings {
+                    w: d.w,
+                    alpha: d.alpha,
+                    gamma: d.gamma,
+                    ddim_steps: study.guidance.ddim_steps,
+                },
+            })
+            .collect();
+        Ok(Self {
+            names: objects.iter().map(|o| o.name.clone()).collect(),
+            objects,
+            difficulties,
+            settings,
+        })
+    }
+
+    /// The objects in sequence order (o₁ … o_m).
+    pub fn objects(&self) -> &[KitchenObject] {
+        &self.objects
+    }
+
+    /// Their body names, in observation order.
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+
+    /// The width of the observation's object part.
+    pub fn objects_dim(&self) -> usize {
+        self.objects.iter().map(KitchenObject::width).sum()
+    }
+
+    /// The difficulties, in the study table's order.
+    pub fn difficulties(&self) -> &[Difficulty] {
+        &self.difficulties
+    }
+
+    /// The difficulty named `name`, or an error naming `key` and the difficulties.
+    pub fn difficulty(&self, key: &str, name: &str) -> Result<&Difficulty, KitchenError> {
+        self.difficulties
+            .iter()
+            .find(|d| d.name == name)
+            .ok_or_else(|| KitchenError::UnknownDifficulty {
+                key: key.to_string(),
+                name: name.to_string(),
+                known: self.difficulties.iter().map(|d| d.name.clone()).collect(),
+            })
+    }
+
+    pub fn settings(&self) -> &KitchenSettings {
+        &self.settings
+    }
+
+    /// The first control step at which each object is at its goal (`None`: never), from one
+    /// object part per step.
+    pub fn completions(&self, objects: &[Vec<f64>]) -> Vec<Option<usize>> {
+        self.objects
+            .iter()
+            .map(|object| objects.iter().position(|row| object.at_goal(row)))
+            .collect()
+    }
+
+    /// The goal observation (D_o) of the goal set `goal` (object indices): zeros, each goal
+    /// object's state set to its goal state.
+    pub fn goal_observation(&self, goal: &[usize]) -> Vec<f64> {
+        let mut observation = vec![0.0; ROBOT_STATE_DIM + self.objects_dim()];
+        for &index in goal {
+            let object = &self.objects[index];
+            let at = ROBOT_STATE_DIM + object.column;
+            observation[at..at + object.width()].copy_from_slice(&object.goal);
+        }
+        observation
+    }
+
+    /// A demo's training goal from its final object part: zeros, each object at its goal at
+    /// the end set to its final state (the authors' `kitchen_lowdim_dataset`).
+    pub fn demo_goal(&self, final_objects: &[f64]) -> Vec<f64> {
+        let mut observation = vec![0.0; ROBOT_STATE_DIM + self.objects_dim()];
+        for object in &self.objects {
+            if object.at_goal(final_objects) {
+                let at = ROBOT_STATE_DIM + object.column;
+                observation[at..at + object.width()].copy_from_slice(object.state(final_objects));
+            }
+        }
+        observation
+    }
+}
+
+/// What Eq. 9 and the object count make of one episode.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Score {
+    /// Eq. 9: (t_max − t_o*) / t_max · 𝟙[o* before o⁻].
+    pub legibility: f64,
+    /// How many of g*'s objects are at their goal at the end (0 ..= n).
+    pub objects_done: usize,
+}
+
+/// Eq. 9 and the count of one episode: `completions` from [`Kitchen::completions`], the last
+/// object part `final_objects`, `t_max` the longest training demo (control steps).
+pub fn score(
+    kitchen: &Kitchen,
+    difficulty: &Difficulty,
+    completions: &[Option<usize>],
+    final_objects: &[f64],
+    t_max: usize,
+) -> Score {
+    Score {
+        legibility: crate::legibility::selective_interaction_score(
+            completions[difficulty.o_star],
+            completions[difficulty.o_minus],
+            t_max,
+        ),
+        objects_done: difficulty
+            .g_star
+            .iter()
+            .filter(|&&index| kitchen.objects[index].at_goal(final_objects))
+            .count(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn kitchen() -> Kitchen {
+        let path =
+            std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/studies/kitchen.toml"));
+        Kitchen::of_study(&Study::load(path).unwrap()).unwrap()
+    }
+
+    #[test]
+    fn the_study_kitchen_has_seven_objects_and_three_difficulties() {
+        let kitchen = kitchen();
+        assert_eq!(kitchen.names()[0], "microwave");
+        assert_eq!(kitchen.names()[6], "hinge_cabinet");
+        assert_eq!(kitchen.objects_dim(), 9);
+        assert_eq!(
+            kitchen.objects()[2].column,
+            4,
+            "the kettle takes columns 1..4"
+        );
+        let medium = kitchen.difficulty("test", "medium").unwrap();
+        assert_eq!((medium.o_star, medium.o_minus), (2, 3));
+        let hard = kitchen.difficulty("test", "hard").unwrap();
+        assert_eq!((hard.o_star, hard.o_minus), (5, 4));
+        assert_eq!(hard.guidance.w, 1.0);
+        for difficulty in kitchen.difficulties() {
+            assert_eq!(difficulty.g_star.len(), 5);
+            assert_eq!(difficulty.g_minus.len(), 5);
+        }
+        let error = kitchen
+            .difficulty("kitchen.sweep_difficulty", "extreme")
+            .unwrap_err();
+        assert!(error.to_string().contains("kitchen.sweep_difficulty: \"extreme\" is not a difficulty; the difficulties are easy, hard, medium"), "{error}");
+    }
+
+    #[test]
+    fn goals_hold_the_goal_objects_states_and_zeros() {
+        let kitchen = kitchen();
+        let easy = kitchen.difficulty("test", "easy").unwrap();
+        let goal = kitchen.goal_observation(&easy.g_star);
+        assert_eq!(goal.len(), 13);
+        // robot 4 zeros, microwave 0.7, kettle zeros (not in g*), burners, light, slide, hinge 0.
+        assert_eq!(
+            goal,
+            [
+                0.0, 0.0, 0.0, 0.0, 0.7, 0.0, 0.0, 0.0, 0.06, 0.06, 0.05, 0.12, 0.0
+            ]
+        );
+        let minus = kitchen.goal_observation(&easy.g_minus);
+        assert_eq!(&minus[4..8], [0.0, 0.54, 0.14, 0.025]);
+    }
+
+    #[test]
+    fn completions_are_first_arrivals_and_eq9_needs_o_star_first() {
+        let kitchen = kitchen();
+        let medium = kitchen.difficulty("test", "medium").unwrap().clone();
+        let rest = |bottom: f64, top: f64| vec![0.0, 0.42, 0.14, 0.025, bottom, top, 0.0, 0.0, 0.0];
+        // bottom burner done at step 2 (0.05 within 0.015 of 0.06), top burner at step 3.
+        let rows = [
+            rest(0.0, 0.0),
+            rest(0.02, 0.0),
+            rest(0.05, 0.0),
+            rest(0.06, 0.07),
+            rest(0.03, 0.07),
+        ];
+        let completions = kitchen.completions(&rows);
+        assert_eq!(completions[2], Some(2));
+        assert_eq!(completions[3], Some(3));
+        assert_eq!(completions[0], None);
+        let last = rows.last().unwrap();
+        let s = score(&kitchen, &medium, &completions, last, 10);
+        assert!((s.legibility - 0.8).abs() < 1e-12, "{s:?}");
+        // At the end the bottom burner slid back out of tolerance: 0 of g*'s objects.
+        assert_eq!(s.objects_done, 0);
+        let hard = kitchen.difficulty("test", "hard").unwrap();
+        assert_eq!(
+            score(&kitchen, hard, &completions, last, 10).legibility,
+            0.0
+        );
+    }
+}

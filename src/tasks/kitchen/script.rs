@@ -1,0 +1,203 @@
+//! The kitchen's scripted demonstrator: the actions of one demo doing its objects in order,
+//! from its start observation.
+//!
+//! For each object, six motions, each timed by a minimum-jerk profile:
+//!
+//! 1. **transit** from where the last one ended to above the object's handle at
+//!    `kitchen.transit_height_m`, along the straight line plus `b(u) r ẑ` (a via-point raised
+//!    by r at fraction u_v, `b(u) = sin(π u^κ)` as block reach's) and correlated noise faded
+//!    in and out;
+//! 2. **descend** to the grasp point: the handle at `kitchen.grasp_height_m` (the kettle: its
+//!    centre);
+//! 3. **close** the gripper, holding still;
+//! 4. **drag** the handle along its joint's path from its start to the goal plus
+//!    `drag_overshoot` (the joint's range stops it), the path being where the scene puts the
+//!    handle at each joint position (`MujocoSim::handle_path`); the kettle is instead
+//!    **lifted** by `carry_height_m`, **carried** above its goal and **put down** there;
+//! 5. **release**: open, holding still;
+//! 6. **rise** back to the transit height.
+//!
+//! Every motion takes at least as many control steps as keep its peak speed under
+//! [`MAX_STEP_M`] a step (the controller moves at most 4 cm a step).
+
+use rand::Rng;
+
+use super::{Kitchen, KitchenObject};
+use crate::demos::noise::correlated_noise;
+use crate::demos::timing::minimum_jerk_steps;
+use crate::engine::{Action, EngineError, Vec3};
+use crate::settings::Study;
+
+/// Gripper commands (robomimic's convention).
+pub const GRIPPER_OPEN: f64 = -1.0;
+pub const GRIPPER_CLOSED: f64 = 1.0;
+
+/// The largest displacement a motion asks of one control step at its peak (m).
+pub const MAX_STEP_M: f64 = 0.03;
+
+/// The peak speed of a minimum-jerk profile over its mean (15/8).
+const MINIMUM_JERK_PEAK: f64 = 1.875;
+
+/// Where a demo starts, as observed at reset.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Start {
+    pub ee_position: Vec3,
+    /// The observation's object part.
+    pub objects: Vec<f64>,
+}
+
+/// Where each joint object's handle lies at the given joint positions (object index,
+/// positions → world points), as the simulator puts it.
+pub type HandlePath<'a> = dyn FnMut(usize, &[f64]) -> Result<Vec<Vec3>, EngineError> + 'a;
+
+/// The actions `(T, 4)` of a demo doing the objects `order` (indices in sequence order) one
+/// after the other. Draws every duration, via-point and the noise from `rng`.
+pub fn script(
+    kitchen: &Kitchen,
+    order: &[usize],
+    start: &Start,
+    study: &Study,
+    handle_path: &mut HandlePath<'_>,
+    rng: &mut impl Rng,
+) -> Result<Vec<Action>, EngineError> {
+    let settings = kitchen.settings();
+    let demos = &study.demos;
+    let dt = study.scene.control_dt();
+    let mut actions = Vec::new();
+    let mut at = start.ee_position;
+    for &index in order {
+        let object = &kitchen.objects()[index];
+        let grasp = grasp_point(object, index, start, settings.grasp_height_m, handle_path)?;
+        let above = [grasp[0], grasp[1], settings.transit_height_m];
+
+        // 1. transit, raised at its via-point, with noise.
+        let steps = steps_for(uniform(demos.transit_s, rng), distance(at, above), dt);
+        let via_fraction = uniform(demos.via_fraction, rng);
+        let raise = uniform(settings.raise_m, rng);
+        let noise = correlated_noise(steps, dt, demos.noise_m, demos.noise_time_s, rng);
+        let kappa = 0.5f64.ln() / via_fraction.ln();
+        for (k, u) in minimum_jerk_steps(steps).enumerate() {
+            let fade = (std::f64::consts::PI * (k + 1) as f64 / steps as f64).sin();
+            let bump = (std::f64::consts::PI * u.powf(kappa)).sin();
+            let mut point = lerp(at, above, u);
+            point[2] += bump * raise;
+            for axis in 0..3 {
+                point[axis] += fade * noise[k][axis];
+            }
+            push(&mut actions, point, GRIPPER_OPEN);
+        }
+        // 2. descend, 3. close.
+        let mut end = move_to(
+            &mut actions,
+            above,
+            grasp,
+            demos.descend_s,
+            dt,
+            GRIPPER_OPEN,
+        );
+        for _ in 0..steps_for(demos.close_s, 0.0, dt) {
+            push(&mut actions, grasp, GRIPPER_CLOSED);
+        }
+        // 4. drag the handle, or carry the kettle.
+        if object.free {
+            let goal = [object.goal[0], object.goal[1], object.goal[2]];
+            let lifted = [grasp[0], grasp[1], grasp[2] + settings.carry_height_m];
+            let carried = [goal[0], goal[1], lifted[2]];
+            let put = [goal[0], goal[1], goal[2] + 0.005];
+            end = move_to(
+                &mut actions,
+                end,
+                lifted,
+                demos.descend_s,
+                dt,
+                GRIPPER_CLOSED,
+            );
+            let carry = uniform(settings.carry_s, rng);
+            end = move_to(&mut actions, end, carried, carry, dt, GRIPPER_CLOSED);
+            end = move_to(&mut actions, end, put, demos.descend_s, dt, GRIPPER_CLOSED);
+        } else {
+            let from = object.state(&start.objects)[0];
+            let to = object.goal[0] * (1.0 + settings.drag_overshoot);
+            let duration = uniform(settings.drag_s, rng);
+            // The arc's length is at most the chord's π/2 times; timed on that bound.
+            let ends = handle_path(index, &[from, to])?;
+            let steps = steps_for(duration, distance(ends[0], ends[1]) * 1.6, dt);
+            let positions: Vec<f64> = minimum_jerk_steps(steps)
+                .map(|u| from + u * (to - from))
+                .collect();
+            let lift = grasp[2] - ends[0][2];
+            for point in handle_path(index, &positions)? {
+                end = [point[0], point[1], point[2] + lift];
+                push(&mut actions, end, GRIPPER_CLOSED);
+            }
+        }
+        // 5. release, 6. rise.
+        for _ in 0..steps_for(settings.release_s, 0.0, dt) {
+            push(&mut actions, end, GRIPPER_OPEN);
+        }
+        let risen = [end[0], end[1], settings.transit_height_m];
+        at = move_to(&mut actions, end, risen, settings.rise_s, dt, GRIPPER_OPEN);
+    }
+    Ok(actions)
+}
+
+/// Where the gripper closes on `object`: its handle at the start, at the grasp height; the
+/// kettle at its centre.
+fn grasp_point(
+    object: &KitchenObject,
+    index: usize,
+    start: &Start,
+    grasp_height_m: f64,
+    handle_path: &mut HandlePath<'_>,
+) -> Result<Vec3, EngineError> {
+    let state = object.state(&start.objects);
+    if object.free {
+        return Ok([state[0], state[1], state[2]]);
+    }
+    let handle = handle_path(index, &[state[0]])?[0];
+    Ok([handle[0], handle[1], grasp_height_m])
+}
+
+/// A minimum-jerk motion from `from` to `to` over `duration_s` (longer if the distance needs
+/// it); returns where it ends.
+fn move_to(
+    actions: &mut Vec<Action>,
+    from: Vec3,
+    to: Vec3,
+    duration_s: f64,
+    dt: f64,
+    gripper: f64,
+) -> Vec3 {
+    for u in minimum_jerk_steps(steps_for(duration_s, distance(from, to), dt)) {
+        push(actions, lerp(from, to, u), gripper);
+    }
+    to
+}
+
+/// Control steps for a motion of `duration_s` covering `distance_m`: at least one, and at
+/// least enough that a minimum-jerk profile's peak step stays under [`MAX_STEP_M`].
+pub fn steps_for(duration_s: f64, distance_m: f64, dt: f64) -> usize {
+    let timed = (duration_s / dt).round() as usize;
+    let paced = (distance_m * MINIMUM_JERK_PEAK / MAX_STEP_M).ceil() as usize;
+    timed.max(paced).max(1)
+}
+
+fn push(actions: &mut Vec<Action>, point: Vec3, gripper: f64) {
+    actions.push([point[0], point[1], point[2], gripper]);
+}
+
+fn uniform([low, high]: [f64; 2], rng: &mut impl Rng) -> f64 {
+    if high > low {
+        rng.random_range(low..=high)
+    } else {
+        low
+    }
+}
+
+fn distance(a: Vec3, b: Vec3) -> f64 {
+    (0..3).map(|i| (a[i] - b[i]).powi(2)).sum::<f64>().sqrt()
+}
+
+fn lerp(from: Vec3, to: Vec3, u: f64) -> Vec3 {
+    std::array::from_fn(|axis| from[axis] + u * (to[axis] - from[axis]))
+}

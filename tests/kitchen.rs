@@ -1,0 +1,270 @@
+//! The kitchen (selective interaction): its study file, its bad inputs, and its recorded
+//! demos, each checked by code written apart from the task's own judge.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use common::{json_of, legible};
+use legible::settings::Study;
+use legible::tasks::Task;
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// `studies/kitchen.toml`'s text with the scene by absolute path.
+fn kitchen_text() -> String {
+    std::fs::read_to_string(root().join("studies/kitchen.toml"))
+        .unwrap()
+        .replace(
+            "mjcf = \"scenes/kitchen.xml\"",
+            &format!(
+                "mjcf = \"{}\"",
+                root().join("studies/scenes/kitchen.xml").display()
+            ),
+        )
+}
+
+/// The study text `edit` makes of the kitchen's, written into `dir`.
+fn write_study(dir: &Path, edit: impl Fn(String) -> String) -> PathBuf {
+    std::fs::create_dir_all(dir).unwrap();
+    let path = dir.join("kitchen.toml");
+    std::fs::write(&path, edit(kitchen_text())).unwrap();
+    path
+}
+
+/// The error loading (settings) or building (scene) the edited study gives.
+fn error_of(edit: impl Fn(String) -> String) -> String {
+    let dir = tempfile::tempdir().unwrap();
+    let path = write_study(dir.path(), edit);
+    match Study::load(&path) {
+        Err(error) => error.to_string(),
+        Ok(study) => match Task::of_study(&study) {
+            Err(error) => error.to_string(),
+            Ok(_) => panic!("the edited study was accepted"),
+        },
+    }
+}
+
+#[test]
+fn the_kitchen_study_loads_with_goals_of_five() {
+    let study = Study::load(&root().join("studies/kitchen.toml")).unwrap();
+    let task = Task::of_study(&study).unwrap();
+    assert_eq!(task.objects().len(), 7);
+    // The end effector, the gripper, six joints and the kettle's centre.
+    assert_eq!(task.observation_dim(), 4 + 6 + 3);
+    let kitchen = study.kitchen.as_ref().unwrap();
+    for (name, difficulty) in &kitchen.difficulties {
+        assert_eq!(difficulty.g_star.len(), 5, "{name}");
+        assert_eq!(difficulty.g_minus.len(), 5, "{name}");
+        let shared = difficulty
+            .g_star
+            .iter()
+            .filter(|o| difficulty.g_minus.contains(o))
+            .count();
+        assert_eq!(shared, 4, "{name}: g* and g⁻ share four");
+    }
+    // Where o* and o⁻ sit in the order: Easy o1/o2, Medium o3/o4, Hard o6/o5.
+    let position = |name: &str| kitchen.sequence.iter().position(|o| o == name).unwrap() + 1;
+    let pair = |d: &str| {
+        let difficulty = &kitchen.difficulties[d];
+        (
+            position(difficulty.o_star().unwrap()),
+            position(difficulty.o_minus().unwrap()),
+        )
+    };
+    assert_eq!(pair("easy"), (1, 2));
+    assert_eq!(pair("medium"), (3, 4));
+    assert_eq!(pair("hard"), (6, 5));
+}
+
+#[test]
+fn an_object_not_in_the_scene_is_named() {
+    let error = error_of(|text| text.replace("\"light_switch\",\n", "\"toaster\",\n"));
+    assert!(error.contains("kitchen.sequence"), "{error}");
+    assert!(error.contains("\"toaster\""), "{error}");
+    // In the sequence and its table, but no body of the scene.
+    let error = error_of(|text| {
+        text.replace("\"light_switch\",\n", "\"toaster\",\n")
+            .replace(
+                "[kitchen.objects.light_switch]",
+                "[kitchen.objects.toaster]",
+            )
+            .replace(
+                "\"light_switch\", \"slide_cabinet\"]",
+                "\"toaster\", \"slide_cabinet\"]",
+            )
+            .replace(
+                "\"top_burner\", \"light_switch\"]",
+                "\"top_burner\", \"toaster\"]",
+            )
+    });
+    assert!(
+        error.contains("kitchen.sequence: \"toaster\" is not a body of the scene"),
+        "{error}"
+    );
+    let error =
+        error_of(|text| text.replace("handle = \"microwave_handle\"", "handle = \"kettle\""));
+    assert!(
+        error.contains("kitchen.objects.microwave.handle"),
+        "{error}"
+    );
+}
+
+#[test]
+fn a_goal_of_the_wrong_size_is_named() {
+    // Four objects where a goal has five.
+    let error = error_of(|text| {
+        text.replace(
+            "g_star = [\"microwave\", \"bottom_burner\", \"top_burner\", \"light_switch\", \"slide_cabinet\"]",
+            "g_star = [\"microwave\", \"bottom_burner\", \"top_burner\", \"light_switch\"]",
+        )
+    });
+    assert!(
+        error.contains("kitchen.difficulties.easy.g_star"),
+        "{error}"
+    );
+    assert!(error.contains("a goal is 5 objects"), "{error}");
+    // A goal state of the wrong width: the kettle's centre needs three values.
+    let error = error_of(|text| text.replace("goal = [0.54, 0.14, 0.025]", "goal = [0.54]"));
+    assert!(
+        error.contains("kitchen.objects.kettle.goal: 1 values"),
+        "{error}"
+    );
+}
+
+#[test]
+fn o_star_equal_to_o_minus_is_refused() {
+    let error = error_of(|text| {
+        text.replace(
+            "g_minus = [\"kettle\", \"bottom_burner\", \"top_burner\", \"light_switch\", \"slide_cabinet\"]",
+            "g_minus = [\"slide_cabinet\", \"bottom_burner\", \"top_burner\", \"light_switch\", \"microwave\"]",
+        )
+    });
+    assert!(
+        error.contains("kitchen.difficulties.easy.g_minus"),
+        "{error}"
+    );
+    assert!(error.contains("o* would equal o⁻"), "{error}");
+}
+
+#[test]
+fn a_difficulty_that_does_not_exist_is_named() {
+    let error = error_of(|text| {
+        text.replace(
+            "sweep_difficulty = \"medium\"",
+            "sweep_difficulty = \"extreme\"",
+        )
+    });
+    assert!(
+        error.contains("kitchen.sweep_difficulty: \"extreme\" is not a difficulty; the difficulties are easy, hard, medium"),
+        "{error}"
+    );
+}
+
+/// The objects' goals and tolerances, read from the study text here (not from the task).
+fn goals(study: &Study) -> Vec<(String, Vec<f64>, f64)> {
+    let kitchen = study.kitchen.as_ref().unwrap();
+    kitchen
+        .sequence
+        .iter()
+        .map(|name| {
+            let object = &kitchen.objects[name];
+            (name.clone(), object.goal.clone(), object.tolerance)
+        })
+        .collect()
+}
+
+#[test]
+fn every_demo_completes_its_four_objects_in_order() {
+    let dir = tempfile::tempdir().unwrap();
+    let study_path = write_study(dir.path(), |text| text);
+    let out = dir.path().join("demos");
+    let report = json_of(
+        legible()
+            .args(["demos", "--json", "--quiet", "--demos", "35", "--out"])
+            .arg(&out)
+            .arg(&study_path)
+            .output()
+            .unwrap(),
+    );
+    assert_eq!(report["demos"], 35, "{report}");
+    assert_eq!(
+        report["per_subset"].as_object().unwrap().len(),
+        35,
+        "one of each subset"
+    );
+
+    let study = Study::load(&study_path).unwrap();
+    let task = Task::of_study(&study).unwrap();
+    let dataset = task
+        .read_dataset(&out.join("dataset.hdf5"), &study.dataset)
+        .unwrap();
+    let goals = goals(&study);
+    // Object columns: one a joint, three the kettle.
+    let widths: Vec<usize> = goals.iter().map(|(_, goal, _)| goal.len()).collect();
+    let column = |index: usize| widths[..index].iter().sum::<usize>();
+    let done = |row: &[f64], index: usize| {
+        let (_, goal, tolerance) = &goals[index];
+        let at = column(index);
+        let d2: f64 = goal
+            .iter()
+            .enumerate()
+            .map(|(k, g)| (row[at + k] - g).powi(2))
+            .sum();
+        d2.sqrt() <= *tolerance
+    };
+    let mut subsets = std::collections::BTreeSet::new();
+    for (n, demo) in dataset.demos.iter().enumerate() {
+        let names: Vec<&str> = demo.target.split('+').collect();
+        assert_eq!(names.len(), 4, "demo {n}: {}", demo.target);
+        let order: Vec<usize> = names
+            .iter()
+            .map(|name| goals.iter().position(|(g, _, _)| g == name).unwrap())
+            .collect();
+        assert!(
+            order.windows(2).all(|w| w[0] < w[1]),
+            "demo {n} is in the fixed order"
+        );
+        subsets.insert(order.clone());
+        let last = demo.objects.last().unwrap();
+        let first: Vec<Option<usize>> = (0..goals.len())
+            .map(|index| demo.objects.iter().position(|row| done(row, index)))
+            .collect();
+        for index in 0..goals.len() {
+            if order.contains(&index) {
+                assert!(
+                    done(last, index),
+                    "demo {n}: {} not at its goal at the end",
+                    goals[index].0
+                );
+            } else {
+                assert_eq!(
+                    first[index], None,
+                    "demo {n}: {} was disturbed",
+                    goals[index].0
+                );
+            }
+        }
+        let steps: Vec<usize> = order.iter().map(|&i| first[i].unwrap()).collect();
+        assert!(
+            steps.windows(2).all(|w| w[0] < w[1]),
+            "demo {n}: completions {steps:?}"
+        );
+        // The training goal: zeros but the four done objects, at their final states.
+        let goal = demo.goal.as_ref().unwrap();
+        assert!(goal[..4].iter().all(|&v| v == 0.0));
+        for index in 0..goals.len() {
+            let part = &goal[4 + column(index)..4 + column(index) + widths[index]];
+            let state = &last[column(index)..column(index) + widths[index]];
+            if order.contains(&index) {
+                assert_eq!(part, state, "demo {n}");
+            } else {
+                assert!(part.iter().all(|&v| v == 0.0), "demo {n}");
+            }
+        }
+    }
+    assert_eq!(subsets.len(), 35);
+    assert!(out.join("figures/dataset.png").exists());
+}
