@@ -268,3 +268,18 @@ fn every_demo_completes_its_four_objects_in_order() {
     assert_eq!(subsets.len(), 35);
     assert!(out.join("figures/dataset.png").exists());
 }
+
+#[test]
+fn scene_check_compares_the_arm_and_every_objects_geoms_in_both_engines() {
+    let report = json_of(
+        legible()
+            .args(["scene", "check", "--json"])
+            .arg(root().join("studies/scenes/kitchen.xml"))
+            .output()
+            .unwrap(),
+    );
+    assert_eq!(report["pass"], true, "{report}");
+    let handles = report["max_handle_error"].as_f64().unwrap();
+    assert!(handles < 1e-9, "{report}");
+    assert!(report["agreement"]["max_position_error"].as_f64().unwrap() < 1e-9);
+}

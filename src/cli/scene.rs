@@ -7,7 +7,7 @@ use anyhow::Context;
 
 use crate::engine::{DrakeArm, MujocoSim};
 use crate::plot::{self, geometry::View, scene_view::SceneView};
-use crate::scene::compare_engines;
+use crate::scene::{compare_engines, compare_handles};
 
 pub fn check(
     file: &Path,
@@ -20,17 +20,26 @@ pub fn check(
     let drake = DrakeArm::load(file, &objects)?;
     let mujoco = MujocoSim::load(file, &objects, 1, 20.0, 0.0)?;
     let agreement = compare_engines(&drake, &mujoco, configurations, seed)?;
-    let pass = agreement.worst() <= tolerance;
+    // Every object's geoms (its handle frames) along its joint's range.
+    let handles = compare_handles(file, &drake, &mujoco)?;
+    let pass = agreement.worst().max(handles) <= tolerance;
     if json {
         println!(
             "{}",
-            serde_json::json!({ "agreement": agreement, "tolerance": tolerance, "pass": pass })
+            serde_json::json!({
+                "agreement": agreement,
+                "max_handle_error": handles,
+                "tolerance": tolerance,
+                "pass": pass,
+            })
         );
     } else {
         println!(
             "{}: Drake vs MuJoCo at {configurations} random configurations (seed {seed})\n  \
              largest end-effector position deviation {:.3e} m\n  \
-             largest Jacobian entry deviation        {:.3e}\n  {} (tolerance {tolerance:.0e})",
+             largest Jacobian entry deviation        {:.3e}\n  \
+             largest object geom position deviation  {handles:.3e} m (each joint across its range)\n  \
+             {} (tolerance {tolerance:.0e})",
             file.display(),
             agreement.max_position_error,
             agreement.max_jacobian_error,

@@ -122,6 +122,25 @@ impl DrakeArm {
         array.expect_rows::<3>(call, rows)
     }
 
+    /// Where geom `handle` of body `object` lies with the body's joint at each of
+    /// `positions` (rad or m), the rest as loaded: world positions (m), the counterpart of
+    /// `MujocoSim::handle_path`.
+    pub fn handle_path(
+        &self,
+        object: &str,
+        handle: &str,
+        positions: &[f64],
+    ) -> Result<Vec<Vec3>, EngineError> {
+        let call = "drake_kinematics.DrakeArm.handle_path";
+        let path = with_python(call, |py| {
+            Array::extract(&self.arm.bind(py).call_method1(
+                "handle_path",
+                (object, handle, arrays::vector(py, positions)),
+            )?)
+        })?;
+        path.expect_rows(call, positions.len())
+    }
+
     /// Lower and upper joint limits (rad).
     pub fn joint_limits(&self) -> Result<(Joints, Joints), EngineError> {
         let call = "drake_kinematics.DrakeArm.joint_limits";

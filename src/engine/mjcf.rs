@@ -157,6 +157,10 @@ pub struct JointedBody {
     pub name: String,
     /// Its first joint's kind (`type` as written; MuJoCo's default, hinge, when left out).
     pub kind: JointKind,
+    /// Its first joint's name, if it has one.
+    pub joint: Option<String>,
+    /// Its first joint's `range`, if written.
+    pub range: Option<[f64; 2]>,
     /// The names of its own geoms (not its children's).
     pub geoms: Vec<String>,
 }
@@ -171,20 +175,32 @@ pub fn jointed_bodies(path: &Path) -> Result<Vec<JointedBody>, MjcfError> {
         .filter(|node| node.tag_name().name() == "body")
     {
         let elements = || body.children().filter(roxmltree::Node::is_element);
-        let kind = elements().find_map(|child| match child.tag_name().name() {
-            "freejoint" => Some(JointKind::Free),
-            "joint" => Some(match child.attribute("type").unwrap_or("hinge") {
+        let joint =
+            elements().find(|child| matches!(child.tag_name().name(), "freejoint" | "joint"));
+        let kind = joint.map(|joint| match joint.tag_name().name() {
+            "freejoint" => JointKind::Free,
+            _ => match joint.attribute("type").unwrap_or("hinge") {
                 "free" => JointKind::Free,
                 "hinge" => JointKind::Hinge,
                 "slide" => JointKind::Slide,
                 _ => JointKind::Other,
-            }),
-            _ => None,
+            },
         });
+        let range = joint
+            .and_then(|joint| joint.attribute("range"))
+            .and_then(|range| {
+                let values: Vec<f64> = range
+                    .split_whitespace()
+                    .filter_map(|v| v.parse().ok())
+                    .collect();
+                (values.len() == 2).then(|| [values[0], values[1]])
+            });
         if let (Some(kind), Some(name)) = (kind, body.attribute("name")) {
             found.push(JointedBody {
                 name: name.to_string(),
                 kind,
+                joint: joint.and_then(|j| j.attribute("name")).map(str::to_string),
+                range,
                 geoms: elements()
                     .filter(|child| child.tag_name().name() == "geom")
                     .filter_map(|geom| geom.attribute("name").map(str::to_string))

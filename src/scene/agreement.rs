@@ -64,3 +64,45 @@ pub fn compare_engines(
     }
     Ok(agreement)
 }
+
+/// The largest deviation (m) between the engines' positions of every geom of every object
+/// body of `scene` (a named body with a hinge, slide or free joint, the robot's own joints
+/// aside), each hinge or slide at 5 positions across its range (±0.5 without one): the
+/// objects' handle frames, as `legible scene check` compares them. 0 without objects.
+pub fn compare_handles(
+    scene: &std::path::Path,
+    drake: &DrakeArm,
+    mujoco: &MujocoSim,
+) -> Result<f64, EngineError> {
+    use crate::engine::mjcf::{JointKind, ROBOT_PARTS, jointed_bodies};
+    let robot_joint = |joint: &Option<String>| {
+        joint
+            .as_deref()
+            .is_some_and(|name| ROBOT_PARTS.contains(&("joint", name)))
+    };
+    let mut worst: f64 = 0.0;
+    for body in jointed_bodies(scene)? {
+        if robot_joint(&body.joint) || body.kind == JointKind::Other {
+            continue;
+        }
+        let positions: Vec<f64> = match (body.kind, body.range) {
+            (JointKind::Free, _) => vec![0.0],
+            (_, range) => {
+                let [low, high] = range.unwrap_or([-0.5, 0.5]);
+                (0..5)
+                    .map(|i| low + (high - low) * i as f64 / 4.0)
+                    .collect()
+            }
+        };
+        for geom in &body.geoms {
+            let from_drake = drake.handle_path(&body.name, geom, &positions)?;
+            let from_mujoco = mujoco.handle_path(&body.name, geom, &positions)?;
+            for (d, m) in from_drake.iter().zip(&from_mujoco) {
+                for axis in 0..3 {
+                    worst = worst.max((d[axis] - m[axis]).abs());
+                }
+            }
+        }
+    }
+    Ok(worst)
+}

@@ -3,4 +3,4 @@
 
 pub mod agreement;
 
-pub use agreement::{EngineAgreement, compare_engines, random_configurations};
+pub use agreement::{EngineAgreement, compare_engines, compare_handles, random_configurations};
