@@ -35,6 +35,7 @@ use crate::diffusion::normalizer::Normalizer;
 use crate::diffusion::optim::{AdamW, clip_grad_norm, cosine_with_warmup};
 use crate::diffusion::parameters::{Parameters, for_file};
 use crate::diffusion::random::{self, Stream};
+use crate::diffusion::train::first_and_final_loss;
 use crate::diffusion::{DiffusionError, TrainOptions, TrainingReport};
 use crate::engine::{ACTION_DIM, Dataset, Demonstration};
 use crate::settings::Study;
@@ -395,9 +396,7 @@ pub fn train<M: Baseline>(
         save(&state)?;
     }
     let seconds = started.elapsed().as_secs_f64();
-    let mean =
-        |values: &[f32]| values.iter().map(|&v| v as f64).sum::<f64>() / values.len().max(1) as f64;
-    let losses = &state.losses;
+    let (first_loss, final_loss) = first_and_final_loss(&state.losses);
     Ok(TrainingReport {
         checkpoint: path,
         step: state.step,
@@ -408,8 +407,8 @@ pub fn train<M: Baseline>(
         validation_demos: 0,
         training_windows: windows.len(),
         validation_windows: 0,
-        first_loss: mean(&losses[..losses.len().min(10)]),
-        final_loss: mean(&losses[losses.len().saturating_sub(100)..]),
+        first_loss,
+        final_loss,
         validation_loss: None,
         seconds,
         steps_per_second: (state.step - first_step) as f64 / seconds.max(1e-9),

@@ -327,9 +327,7 @@ pub fn train(
         save(&state)?;
     }
     let seconds = started.elapsed().as_secs_f64();
-    let mean =
-        |values: &[f32]| values.iter().map(|&v| v as f64).sum::<f64>() / values.len().max(1) as f64;
-    let losses = &state.losses;
+    let (first_loss, final_loss) = first_and_final_loss(&state.losses);
     Ok(TrainingReport {
         checkpoint: checkpoint_path,
         step: state.step,
@@ -340,13 +338,24 @@ pub fn train(
         validation_demos: record.validation_demos.len(),
         training_windows: training,
         validation_windows: validation,
-        first_loss: mean(&losses[..losses.len().min(10)]),
-        final_loss: mean(&losses[losses.len().saturating_sub(100)..]),
+        first_loss,
+        final_loss,
         validation_loss: state.validation.last().map(|&(_, loss)| loss),
         seconds,
         steps_per_second: (state.step - first_step) as f64 / seconds.max(1e-9),
         device: format!("{device:?}"),
     })
+}
+
+/// [`TrainingReport`]'s `first_loss` and `final_loss` of a run's per-step `losses`: the mean of
+/// its first 10 and of its last 100 (0 for none).
+pub fn first_and_final_loss(losses: &[f32]) -> (f64, f64) {
+    let mean =
+        |values: &[f32]| values.iter().map(|&v| v as f64).sum::<f64>() / values.len().max(1) as f64;
+    (
+        mean(&losses[..losses.len().min(10)]),
+        mean(&losses[losses.len().saturating_sub(100)..]),
+    )
 }
 
 /// The U-Net of `settings` for D_a-wide chunks conditioned on τ_s observations of D_o
@@ -642,6 +651,16 @@ mod tests {
     use super::*;
     use rand::SeedableRng;
     use tch::{Device, Kind};
+
+    #[test]
+    fn the_reported_losses_are_the_first_10_and_the_last_100_means() {
+        // 0, 1, ..., 149: first ten mean 4.5, last hundred (50..=149) mean 99.5.
+        let losses: Vec<f32> = (0..150).map(|v| v as f32).collect();
+        assert_eq!(first_and_final_loss(&losses), (4.5, 99.5));
+        // Fewer than 10: both means over all of them.
+        assert_eq!(first_and_final_loss(&[1.0, 3.0]), (2.0, 2.0));
+        assert_eq!(first_and_final_loss(&[]), (0.0, 0.0));
+    }
 
     /// The rows of a batch whose goal was replaced by the null token, over `batches` batches.
     fn dropped_rows(per: NullTokenPer, batches: usize) -> Vec<Vec<bool>> {
