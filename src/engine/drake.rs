@@ -131,14 +131,13 @@ impl DrakeArm {
         handle: &str,
         positions: &[f64],
     ) -> Result<Vec<Vec3>, EngineError> {
-        let call = "drake_kinematics.DrakeArm.handle_path";
-        let path = with_python(call, |py| {
-            Array::extract(&self.arm.bind(py).call_method1(
-                "handle_path",
-                (object, handle, arrays::vector(py, positions)),
-            )?)
-        })?;
-        path.expect_rows(call, positions.len())
+        call_handle_path(
+            &self.arm,
+            "drake_kinematics.DrakeArm.handle_path",
+            object,
+            handle,
+            positions,
+        )
     }
 
     /// Lower and upper joint limits (rad).
@@ -149,6 +148,24 @@ impl DrakeArm {
         })?;
         Ok((lower.expect_vector(call)?, upper.expect_vector(call)?))
     }
+}
+
+/// `engine.handle_path(object, handle, positions)` (both engines' Python classes have it, with
+/// the same arguments) as `(K, 3)` world positions; `call` names it in errors.
+pub(super) fn call_handle_path(
+    engine: &Py<PyAny>,
+    call: &str,
+    object: &str,
+    handle: &str,
+    positions: &[f64],
+) -> Result<Vec<Vec3>, EngineError> {
+    let path = with_python(call, |py| {
+        Array::extract(&engine.bind(py).call_method1(
+            "handle_path",
+            (object, handle, arrays::vector(py, positions)),
+        )?)
+    })?;
+    path.expect_rows(call, positions.len())
 }
 
 /// `(N, 3)` positions and `(N, 3, 7)` Jacobians, as both engines return them.

@@ -12,7 +12,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use super::arrays::{self, Array};
-use super::drake::{EndEffectorKinematics, read_kinematics};
+use super::drake::{EndEffectorKinematics, call_handle_path, read_kinematics};
 use super::interpreter::{import, with_python};
 use super::{EngineError, Joints, Vec3, mjcf};
 
@@ -215,14 +215,8 @@ impl MujocoSim {
         handle: &str,
         positions: &[f64],
     ) -> Result<Vec<Vec3>, EngineError> {
-        let call = &format!("{SIM}.handle_path");
-        let path = with_python(call, |py| {
-            Array::extract(&self.sim.bind(py).call_method1(
-                "handle_path",
-                (object, handle, arrays::vector(py, positions)),
-            )?)
-        })?;
-        path.expect_rows(call, positions.len())
+        let call = format!("{SIM}.handle_path");
+        call_handle_path(&self.sim, &call, object, handle, positions)
     }
 
     fn check_batch(&self, call: &str, length: usize) -> Result<(), EngineError> {
