@@ -47,6 +47,50 @@ pub enum DemosError {
     UnknownTarget { target: String, known: Vec<String> },
 }
 
+/// How many of `count` demos each of `parts` groups gets: an equal share, the remainder one
+/// each to the first groups.
+pub fn equal_shares(count: usize, parts: usize) -> Vec<usize> {
+    (0..parts)
+        .map(|i| count / parts + usize::from(i < count % parts))
+        .collect()
+}
+
+/// robomimic's `env_args` of a task's dataset: the environment's name and type, everything
+/// needed to recreate it (scene and controller settings), the demonstrator's `[demos]`, and the
+/// task's own entry `task_key` (block reach: its modes; the kitchen: `[kitchen]`).
+pub fn env_args(
+    study: &crate::settings::Study,
+    task_key: &str,
+    task_value: serde_json::Value,
+) -> Result<serde_json::Value, DemosError> {
+    let mut args = serde_json::json!({
+        "env_name": study.scene.task,
+        "type": "legible.mujoco",
+        "env_kwargs": {
+            "scene": study.scene,
+            "controller": crate::engine::dataset::controller_settings()?,
+        },
+        "demos": study.demos,
+        "legible_version": env!("CARGO_PKG_VERSION"),
+    });
+    args[task_key] = task_value;
+    Ok(args)
+}
+
+/// A uniform draw from `[low, high]` (low itself when the interval is a point).
+pub fn uniform([low, high]: [f64; 2], rng: &mut impl rand::Rng) -> f64 {
+    if high > low {
+        rng.random_range(low..=high)
+    } else {
+        low
+    }
+}
+
+/// The point a fraction `u` of the way from `from` to `to`.
+pub fn lerp(from: crate::engine::Vec3, to: crate::engine::Vec3, u: f64) -> crate::engine::Vec3 {
+    std::array::from_fn(|axis| from[axis] + u * (to[axis] - from[axis]))
+}
+
 /// Plays `scripts` (one per environment of `sim`, from the observation `observation` the sim
 /// was reset to) side by side, each until it ends (an environment whose script ended holds
 /// its last action), recording each of the first `demos.len()` into its demo.

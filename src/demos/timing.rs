@@ -14,6 +14,21 @@ pub fn minimum_jerk_steps(steps: usize) -> impl Iterator<Item = f64> {
     (1..=steps).map(move |k| minimum_jerk(k as f64 / steps as f64))
 }
 
+/// The peak of ds/dτ, at τ = ½: a minimum-jerk motion's top speed over its mean (15/8).
+pub const MINIMUM_JERK_PEAK_SPEED: f64 = 1.875;
+
+/// A duration as a whole number of control steps, at least one.
+pub fn steps_of(duration_s: f64, control_dt: f64) -> usize {
+    ((duration_s / control_dt).round() as usize).max(1)
+}
+
+/// b(u) = sin(π u^κ) with κ = ln ½ / ln u_v: a bump that peaks (b = 1) at the via-point's
+/// fraction u_v of a motion and vanishes at both ends; u is clamped to [0, 1].
+pub fn via_bump(u: f64, via_fraction: f64) -> f64 {
+    let kappa = 0.5f64.ln() / via_fraction.ln();
+    (std::f64::consts::PI * u.clamp(0.0, 1.0).powf(kappa)).sin()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -28,7 +43,7 @@ mod tests {
         // Peak speed ds/dτ at τ = ½: 30τ² − 60τ³ + 30τ⁴ = 1.875; central difference.
         let h = 1e-6;
         let speed = (minimum_jerk(0.5 + h) - minimum_jerk(0.5 - h)) / (2.0 * h);
-        assert!((speed - 1.875).abs() < 1e-6, "{speed}");
+        assert!((speed - MINIMUM_JERK_PEAK_SPEED).abs() < 1e-6, "{speed}");
         // Zero velocity at the ends: s(h) = 10h³ + O(h⁴).
         assert!(minimum_jerk(1e-3) < 1.1e-8);
         let steps: Vec<f64> = minimum_jerk_steps(4).collect();

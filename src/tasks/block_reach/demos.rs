@@ -54,7 +54,11 @@ pub fn run(
 
     let dataset = Dataset {
         demos: recorded.demos,
-        env_args: env_args(study)?,
+        env_args: crate::demos::env_args(
+            study,
+            "modes",
+            serde_json::json!(Mode::ALL.map(Mode::name)),
+        )?,
     };
     let run = crate::run_dir::RunDir::new(out);
     let dataset_path = run.dataset();
@@ -82,22 +86,6 @@ pub fn run(
         recording_seconds,
         summary: summarize(&dataset, blocks, &criteria, study.score.action_steps)?,
     })
-}
-
-/// robomimic's `env_args`: the environment's name and type, and everything needed to
-/// recreate it (scene and controller settings), plus the demonstrator's settings.
-fn env_args(study: &Study) -> Result<serde_json::Value, DemosError> {
-    Ok(serde_json::json!({
-        "env_name": study.scene.task,
-        "type": "legible.mujoco",
-        "env_kwargs": {
-            "scene": study.scene,
-            "controller": dataset::controller_settings()?,
-        },
-        "demos": study.demos,
-        "modes": Mode::ALL.map(Mode::name),
-        "legible_version": env!("CARGO_PKG_VERSION"),
-    }))
 }
 
 impl std::fmt::Display for DemosReport {

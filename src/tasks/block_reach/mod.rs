@@ -127,10 +127,7 @@ impl Blocks {
     /// How many of `count` demos each block gets: an equal share, the remainder one each to
     /// the first blocks.
     pub fn shares(&self, count: usize) -> Vec<usize> {
-        let k = self.names.len();
-        (0..k)
-            .map(|i| count / k + usize::from(i < count % k))
-            .collect()
+        crate::demos::equal_shares(count, self.names.len())
     }
 }
 

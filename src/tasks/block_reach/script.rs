@@ -20,7 +20,8 @@ use rand::Rng;
 
 use super::{Mode, Target, opposing};
 use crate::demos::noise::correlated_noise;
-use crate::demos::timing::minimum_jerk_steps;
+use crate::demos::timing::{minimum_jerk_steps, steps_of, via_bump};
+use crate::demos::{lerp, uniform};
 use crate::engine::{Action, Vec3};
 use crate::settings::DemoSettings;
 
@@ -61,10 +62,9 @@ impl Transit {
         }
     }
 
-    /// b(u) = sin(π u^κ), with κ = ln ½ / ln u_v so that b(u_v) = 1.
+    /// b(u) = sin(π u^κ), with κ = ln ½ / ln u_v so that b(u_v) = 1 ([`via_bump`]).
     pub fn bump(&self, u: f64) -> f64 {
-        let kappa = 0.5f64.ln() / self.via_fraction.ln();
-        (std::f64::consts::PI * u.clamp(0.0, 1.0).powf(kappa)).sin()
+        via_bump(u, self.via_fraction)
     }
 }
 
@@ -152,24 +152,6 @@ pub fn away_from(start: Vec3, target: Vec3, other: Vec3) -> Vec3 {
     } else {
         normal.map(|value| -value)
     }
-}
-
-/// A uniform draw from `[low, high]` (low itself when the interval is a point).
-fn uniform([low, high]: [f64; 2], rng: &mut impl Rng) -> f64 {
-    if high > low {
-        rng.random_range(low..=high)
-    } else {
-        low
-    }
-}
-
-/// A duration as a whole number of control steps, at least one.
-fn steps_of(duration_s: f64, control_dt: f64) -> usize {
-    ((duration_s / control_dt).round() as usize).max(1)
-}
-
-fn lerp(from: Vec3, to: Vec3, u: f64) -> Vec3 {
-    std::array::from_fn(|axis| from[axis] + u * (to[axis] - from[axis]))
 }
 
 #[cfg(test)]

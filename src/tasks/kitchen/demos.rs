@@ -191,9 +191,8 @@ pub fn run(
         study.scene.jitter_m,
     )?;
     let all = subsets(kitchen.objects().len(), kitchen.settings().objects_per_demo);
-    let share = |subset: usize| {
-        settings.count / all.len() + usize::from(subset < settings.count % all.len())
-    };
+    let shares = crate::demos::equal_shares(settings.count, all.len());
+    let share = |subset: usize| shares[subset];
     let mut kept: Vec<Vec<(usize, Demonstration)>> = vec![Vec::new(); all.len()];
     let mut failures: BTreeMap<&'static str, usize> = BTreeMap::new();
     let (mut attempts, mut next) = (0, 0);
@@ -252,17 +251,11 @@ pub fn run(
 
     let dataset = Dataset {
         demos,
-        env_args: serde_json::json!({
-            "env_name": study.scene.task,
-            "type": "legible.mujoco",
-            "env_kwargs": {
-                "scene": study.scene,
-                "controller": dataset::controller_settings()?,
-            },
-            "demos": study.demos,
-            "kitchen": kitchen.settings(),
-            "legible_version": env!("CARGO_PKG_VERSION"),
-        }),
+        env_args: crate::demos::env_args(
+            study,
+            "kitchen",
+            serde_json::to_value(kitchen.settings()).unwrap_or_default(),
+        )?,
     };
     let run = crate::run_dir::RunDir::new(out);
     let dataset_path = run.dataset();

@@ -24,7 +24,8 @@ use rand::Rng;
 
 use super::{Kitchen, KitchenObject};
 use crate::demos::noise::correlated_noise;
-use crate::demos::timing::minimum_jerk_steps;
+use crate::demos::timing::{MINIMUM_JERK_PEAK_SPEED, minimum_jerk_steps, steps_of, via_bump};
+use crate::demos::{lerp, uniform};
 use crate::engine::{Action, EngineError, Vec3};
 use crate::settings::Study;
 
@@ -34,9 +35,6 @@ pub const GRIPPER_CLOSED: f64 = 1.0;
 
 /// The largest displacement a motion asks of one control step at its peak (m).
 pub const MAX_STEP_M: f64 = 0.03;
-
-/// The peak speed of a minimum-jerk profile over its mean (15/8).
-const MINIMUM_JERK_PEAK: f64 = 1.875;
 
 /// Where a demo starts, as observed at reset.
 #[derive(Debug, Clone, PartialEq)]
@@ -75,10 +73,9 @@ pub fn script(
         let via_fraction = uniform(demos.via_fraction, rng);
         let raise = uniform(settings.raise_m, rng);
         let noise = correlated_noise(steps, dt, demos.noise_m, demos.noise_time_s, rng);
-        let kappa = 0.5f64.ln() / via_fraction.ln();
         for (k, u) in minimum_jerk_steps(steps).enumerate() {
             let fade = (std::f64::consts::PI * (k + 1) as f64 / steps as f64).sin();
-            let bump = (std::f64::consts::PI * u.powf(kappa)).sin();
+            let bump = via_bump(u, via_fraction);
             let mut point = lerp(at, above, u);
             point[2] += bump * raise;
             for axis in 0..3 {
@@ -177,27 +174,14 @@ fn move_to(
 /// Control steps for a motion of `duration_s` covering `distance_m`: at least one, and at
 /// least enough that a minimum-jerk profile's peak step stays under [`MAX_STEP_M`].
 pub fn steps_for(duration_s: f64, distance_m: f64, dt: f64) -> usize {
-    let timed = (duration_s / dt).round() as usize;
-    let paced = (distance_m * MINIMUM_JERK_PEAK / MAX_STEP_M).ceil() as usize;
-    timed.max(paced).max(1)
+    let paced = (distance_m * MINIMUM_JERK_PEAK_SPEED / MAX_STEP_M).ceil() as usize;
+    steps_of(duration_s, dt).max(paced)
 }
 
 fn push(actions: &mut Vec<Action>, point: Vec3, gripper: f64) {
     actions.push([point[0], point[1], point[2], gripper]);
 }
 
-fn uniform([low, high]: [f64; 2], rng: &mut impl Rng) -> f64 {
-    if high > low {
-        rng.random_range(low..=high)
-    } else {
-        low
-    }
-}
-
 fn distance(a: Vec3, b: Vec3) -> f64 {
-    (0..3).map(|i| (a[i] - b[i]).powi(2)).sum::<f64>().sqrt()
-}
-
-fn lerp(from: Vec3, to: Vec3, u: f64) -> Vec3 {
-    std::array::from_fn(|axis| from[axis] + u * (to[axis] - from[axis]))
+    crate::legibility::observer::squared_distance(a, b).sqrt()
 }
