@@ -49,7 +49,7 @@ pub struct KitchenSettings {
 }
 
 /// One object of the kitchen.
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ObjectSettings {
     /// The geom the gripper closes on (a hinge's or slide's handle; the kettle's body).
@@ -58,16 +58,6 @@ pub struct ObjectSettings {
     pub goal: Vec<f64>,
     /// Done when its state is within this L2 distance of the goal (the object's units).
     pub tolerance: f64,
-}
-
-impl Default for ObjectSettings {
-    fn default() -> Self {
-        Self {
-            handle: String::new(),
-            goal: Vec::new(),
-            tolerance: 0.0,
-        }
-    }
 }
 
 /// Which order a demo does its objects in.

@@ -157,19 +157,7 @@ impl Task {
                     })
             }
             // The kitchen's targets are its difficulties.
-            Self::Kitchen(kitchen) => kitchen
-                .difficulties()
-                .iter()
-                .position(|d| d.name == name)
-                .map(Target)
-                .ok_or_else(|| TaskError::UnknownTarget {
-                    name: name.to_string(),
-                    targets: kitchen
-                        .difficulties()
-                        .iter()
-                        .map(|d| d.name.clone())
-                        .collect(),
-                }),
+            Self::Kitchen(kitchen) => Ok(Target(kitchen.difficulty_index("difficulty", name)?)),
         }
     }
 

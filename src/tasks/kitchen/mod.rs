@@ -230,11 +230,12 @@ impl Kitchen {
         &self.difficulties
     }
 
-    /// The difficulty named `name`, or an error naming `key` and the difficulties.
-    pub fn difficulty(&self, key: &str, name: &str) -> Result<&Difficulty, KitchenError> {
+    /// The index in [`Kitchen::difficulties`] of the difficulty named `name`, or an error
+    /// naming `key` and the difficulties.
+    pub fn difficulty_index(&self, key: &str, name: &str) -> Result<usize, KitchenError> {
         self.difficulties
             .iter()
-            .find(|d| d.name == name)
+            .position(|d| d.name == name)
             .ok_or_else(|| KitchenError::UnknownDifficulty {
                 key: key.to_string(),
                 name: name.to_string(),
@@ -317,6 +318,10 @@ pub fn score(
 mod tests {
     use super::*;
 
+    fn named<'a>(kitchen: &'a Kitchen, name: &str) -> &'a Difficulty {
+        &kitchen.difficulties()[kitchen.difficulty_index("test", name).unwrap()]
+    }
+
     fn kitchen() -> Kitchen {
         let path =
             std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/studies/kitchen.toml"));
@@ -334,9 +339,9 @@ mod tests {
             4,
             "the kettle takes columns 1..4"
         );
-        let medium = kitchen.difficulty("test", "medium").unwrap();
+        let medium = named(&kitchen, "medium");
         assert_eq!((medium.o_star, medium.o_minus), (2, 3));
-        let hard = kitchen.difficulty("test", "hard").unwrap();
+        let hard = named(&kitchen, "hard");
         assert_eq!((hard.o_star, hard.o_minus), (5, 4));
         assert_eq!(hard.guidance.w, 1.0);
         for difficulty in kitchen.difficulties() {
@@ -344,7 +349,7 @@ mod tests {
             assert_eq!(difficulty.g_minus.len(), 5);
         }
         let error = kitchen
-            .difficulty("kitchen.sweep_difficulty", "extreme")
+            .difficulty_index("kitchen.sweep_difficulty", "extreme")
             .unwrap_err();
         assert!(error.to_string().contains("kitchen.sweep_difficulty: \"extreme\" is not a difficulty; the difficulties are easy, hard, medium"), "{error}");
     }
@@ -352,7 +357,7 @@ mod tests {
     #[test]
     fn goals_hold_the_goal_objects_states_and_zeros() {
         let kitchen = kitchen();
-        let easy = kitchen.difficulty("test", "easy").unwrap();
+        let easy = named(&kitchen, "easy");
         let goal = kitchen.goal_observation(&easy.g_star);
         assert_eq!(goal.len(), 13);
         // robot 4 zeros, microwave 0.7, kettle zeros (not in g*), burners, light, slide, hinge 0.
@@ -369,7 +374,7 @@ mod tests {
     #[test]
     fn completions_are_first_arrivals_and_eq9_needs_o_star_first() {
         let kitchen = kitchen();
-        let medium = kitchen.difficulty("test", "medium").unwrap().clone();
+        let medium = named(&kitchen, "medium");
         let rest = |bottom: f64, top: f64| vec![0.0, 0.42, 0.14, 0.025, bottom, top, 0.0, 0.0, 0.0];
         // bottom burner done at step 2 (0.05 within 0.015 of 0.06), top burner at step 3.
         let rows = [
@@ -384,11 +389,11 @@ mod tests {
         assert_eq!(completions[3], Some(3));
         assert_eq!(completions[0], None);
         let last = rows.last().unwrap();
-        let s = score(&kitchen, &medium, &completions, last, 10);
+        let s = score(&kitchen, medium, &completions, last, 10);
         assert!((s.legibility - 0.8).abs() < 1e-12, "{s:?}");
         // At the end the bottom burner slid back out of tolerance: 0 of g*'s objects.
         assert_eq!(s.objects_done, 0);
-        let hard = kitchen.difficulty("test", "hard").unwrap();
+        let hard = named(&kitchen, "hard");
         assert_eq!(
             score(&kitchen, hard, &completions, last, 10).legibility,
             0.0
