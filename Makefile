@@ -13,13 +13,18 @@ export PATH := $(dir $(PYTHON)):$(PATH)
 
 LEGIBLE := target/release/legible
 
-.PHONY: build study test bench
+.PHONY: build study kitchen test bench
 build:
 	cargo build --release
 
 study: build
 	$(LEGIBLE) doctor
 	$(LEGIBLE) study studies/block_reach.toml
+
+# The second task (selective interaction, Easy / Medium / Hard): runs/kitchen/full.
+kitchen: build
+	$(LEGIBLE) doctor
+	$(LEGIBLE) study studies/kitchen.toml
 
 test:
 	cargo test --release

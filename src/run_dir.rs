@@ -66,6 +66,11 @@ impl RunDir {
         self.rollouts_dir().join(format!("{arm}.jsonl"))
     }
 
+    /// `rollouts/<group>/<arm>.jsonl` (the kitchen's groups are its difficulties).
+    pub fn group_rollouts(&self, group: &str, arm: &str) -> PathBuf {
+        self.rollouts_dir().join(group).join(format!("{arm}.jsonl"))
+    }
+
     /// `results.json`.
     pub fn results(&self) -> PathBuf {
         self.root.join("results.json")

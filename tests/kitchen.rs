@@ -283,3 +283,164 @@ fn scene_check_compares_the_arm_and_every_objects_geoms_in_both_engines() {
     assert!(handles < 1e-9, "{report}");
     assert!(report["agreement"]["max_position_error"].as_f64().unwrap() < 1e-9);
 }
+
+/// `legible study --quick` on the kitchen (slow-ish: about a minute): every arm over every
+/// difficulty, each rollout line's completions, Eq. 9 and object count recomputed here from
+/// its recorded object states (code apart from `tasks::kitchen`), `results.json` by
+/// difficulty, both tables with the paper's columns, and the timeline figures.
+#[test]
+fn a_quick_kitchen_study_scores_every_arm_by_eq9_on_every_difficulty() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let study_path = root().join("studies/kitchen.toml");
+    let output = legible()
+        .args(["study", "--quick", "--json", "--out"])
+        .arg(&out)
+        .arg(&study_path)
+        .output()
+        .unwrap();
+    let summary = json_of(output);
+    assert!(summary["seconds_per_stage"]["rollouts-medium-legibility-diffuser"].is_number());
+    let mut study = Study::load(&study_path).unwrap();
+    legible::study::quick_profile(&mut study);
+    let goals = goals(&study);
+    let dataset = legible::engine::dataset::read(
+        &out.join("dataset.hdf5"),
+        &study.dataset.with_masks_of(
+            &goals
+                .iter()
+                .map(|(name, _, _)| name.clone())
+                .collect::<Vec<_>>(),
+        ),
+    )
+    .unwrap();
+    let t_max = dataset.demos.iter().map(|d| d.actions.len()).max().unwrap();
+    let results: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
+    let kitchen = study.kitchen.as_ref().unwrap();
+    let arms = [
+        "oracle",
+        "dataset-best",
+        "ibc",
+        "c-bet",
+        "diffusion-policy",
+        "legibility-diffuser",
+    ];
+    for (difficulty, settings) in &kitchen.difficulties {
+        let o_star = settings
+            .g_star
+            .iter()
+            .find(|o| !settings.g_minus.contains(o))
+            .unwrap();
+        let o_minus = settings
+            .g_minus
+            .iter()
+            .find(|o| !settings.g_star.contains(o))
+            .unwrap();
+        for arm in arms {
+            let path = out
+                .join("rollouts")
+                .join(difficulty)
+                .join(format!("{arm}.jsonl"));
+            let text = std::fs::read_to_string(&path).unwrap();
+            let lines: Vec<serde_json::Value> = text
+                .lines()
+                .map(|l| serde_json::from_str(l).unwrap())
+                .collect();
+            assert_eq!(lines.len(), study.evaluation.seeds, "{}", path.display());
+            let (mut scores, mut counts) = (Vec::new(), Vec::new());
+            for line in &lines {
+                assert_eq!(line["difficulty"], difficulty.as_str());
+                assert_eq!(line["o_star"], o_star.as_str());
+                assert_eq!(line["o_minus"], o_minus.as_str());
+                assert_eq!(line["t_max"], t_max);
+                let states = line["object_states"].as_array().unwrap();
+                assert_eq!(states.len(), line["ee_path"].as_array().unwrap().len());
+                // First completion of each object: its state (a joint's value, the kettle's
+                // centre) within its tolerance of its goal.
+                let done_at = |step: &serde_json::Value, index: usize| {
+                    let (_, goal, tolerance) = &goals[index];
+                    let state = step[index].as_array().unwrap();
+                    let distance: f64 = goal
+                        .iter()
+                        .zip(state)
+                        .map(|(g, s)| (s.as_f64().unwrap() - g).powi(2))
+                        .sum::<f64>()
+                        .sqrt();
+                    distance <= *tolerance
+                };
+                let mut first = std::collections::BTreeMap::new();
+                for (index, (name, _, _)) in goals.iter().enumerate() {
+                    let step = states.iter().position(|s| done_at(s, index));
+                    assert_eq!(
+                        line["completions"][name].as_u64().map(|s| s as usize),
+                        step,
+                        "{arm} {difficulty} {name}"
+                    );
+                    first.insert(name.clone(), step);
+                }
+                let expected = match (first[o_star], first[o_minus]) {
+                    (Some(star), minus) if minus.is_none_or(|m| star < m) => {
+                        (t_max as f64 - star.min(t_max) as f64) / t_max as f64
+                    }
+                    _ => 0.0,
+                };
+                let legibility = line["legibility"].as_f64().unwrap();
+                assert!((legibility - expected).abs() < 1e-12, "{arm} {difficulty}");
+                let last = states.last().unwrap();
+                let count = settings
+                    .g_star
+                    .iter()
+                    .filter(|name| {
+                        let index = goals.iter().position(|(n, _, _)| n == *name).unwrap();
+                        done_at(last, index)
+                    })
+                    .count();
+                assert_eq!(line["objects_done"], count, "{arm} {difficulty}");
+                assert_eq!(line["success"], count == 5);
+                scores.push(expected);
+                counts.push(count as f64);
+            }
+            let arm_results = &results["difficulties"][difficulty]["arms"][arm];
+            let mean = |values: &[f64]| values.iter().sum::<f64>() / values.len() as f64;
+            let close = |key: &str, value: f64| {
+                let found = arm_results[key].as_f64().unwrap();
+                assert!(
+                    (found - value).abs() < 1e-12,
+                    "{arm} {difficulty} {key}: {found} vs {value}"
+                );
+            };
+            close("legibility_mean", mean(&scores));
+            close("objects_done_mean", mean(&counts));
+            if arm == "oracle" {
+                // The paper's oracle: its first interaction is with o*.
+                for line in &lines {
+                    let completions = line["completions"].as_object().unwrap();
+                    let first = completions
+                        .iter()
+                        .filter_map(|(name, step)| step.as_u64().map(|s| (s, name.clone())))
+                        .min()
+                        .unwrap();
+                    assert_eq!(&first.1, o_star, "{difficulty}");
+                }
+            }
+        }
+    }
+    let table = std::fs::read_to_string(out.join("tables/kitchen_table1_legibility.md")).unwrap();
+    assert!(
+        table.contains("| legibility-diffuser | Legibility Diffuser | 0.86 ± 0.03 |"),
+        "{table}"
+    );
+    let table = std::fs::read_to_string(out.join("tables/kitchen_table2_objects.md")).unwrap();
+    assert!(
+        table.contains("| diffusion-policy | Diffusion Policy | 3.32 ± 0.97 |"),
+        "{table}"
+    );
+    for difficulty in ["easy", "medium", "hard"] {
+        assert!(
+            out.join(format!("figures/kitchen_timeline_{difficulty}.png"))
+                .exists()
+        );
+        assert!(out.join(format!("oracle/plan_{difficulty}.json")).exists());
+    }
+}

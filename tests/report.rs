@@ -137,6 +137,7 @@ fn episode(arm: &str, index: usize, legibility: Option<f64>, success: bool) -> E
         legibility_raw: legibility.unwrap_or(0.0) * 3.0 + 1.0,
         legibility,
         settings: serde_json::json!({}),
+        kitchen: None,
     }
 }
 
@@ -183,6 +184,7 @@ fn results(arms: &BTreeMap<String, Vec<Episode>>, seed: u64) -> Results {
         &normalization(),
         stages,
         2000,
+        legible::report::results::EQ8,
         &mut ChaCha8Rng::seed_from_u64(seed),
     )
 }

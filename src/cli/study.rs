@@ -3,9 +3,9 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use crate::report::publish::publish;
+use crate::report::publish::{publish, publish_kitchen};
 use crate::settings::Study;
-use crate::study::{StudyOptions, report_run, run_study};
+use crate::study::{RunResults, StudyOptions, report_run, run_study};
 
 pub fn run(
     file: &Path,
@@ -37,16 +37,28 @@ pub fn report(run_dir: &Path, publish_it: bool, json: bool) -> anyhow::Result<Ex
     let results = report_run(run_dir)?;
     let run = crate::run_dir::RunDir::new(run_dir);
     let mut written = vec![run.results()];
-    if publish_it {
-        let study = Study::load(&run.config())?;
-        written.extend(publish(
-            run_dir,
-            Path::new(env!("CARGO_MANIFEST_DIR")),
-            &study,
-            &results,
-        )?);
-    }
-    let summary = serde_json::to_string_pretty(&results.arms)?;
+    let repository = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let summary = match &results {
+        RunResults::BlockReach(results) => {
+            if publish_it {
+                let study = Study::load(&run.config())?;
+                written.extend(publish(run_dir, repository, &study, results)?);
+            }
+            serde_json::to_string_pretty(&results.arms)?
+        }
+        RunResults::Kitchen(results) => {
+            if publish_it {
+                let study = Study::load(&run.config())?;
+                written.extend(publish_kitchen(run_dir, repository, &study, results)?);
+            }
+            let arms: std::collections::BTreeMap<&String, _> = results
+                .difficulties
+                .iter()
+                .map(|(difficulty, results)| (difficulty, &results.arms))
+                .collect();
+            serde_json::to_string_pretty(&arms)?
+        }
+    };
     print_report(&results, &summary, &written, json);
     Ok(ExitCode::SUCCESS)
 }

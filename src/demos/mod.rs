@@ -91,30 +91,76 @@ pub fn lerp(from: crate::engine::Vec3, to: crate::engine::Vec3, u: f64) -> crate
     std::array::from_fn(|axis| from[axis] + u * (to[axis] - from[axis]))
 }
 
+/// What a played script is recorded into: a demo's rows, or a rollout's rows and trajectory.
+pub trait Records {
+    /// Appends what environment `env` observes and the action it is about to take.
+    fn record(
+        &mut self,
+        observation: &crate::engine::Observation,
+        env: usize,
+        action: crate::engine::Action,
+    );
+}
+
+impl Records for crate::engine::Demonstration {
+    fn record(
+        &mut self,
+        observation: &crate::engine::Observation,
+        env: usize,
+        action: crate::engine::Action,
+    ) {
+        self.push(observation, env, action);
+    }
+}
+
+impl Records for crate::eval::Recording {
+    fn record(
+        &mut self,
+        observation: &crate::engine::Observation,
+        env: usize,
+        action: crate::engine::Action,
+    ) {
+        self.push(observation, env, action);
+    }
+}
+
+/// How long [`play_scripts`] plays.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Playing {
+    /// Until the longest script ends, each recorded while its own lasts (a demo).
+    UntilTheLastEnds,
+    /// This many control steps, every one recorded, a script that ended holding its last
+    /// action (an open-loop rollout over the episode's whole length).
+    Steps(usize),
+}
+
 /// Plays `scripts` (one per environment of `sim`, from the observation `observation` the sim
-/// was reset to) side by side, each until it ends (an environment whose script ended holds
-/// its last action), recording each of the first `demos.len()` into its demo.
+/// was reset to) side by side for `playing` (an environment whose script ended holds its last
+/// action), recording each of the first `records.len()` into its record.
 pub fn play_scripts(
     sim: &crate::engine::MujocoSim,
     mut observation: crate::engine::Observation,
     scripts: &[Vec<crate::engine::Action>],
-    demos: &mut [crate::engine::Demonstration],
+    records: &mut [impl Records],
+    playing: Playing,
 ) -> Result<(), EngineError> {
-    let longest = scripts[..demos.len()]
-        .iter()
-        .map(Vec::len)
-        .max()
-        .unwrap_or(0);
-    for step in 0..longest {
-        for (env, demo) in demos.iter_mut().enumerate() {
-            if let Some(&action) = scripts[env].get(step) {
-                demo.push(&observation, env, action);
+    let steps = match playing {
+        Playing::UntilTheLastEnds => scripts[..records.len()]
+            .iter()
+            .map(Vec::len)
+            .max()
+            .unwrap_or(0),
+        Playing::Steps(steps) => steps,
+    };
+    let action = |script: &[crate::engine::Action], step: usize| script[step.min(script.len() - 1)];
+    for step in 0..steps {
+        for (env, record) in records.iter_mut().enumerate() {
+            if playing != Playing::UntilTheLastEnds || step < scripts[env].len() {
+                record.record(&observation, env, action(&scripts[env], step));
             }
         }
-        let actions: Vec<crate::engine::Action> = scripts
-            .iter()
-            .map(|script| script[step.min(script.len() - 1)])
-            .collect();
+        let actions: Vec<crate::engine::Action> =
+            scripts.iter().map(|script| action(script, step)).collect();
         let targets: Vec<[f64; 3]> = actions.iter().map(|a| [a[0], a[1], a[2]]).collect();
         let grippers: Vec<f64> = actions.iter().map(|a| a[3]).collect();
         observation = sim.step(&targets, &grippers)?;

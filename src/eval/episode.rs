@@ -12,7 +12,8 @@ use crate::engine::Vec3;
 /// The version of the rollout line: part of every key of rollouts (a study's and a sweep's),
 /// so that files written before a field was added are rerun rather than reused. 2: with
 /// `joint_path` and `object_states`; 3: failures scored to the authors' cut, with `scored`,
-/// and Dragan's legibility of every reach.
+/// and Dragan's legibility of every reach (a kitchen line's fields came with 3: no older
+/// kitchen lines exist).
 pub const ROLLOUT_FORMAT: u32 = 3;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -63,6 +64,26 @@ pub struct Episode {
     pub legibility: Option<f64>,
     /// The arm's settings (w, α, γ, scheduler steps, or the oracle's), as given.
     pub settings: serde_json::Value,
+    /// The kitchen's selective interaction (`None` for block reach, and not written).
+    #[serde(default, flatten, skip_serializing_if = "Option::is_none")]
+    pub kitchen: Option<KitchenOutcome>,
+}
+
+/// What a kitchen episode adds to its line: its difficulty, each object's first completion,
+/// and the parts of Eq. 9 (the line's `legibility` and `legibility_raw` are Eq. 9's score).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct KitchenOutcome {
+    /// The difficulty whose g*, g⁻ the episode was asked for (`easy`, `medium`, `hard`).
+    pub difficulty: String,
+    /// Object name → the first control step it was within its tolerance of its goal (`null`:
+    /// never).
+    pub completions: std::collections::BTreeMap<String, Option<usize>>,
+    /// Eq. 9's t_max: the longest training demo (control steps).
+    pub t_max: usize,
+    pub o_star: String,
+    pub o_minus: String,
+    /// How many of g*'s objects are at their goal at the end (0 ..= n).
+    pub objects_done: usize,
 }
 
 /// The observer's goals of an episode's Dragan legibility (xyz, m).

@@ -10,6 +10,7 @@ pub mod recording;
 pub mod schedule;
 
 pub use episode::{
-    DraganGoals, Episode, EpisodeFileError, ScoredPath, read_episodes, write_episodes,
+    DraganGoals, Episode, EpisodeFileError, KitchenOutcome, ScoredPath, read_episodes,
+    write_episodes,
 };
 pub use recording::{JointState, Recording, Trajectory};

@@ -28,6 +28,27 @@ pub struct RolloutGoals<'a> {
     pub goals: &'a GoalsAtReset<'a>,
 }
 
+/// [`rollout_policy`] in a batch of the study's scene loaded for `specs` (one environment per
+/// episode, observing `objects`); returns the simulator too, for the task's scoring.
+pub fn rollout_in_scene(
+    study: &Study,
+    objects: &[String],
+    policy: &mut dyn Policy,
+    task: &RolloutGoals<'_>,
+    specs: &[EpisodeSpec],
+    progress: &ProgressBar,
+) -> Result<(MujocoSim, Vec<Recording>), RolloutError> {
+    let sim = MujocoSim::load(
+        &study.scene.mjcf,
+        objects,
+        specs.len(),
+        study.scene.control_hz,
+        study.scene.jitter_m,
+    )?;
+    let recordings = rollout_policy(&sim, policy, task, specs, study, progress)?;
+    Ok((sim, recordings))
+}
+
 /// Runs `policy` in one environment per episode of `specs` (`sim` has exactly that many) and
 /// returns one recording per episode: rows of (observation, action) as the demos are recorded, and
 /// the joints and objects at each step.

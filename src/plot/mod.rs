@@ -10,6 +10,7 @@ pub mod histogram_view;
 pub mod plan_view;
 pub mod rollouts_view;
 pub mod scene_view;
+pub mod timeline_view;
 
 use std::path::{Path, PathBuf};
 use std::sync::Once;

@@ -10,12 +10,14 @@ use crate::engine::SceneGeometry;
 
 /// The colours of the scene's objects in every figure, by their index in the task's list
 /// (block reach: its first block red, its second blue); more objects reuse them in turn.
-const OBJECT_COLOURS: [RGBColor; 5] = [
+const OBJECT_COLOURS: [RGBColor; 7] = [
     RGBColor(214, 39, 40),
     RGBColor(31, 119, 180),
     RGBColor(44, 160, 44),
     RGBColor(148, 103, 189),
     RGBColor(140, 86, 75),
+    RGBColor(255, 127, 14),
+    RGBColor(23, 190, 207),
 ];
 /// Paths and shapes of no object of the task.
 pub const NO_OBJECT: RGBColor = RGBColor(90, 90, 100);

@@ -10,6 +10,8 @@
 //! - [`paper`]: the paper's published block-reach numbers and which of our arms each row
 //!   corresponds to.
 //! - [`tables`]: `tables/table1_legibility.{md,tex}` and `tables/table2_success.{md,tex}`.
+//! - [`kitchen`]: the kitchen's `results.json` by difficulty, its Tables I and II columns and
+//!   its timeline figures.
 //!
 //! Arms are keyed by name (the `arm` of `rollouts/<arm>.jsonl`), as the registry
 //! (`crate::arms`) names them. The dataset's own scores enter as the arm [`DATASET`]: one episode per
@@ -17,6 +19,7 @@
 
 pub mod distance;
 pub mod figures;
+pub mod kitchen;
 pub mod paper;
 pub mod publish;
 pub mod results;

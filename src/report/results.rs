@@ -41,7 +41,9 @@ pub struct Results {
     pub normalization: BTreeMap<String, ScoreNormalization>,
     /// The reference arm against every other (see the module doc).
     pub ttests: Vec<TTestRow>,
-    /// Stage name → wall-clock seconds.
+    /// Stage name → wall-clock seconds (not written when empty: a kitchen difficulty's
+    /// results, whose run records its stages once for all).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub seconds_per_stage: BTreeMap<String, f64>,
 }
 
@@ -64,6 +66,12 @@ pub struct ArmResult {
     /// Mean and sample standard deviation of Dragan's legibility of the executed reaches.
     pub dragan_legibility_mean: Option<f64>,
     pub dragan_legibility_std: Option<f64>,
+    /// The kitchen's success (Table II): mean and sample std of the count of g*'s objects
+    /// done at the end (`Episode::kitchen`); absent, and not written, for block reach.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub objects_done_mean: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub objects_done_std: Option<f64>,
 }
 
 impl ArmResult {
@@ -78,6 +86,7 @@ impl ArmResult {
         let outcomes: Vec<bool> = episodes.iter().map(|episode| episode.success).collect();
         let success_scores = normalized_scores(episodes.iter().filter(|episode| episode.success));
         let dragan = dragan_scores(episodes);
+        let done = objects_done(episodes);
         ArmResult {
             n: episodes.len(),
             legibility_mean: mean(scores),
@@ -87,6 +96,8 @@ impl ArmResult {
             legibility_success_mean: mean(&success_scores),
             dragan_legibility_mean: mean(&dragan),
             dragan_legibility_std: sample_std(&dragan),
+            objects_done_mean: mean(&done),
+            objects_done_std: sample_std(&done),
         }
     }
 }
@@ -94,7 +105,7 @@ impl ArmResult {
 /// Welch's two-sided test of mean legibility(a) = mean legibility(b) on one measure.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TTestRow {
-    /// [`EQ8`] or [`DRAGAN`].
+    /// [`EQ8`], [`EQ9`], [`DRAGAN`] or [`OBJECTS_DONE`].
     pub measure: String,
     pub a: String,
     pub b: String,
@@ -104,7 +115,9 @@ pub struct TTestRow {
 }
 
 /// Statistics of every arm in `arms` (arm name → its episodes), Welch's tests of the reference
-/// arm against the others (module doc), with `normalization` and `seconds_per_stage` copied.
+/// arm against the others (module doc; the episodes' `legibility` labelled `measure`: [`EQ8`]
+/// for block reach, [`EQ9`] for the kitchen, whose object counts are tested too), with
+/// `normalization` and `seconds_per_stage` copied.
 /// Bootstrap intervals use `bootstrap_resamples` resamples drawn from `rng`, arm after arm in
 /// name order, so the same generator state gives the same results.
 pub fn compute_results(
@@ -112,6 +125,7 @@ pub fn compute_results(
     normalization: &BTreeMap<String, ScoreNormalization>,
     seconds_per_stage: BTreeMap<String, f64>,
     bootstrap_resamples: usize,
+    measure: &str,
     rng: &mut impl Rng,
 ) -> Results {
     let scores: BTreeMap<&str, Vec<f64>> = arms
@@ -122,8 +136,13 @@ pub fn compute_results(
         .iter()
         .map(|(arm, episodes)| (arm.as_str(), dragan_scores(episodes)))
         .collect();
-    let mut ttests = reference_ttests(EQ8, &scores);
+    let done: BTreeMap<&str, Vec<f64>> = arms
+        .iter()
+        .map(|(arm, episodes)| (arm.as_str(), objects_done(episodes)))
+        .collect();
+    let mut ttests = reference_ttests(measure, &scores);
     ttests.extend(reference_ttests(DRAGAN, &dragan));
+    ttests.extend(reference_ttests(OBJECTS_DONE, &done));
     let arm_results = arms
         .iter()
         .map(|(arm, episodes)| {
@@ -171,8 +190,20 @@ pub fn dragan_scores(episodes: &[Episode]) -> Vec<f64> {
         .collect()
 }
 
+/// The kitchen episodes' counts of g*'s objects done, in episode order.
+pub fn objects_done(episodes: &[Episode]) -> Vec<f64> {
+    episodes
+        .iter()
+        .filter_map(|episode| episode.kitchen.as_ref().map(|k| k.objects_done as f64))
+        .collect()
+}
+
 /// The `measure` of a t-test on the normalized Eq. 8 scores.
 pub const EQ8: &str = "eq8";
+/// The `measure` of a t-test on the kitchen's Eq. 9 scores.
+pub const EQ9: &str = "eq9";
+/// The `measure` of a t-test on the kitchen's counts of g*'s objects done.
+pub const OBJECTS_DONE: &str = "objects_done";
 /// The `measure` of a t-test on Dragan's legibility.
 pub const DRAGAN: &str = "dragan";
 

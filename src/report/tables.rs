@@ -130,7 +130,7 @@ fn rows(results: &Results) -> impl Iterator<Item = (&str, &ArmResult, Option<Pap
 }
 
 /// One table cell, rendered per format.
-enum Cell {
+pub(super) enum Cell {
     Text(String),
     /// mean ± std (just the mean without a std), two decimals.
     MeanStd(f64, Option<f64>),
@@ -193,16 +193,16 @@ fn escape_latex(text: &str) -> String {
 }
 
 /// A captioned table: a header and rows of cells.
-struct Table {
-    caption: String,
-    label: &'static str,
-    header: Vec<String>,
-    rows: Vec<Vec<Cell>>,
+pub(super) struct Table {
+    pub caption: String,
+    pub label: &'static str,
+    pub header: Vec<String>,
+    pub rows: Vec<Vec<Cell>>,
 }
 
 impl Table {
     /// A GitHub-flavoured Markdown table, the caption above it.
-    fn markdown(&self) -> String {
+    pub(super) fn markdown(&self) -> String {
         let line = |cells: Vec<String>| format!("| {} |\n", cells.join(" | "));
         let mut text = format!("{}\n\n", self.caption);
         text += &line(self.header.iter().map(|h| h.replace('|', "\\|")).collect());
@@ -214,7 +214,7 @@ impl Table {
     }
 
     /// A booktabs `table` environment: first two columns left-aligned, the rest right.
-    fn latex(&self) -> String {
+    pub(super) fn latex(&self) -> String {
         let columns = format!("ll{}", "r".repeat(self.header.len().saturating_sub(2)));
         let line = |cells: Vec<String>| format!("    {} \\\\\n", cells.join(" & "));
         let mut text = format!(

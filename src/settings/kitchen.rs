@@ -135,6 +135,16 @@ impl Default for KitchenSettings {
 }
 
 impl KitchenSettings {
+    /// What the demos depend on: everything but the difficulties and the sweep's choice of one
+    /// (those change the goals an arm is asked for, not the dataset or the training).
+    pub fn demonstrator(&self) -> Self {
+        Self {
+            difficulties: BTreeMap::new(),
+            sweep_difficulty: String::new(),
+            ..self.clone()
+        }
+    }
+
     pub fn validate(&self, problems: &mut Problems) {
         if self.sequence.is_empty() {
             problems.invalid(

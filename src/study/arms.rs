@@ -4,13 +4,14 @@ use crate::arms::ARMS;
 use crate::policy::method_of;
 
 /// How many stages a study runs (for the overall progress bar): the demos, one training per
-/// learned method, the oracle's plans, then one per arm with rollouts.
-pub fn stage_count() -> usize {
+/// learned method, the oracle's plans, then one per arm with rollouts in each of `groups`
+/// rollout groups.
+pub fn stage_count(groups: usize) -> usize {
     let mut methods: Vec<&str> = ARMS
         .iter()
         .filter(|arm| arm.has_rollouts())
         .filter_map(|arm| method_of(arm.source).map(|method| method.name()))
         .collect();
     methods.dedup();
-    2 + methods.len() + ARMS.iter().filter(|arm| arm.has_rollouts()).count()
+    2 + methods.len() + groups * ARMS.iter().filter(|arm| arm.has_rollouts()).count()
 }

@@ -85,7 +85,7 @@ pub struct StudyRun {
     pub episodes: BTreeMap<String, Vec<Episode>>,
     pub seconds_per_stage: BTreeMap<String, f64>,
     /// Stages skipped because their outputs were still valid.
-    pub reused: Vec<&'static str>,
+    pub reused: Vec<String>,
     /// Where the stages' progress went.
     pub output: crate::progress::Output,
 }
@@ -181,10 +181,11 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
         resolved_config(&study).as_bytes(),
     )?;
 
+    let task = Task::of_study(&study)?;
     let output = crate::progress::Output::of(options.quiet);
     let bars = MultiProgress::with_draw_target(output.target());
     let overall = bars.add(
-        ProgressBar::new(arms::stage_count() as u64)
+        ProgressBar::new(arms::stage_count(task.rollout_groups(&study).len()) as u64)
             .with_style(style("study {bar:30} {pos}/{len} stages {elapsed} {msg}")),
     );
     let mut run = StudyRun {
@@ -196,7 +197,6 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
     };
 
     let keys = stage_keys(&study)?;
-    let task = Task::of_study(&study)?;
 
     // Demonstrations.
     let demos_key = keys.demos.clone();
@@ -215,8 +215,6 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
         Ok(())
     })?;
     let dataset = task.read_dataset(&dataset_path, &study.dataset)?;
-    let (dataset_episodes, normalization) =
-        task.score_demos(&dataset.demos, &dataset_path, &study)?;
 
     // One training per learned method the arms sample (the diffusion network: `train`; IBC and
     // C-BeT: `train-ibc`, `train-c-bet`). An interrupted run resumes from its last checkpoint;
@@ -260,6 +258,9 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
         trainings.insert(method.name(), (train_key, checkpoint));
     }
 
+    let (dataset_episodes, normalization) =
+        task.score_demos(&dataset.demos, &dataset_path, &study)?;
+
     // Oracle plans, one per target.
     let oracle_key = keys.oracle.clone();
     let plan_paths = task.plan_paths(&run_dir);
@@ -272,66 +273,91 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
         Ok(task.plan_all(&study, &run_dir, &bar)?)
     })?;
 
-    // Rollouts of every arm over the same episodes.
-    let specs = task.episode_specs(&study.evaluation);
+    // Rollouts of every arm over the same episodes, group after group (block reach: one; the
+    // kitchen: one per difficulty, with its guidance).
     let mut loaded: BTreeMap<&str, Box<dyn TrainedMethod>> = BTreeMap::new();
-    for arm in crate::arms::run_order() {
-        let stage_name = arm.stage.expect("the arms the study runs have a stage");
-        let file = RunDir::new(&run_dir).rollouts(arm.name);
-        let method = method_of(arm.source);
-        let key = match (arm.source, method) {
-            (Source::Optimizer, _) => keys.rollouts(&study, &oracle_key, None),
-            (Source::DemoReplay, _) => keys.rollouts(&study, &demos_key, None),
-            (_, Some(method)) => keys.rollouts(&study, &trainings[method.name()].0, Some(arm.name)),
-            (source, None) => unreachable!("{source:?} has no rollouts"),
-        };
-        let stage = Stage::new(&run_dir, stage_name, key, vec![file.clone()]);
-        if let Some(method) = method
-            && !loaded.contains_key(method.name())
-        {
-            let checkpoint = &trainings[method.name()].1;
-            let trained = method.load(&study, checkpoint, task.observation_dim())?;
-            loaded.insert(method.name(), trained);
+    for group in task.rollout_groups(&study) {
+        let group_study = &group.study;
+        for arm in crate::arms::run_order() {
+            let arm_stage = arm.stage.expect("the arms the study runs have a stage");
+            let (file, stage_name) = match &group.name {
+                None => (
+                    RunDir::new(&run_dir).rollouts(arm.name),
+                    arm_stage.to_string(),
+                ),
+                Some(name) => (
+                    RunDir::new(&run_dir).group_rollouts(name, arm.name),
+                    arm_stage.replacen("rollouts-", &format!("rollouts-{name}-"), 1),
+                ),
+            };
+            let method = method_of(arm.source);
+            let key = match (arm.source, method) {
+                (Source::Optimizer, _) => keys.rollouts(group_study, &oracle_key, None),
+                (Source::DemoReplay, _) => keys.rollouts(group_study, &demos_key, None),
+                (_, Some(method)) => {
+                    keys.rollouts(group_study, &trainings[method.name()].0, Some(arm.name))
+                }
+                (source, None) => unreachable!("{source:?} has no rollouts"),
+            };
+            let key = match &group.key {
+                serde_json::Value::Null => key,
+                extra => stage::key_of(&(key, extra)),
+            };
+            let stage = Stage::new(&run_dir, stage_name, key, vec![file.clone()]);
+            if let Some(method) = method
+                && !loaded.contains_key(method.name())
+            {
+                let checkpoint = &trainings[method.name()].1;
+                let trained = method.load(&study, checkpoint, task.observation_dim())?;
+                loaded.insert(method.name(), trained);
+            }
+            timed(&mut run, &overall, &stage, || {
+                let template = match method {
+                    Some(_) => {
+                        "  rollouts {prefix} {bar:30} {pos}/{len} control steps {elapsed} (eta {eta})"
+                    }
+                    None => "  rollouts {prefix} {bar:30} {pos}/{len} {elapsed} {msg}",
+                };
+                let bar = bars.add(ProgressBar::new(0).with_style(style(template)));
+                bar.set_prefix(match &group.name {
+                    None => arm.name.to_string(),
+                    Some(name) => format!("{name} {}", arm.name),
+                });
+                let episodes = match method {
+                    Some(method) => {
+                        let trained = &loaded[method.name()];
+                        let mut policy =
+                            trained.policy(arm, group_study, episode_rngs(&group.specs));
+                        task.policy_rollouts(
+                            group_study,
+                            policy.as_mut(),
+                            &group.specs,
+                            &dataset.demos,
+                            &normalization,
+                            &bar,
+                        )?
+                    }
+                    None => {
+                        bar.set_length(group.specs.len() as u64);
+                        task.open_loop_rollouts(
+                            arm,
+                            group_study,
+                            &group.specs,
+                            &run_dir,
+                            &dataset.demos,
+                            &dataset_episodes,
+                            &normalization,
+                        )?
+                    }
+                };
+                bar.finish_and_clear();
+                Ok(write_episodes(&file, &episodes)?)
+            })?;
+            run.episodes
+                .entry(arm.name.to_string())
+                .or_default()
+                .extend(read_episodes(&file)?);
         }
-        timed(&mut run, &overall, &stage, || {
-            let template = match method {
-                Some(_) => {
-                    "  rollouts {prefix} {bar:30} {pos}/{len} control steps {elapsed} (eta {eta})"
-                }
-                None => "  rollouts {prefix} {bar:30} {pos}/{len} {elapsed} {msg}",
-            };
-            let bar = bars.add(ProgressBar::new(0).with_style(style(template)));
-            bar.set_prefix(arm.name);
-            let episodes = match method {
-                Some(method) => {
-                    let trained = &loaded[method.name()];
-                    let mut policy = trained.policy(arm, &study, episode_rngs(&specs));
-                    task.policy_rollouts(
-                        &study,
-                        policy.as_mut(),
-                        &specs,
-                        &dataset.demos,
-                        &normalization,
-                        &bar,
-                    )?
-                }
-                None => {
-                    bar.set_length(study.evaluation.seeds as u64);
-                    task.open_loop_rollouts(
-                        arm,
-                        &study,
-                        &run_dir,
-                        &dataset.demos,
-                        &dataset_episodes,
-                        &normalization,
-                    )?
-                }
-            };
-            bar.finish_and_clear();
-            Ok(write_episodes(&file, &episodes)?)
-        })?;
-        run.episodes
-            .insert(arm.name.to_string(), read_episodes(&file)?);
     }
     run.episodes
         .insert(crate::arms::DATASET.into(), dataset_episodes);
@@ -354,9 +380,17 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
     Ok(run)
 }
 
-/// `results.json`, `figures/` and `tables/` of a run from its episodes (DESIGN.md). The
-/// bootstrap's generator is seeded with `evaluation.first_seed`, so the same run gives the same
-/// `results.json` byte for byte.
+/// What a run's report found: block reach's results, or the kitchen's by difficulty.
+#[derive(Debug, Clone, serde::Serialize)]
+#[serde(untagged)]
+pub enum RunResults {
+    BlockReach(crate::report::Results),
+    Kitchen(crate::report::kitchen::KitchenResults),
+}
+
+/// `results.json`, `figures/` and `tables/` of a run from its episodes (DESIGN.md; the
+/// kitchen's: `report::kitchen`). The bootstrap's generator is seeded with
+/// `evaluation.first_seed`, so the same run gives the same `results.json` byte for byte.
 pub fn report(
     run_dir: &Path,
     study: &Study,
@@ -365,14 +399,30 @@ pub fn report(
     normalization: &Normalization,
     demos: &[crate::engine::Demonstration],
     seconds_per_stage: BTreeMap<String, f64>,
-) -> Result<crate::report::Results, StudyError> {
+) -> Result<RunResults, StudyError> {
+    use crate::report::kitchen::{
+        compute_kitchen_results, write_kitchen_results, write_kitchen_tables, write_timelines,
+    };
     use rand::SeedableRng;
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(study.evaluation.first_seed);
+    if let Task::Kitchen(kitchen) = task {
+        let results = compute_kitchen_results(
+            episodes,
+            seconds_per_stage,
+            study.evaluation.bootstrap_resamples,
+            &mut rng,
+        );
+        write_kitchen_results(&RunDir::new(run_dir).results(), &results)?;
+        write_timelines(run_dir, episodes, kitchen.names())?;
+        write_kitchen_tables(run_dir, &results)?;
+        return Ok(RunResults::Kitchen(results));
+    }
     let results = compute_results(
         episodes,
         normalization,
         seconds_per_stage,
         study.evaluation.bootstrap_resamples,
+        crate::report::results::EQ8,
         &mut rng,
     );
     write_results(&RunDir::new(run_dir).results(), &results)?;
@@ -395,7 +445,7 @@ pub fn report(
     };
     write_figures(run_dir, &inputs)?;
     write_tables(run_dir, &results)?;
-    Ok(results)
+    Ok(RunResults::BlockReach(results))
 }
 
 /// Runs `body` unless `stage` is done and marks it done; records its wall time (for a reused
@@ -406,14 +456,14 @@ fn timed(
     stage: &Stage,
     body: impl FnOnce() -> Result<(), StudyError>,
 ) -> Result<(), StudyError> {
-    overall.set_message(stage.name);
+    overall.set_message(stage.name.clone());
     let seconds = match stage.done_in() {
         Some(seconds) => {
             run.output.note(&format!(
                 "stage {}: reused (made in {seconds:.1} s)",
                 stage.name
             ));
-            run.reused.push(stage.name);
+            run.reused.push(stage.name.clone());
             seconds
         }
         None => {
@@ -451,27 +501,62 @@ fn resolved_config(study: &Study) -> String {
 }
 
 /// The summary printed at the end: per arm, episodes, success rate and Eq. 8 (normalized)
-/// mean ± std; then the time of each stage that ran.
+/// mean ± std; for the kitchen per difficulty and arm, Eq. 9 and the objects done; then the
+/// time of each stage that ran.
 pub fn summary_table(run: &StudyRun) -> String {
     use crate::stats::{mean, sample_std, success_rate};
+    let kitchen = run
+        .episodes
+        .values()
+        .flatten()
+        .any(|episode| episode.kitchen.is_some());
+    let groups: Vec<(String, Vec<Episode>)> = if kitchen {
+        crate::report::kitchen::by_difficulty(&run.episodes)
+            .into_iter()
+            .flat_map(|(difficulty, arms)| {
+                arms.into_iter()
+                    .map(move |(arm, episodes)| (format!("{difficulty} {arm}"), episodes))
+            })
+            .collect()
+    } else {
+        run.episodes
+            .iter()
+            .map(|(arm, episodes)| (arm.clone(), episodes.clone()))
+            .collect()
+    };
+    let measure = if kitchen {
+        "legibility (Eq. 9)"
+    } else {
+        "legibility (Eq. 8)"
+    };
+    let width = if kitchen { 29 } else { 22 };
     let mut text = format!(
-        "{:<22} {:>4} {:>9} {:>20}\n",
-        "arm", "n", "success", "legibility (Eq. 8)"
+        "{:<width$} {:>4} {:>9} {:>20}{}\n",
+        "arm",
+        "n",
+        "success",
+        measure,
+        if kitchen { "   objects done" } else { "" }
     );
-    for (arm, episodes) in &run.episodes {
+    for (arm, episodes) in &groups {
         let scores: Vec<f64> = episodes.iter().filter_map(|e| e.legibility).collect();
         let successes: Vec<bool> = episodes.iter().map(|e| e.success).collect();
+        let done = crate::report::results::objects_done(episodes);
         text += &format!(
-            "{:<22} {:>4} {:>8.0}% {:>11.3} ± {:<6.3}\n",
+            "{:<width$} {:>4} {:>8.0}% {:>11.3} ± {:<6.3}{}\n",
             arm,
             episodes.len(),
             100.0 * success_rate(&successes).unwrap_or(f64::NAN),
             mean(&scores).unwrap_or(f64::NAN),
             sample_std(&scores).unwrap_or(f64::NAN),
+            match mean(&done) {
+                Some(m) => format!(" {m:>6.2} ± {:<5.2}", sample_std(&done).unwrap_or(f64::NAN)),
+                None => String::new(),
+            }
         );
     }
     for (stage, seconds) in &run.seconds_per_stage {
-        let reused = if run.reused.contains(&stage.as_str()) {
+        let reused = if run.reused.contains(stage) {
             " (reused)"
         } else {
             ""
@@ -485,9 +570,9 @@ pub fn summary_table(run: &StudyRun) -> String {
 }
 
 /// `legible report RUN`: the report stage again from a run directory's files (its
-/// `config.toml`, `dataset.hdf5`, `oracle/` and every `rollouts/*.jsonl`); the time per stage is
-/// kept from the run's `results.json`.
-pub fn report_run(run_dir: &Path) -> Result<crate::report::Results, StudyError> {
+/// `config.toml`, `dataset.hdf5`, `oracle/` and every `rollouts/*.jsonl`, the kitchen's
+/// `rollouts/<difficulty>/*.jsonl`); the time per stage is kept from the run's `results.json`.
+pub fn report_run(run_dir: &Path) -> Result<RunResults, StudyError> {
     let _lock = DirLock::exclusive(run_dir)?;
     let run = RunDir::new(run_dir);
     let study = Study::load(&run.config())?;
@@ -497,26 +582,28 @@ pub fn report_run(run_dir: &Path) -> Result<crate::report::Results, StudyError> 
         task.score_demos(&dataset.demos, &run.dataset(), &study)?;
     let mut episodes = BTreeMap::from([(crate::arms::DATASET.to_string(), dataset_episodes)]);
     let rollouts = run.rollouts_dir();
-    let entries = std::fs::read_dir(&rollouts).map_err(|error| StudyError::Corrupt {
-        path: rollouts.clone(),
-        message: error.to_string(),
-    })?;
-    let mut files: Vec<PathBuf> = entries
-        .filter_map(|entry| entry.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|e| e == "jsonl"))
-        .collect();
-    files.sort();
+    let mut files = Vec::new();
+    for group in task.rollout_groups(&study) {
+        let folder = match &group.name {
+            None => rollouts.clone(),
+            Some(name) => rollouts.join(name),
+        };
+        files.extend(jsonl_files(&folder)?);
+    }
     for file in files {
         let arm = file
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default();
-        episodes.insert(arm, read_episodes(&file)?);
+        episodes
+            .entry(arm)
+            .or_default()
+            .extend(read_episodes(&file)?);
     }
     let seconds_per_stage = std::fs::read_to_string(run.results())
         .ok()
-        .and_then(|text| serde_json::from_str::<crate::report::Results>(&text).ok())
-        .map(|results| results.seconds_per_stage)
+        .and_then(|text| serde_json::from_str::<serde_json::Value>(&text).ok())
+        .and_then(|results| serde_json::from_value(results["seconds_per_stage"].clone()).ok())
         .unwrap_or_default();
     report(
         run_dir,
@@ -527,4 +614,18 @@ pub fn report_run(run_dir: &Path) -> Result<crate::report::Results, StudyError> 
         &dataset.demos,
         seconds_per_stage,
     )
+}
+
+/// The `*.jsonl` files of `folder`, sorted.
+fn jsonl_files(folder: &Path) -> Result<Vec<PathBuf>, StudyError> {
+    let entries = std::fs::read_dir(folder).map_err(|error| StudyError::Corrupt {
+        path: folder.to_path_buf(),
+        message: error.to_string(),
+    })?;
+    let mut files: Vec<PathBuf> = entries
+        .filter_map(|entry| entry.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "jsonl"))
+        .collect();
+    files.sort();
+    Ok(files)
 }

@@ -35,8 +35,17 @@ impl StageKeys {
             ..study.scene.clone()
         };
         let scene = key_of(&(&scene_settings, scene_text));
-        let demos = key_of(&(&scene, &study.demos));
-        let oracle = key_of(&(&scene, study.demos.pregrasp_height_m, &study.oracle));
+        // Block reach's demos by `[demos]`; the kitchen's also by its demonstrator (a study
+        // without `[kitchen]` keeps the key it always had).
+        let demos = match &study.kitchen {
+            None => key_of(&(&scene, &study.demos)),
+            Some(kitchen) => key_of(&(&scene, &study.demos, kitchen.demonstrator())),
+        };
+        // The kitchen's plans also depend on its objects, heights and difficulties.
+        let oracle = match &study.kitchen {
+            None => key_of(&(&scene, study.demos.pregrasp_height_m, &study.oracle)),
+            Some(kitchen) => key_of(&(&scene, &study.oracle, kitchen)),
+        };
         Self {
             scene,
             demos,
@@ -94,14 +103,20 @@ impl StageKeys {
 
 /// One stage of a run: its name, key and the files it writes.
 pub struct Stage {
-    pub name: &'static str,
+    pub name: String,
     pub key: String,
     pub outputs: Vec<PathBuf>,
     stamp: PathBuf,
 }
 
 impl Stage {
-    pub fn new(run_dir: &Path, name: &'static str, key: String, outputs: Vec<PathBuf>) -> Self {
+    pub fn new(
+        run_dir: &Path,
+        name: impl Into<String>,
+        key: String,
+        outputs: Vec<PathBuf>,
+    ) -> Self {
+        let name = name.into();
         let stamp = crate::run_dir::RunDir::new(run_dir)
             .stages()
             .join(format!("{name}.key"));

@@ -142,6 +142,8 @@ mod tests {
                 legibility_success_mean: Some(legibility),
                 dragan_legibility_mean: None,
                 dragan_legibility_std: None,
+                objects_done_mean: None,
+                objects_done_std: None,
             },
             success_ci95: Some([success - 0.1, success.min(1.0)]),
         }

@@ -34,6 +34,18 @@ pub struct DemosSummary {
     pub json: serde_json::Value,
 }
 
+/// One group of a study's rollouts ([`Task::rollout_groups`]).
+#[derive(Debug, Clone)]
+pub struct RolloutGroup {
+    /// Its folder under `rollouts/` and its stages' infix (`None`: block reach's one group).
+    pub name: Option<String>,
+    /// The study its arms run with.
+    pub study: Study,
+    pub specs: Vec<EpisodeSpec>,
+    /// What else its rollouts depend on (the kitchen: the difficulty's settings).
+    pub key: serde_json::Value,
+}
+
 /// The tasks a study file may name in `[scene] task`.
 pub use crate::settings::TASKS;
 
@@ -83,10 +95,11 @@ pub enum TaskError {
     },
     #[error("{name:?} is not a target of the scene; the targets are {}", targets.join(", "))]
     UnknownTarget { name: String, targets: Vec<String> },
-    #[error(
-        "the kitchen task's {what} is not built yet: the kitchen has its scene, its study file and its demos (`legible demos studies/kitchen.toml`); its rollouts, oracle and report come next"
-    )]
-    KitchenNotBuilt { what: &'static str },
+    #[error("the kitchen task has no {what}: {instead}")]
+    KitchenHasNo {
+        what: &'static str,
+        instead: &'static str,
+    },
     #[error("arm {arm} ({kind}) is not an open-loop arm")]
     NotOpenLoop { arm: String, kind: String },
     #[error(
@@ -182,8 +195,9 @@ impl Task {
                 block_reach::plan::plan_study(study, blocks, target, out)?,
                 block_reach::plan::goal_names(blocks),
             )),
-            Self::Kitchen(_) => Err(TaskError::KitchenNotBuilt {
-                what: "oracle plan",
+            Self::Kitchen(_) => Err(TaskError::KitchenHasNo {
+                what: "single plan",
+                instead: "`legible study` plans every difficulty's reach into oracle/plan_<difficulty>.json",
             }),
         }
     }
@@ -213,6 +227,41 @@ impl Task {
         }
     }
 
+    /// The groups of rollouts a study runs, each its own files and stages, every arm over the
+    /// group's episodes: block reach one (every episode, `rollouts/<arm>.jsonl`); the kitchen
+    /// one per difficulty (`rollouts/<difficulty>/<arm>.jsonl`), its study with the
+    /// difficulty's `[guidance]` (Table III).
+    pub fn rollout_groups(&self, study: &Study) -> Vec<RolloutGroup> {
+        let specs = self.episode_specs(&study.evaluation);
+        match self {
+            Self::BlockReach(_) => vec![RolloutGroup {
+                name: None,
+                study: study.clone(),
+                specs,
+                key: serde_json::Value::Null,
+            }],
+            Self::Kitchen(kitchen) => kitchen
+                .difficulties()
+                .iter()
+                .enumerate()
+                .map(|(index, difficulty)| RolloutGroup {
+                    name: Some(difficulty.name.clone()),
+                    study: Study {
+                        guidance: difficulty.guidance.clone(),
+                        ..study.clone()
+                    },
+                    specs: specs
+                        .iter()
+                        .copied()
+                        .filter(|spec| spec.target == Target(index))
+                        .collect(),
+                    key: serde_json::to_value(&kitchen.settings().difficulties[&difficulty.name])
+                        .unwrap_or_default(),
+                })
+                .collect(),
+        }
+    }
+
     /// The study's episodes, in seed order: each one's seed and target.
     pub fn episode_specs(&self, evaluation: &EvaluationSettings) -> Vec<EpisodeSpec> {
         match self {
@@ -238,9 +287,10 @@ impl Task {
             Self::BlockReach(blocks) => {
                 block_reach::arms::dataset_episodes(demos, dataset_path, blocks, study)
             }
-            Self::Kitchen(_) => Err(TaskError::KitchenNotBuilt {
-                what: "scoring of the demos",
-            }),
+            Self::Kitchen(kitchen) => Ok((
+                kitchen::arms::dataset_episodes(study, kitchen, demos)?,
+                Normalization::new(),
+            )),
         }
     }
 
@@ -248,7 +298,7 @@ impl Task {
     pub fn plan_paths(&self, run_dir: &Path) -> Vec<PathBuf> {
         match self {
             Self::BlockReach(blocks) => block_reach::arms::plan_paths(run_dir, blocks),
-            Self::Kitchen(_) => Vec::new(),
+            Self::Kitchen(kitchen) => kitchen::arms::plan_paths(run_dir, kitchen),
         }
     }
 
@@ -261,25 +311,40 @@ impl Task {
     ) -> Result<(), TaskError> {
         match self {
             Self::BlockReach(blocks) => block_reach::arms::plan_all(study, blocks, run_dir, bar),
-            Self::Kitchen(_) => Err(TaskError::KitchenNotBuilt { what: "oracle" }),
+            Self::Kitchen(kitchen) => kitchen::arms::plan_all(study, kitchen, run_dir, bar),
         }
     }
 
     /// The rollouts of an arm that needs no training ([`Source::Optimizer`] from the plans in
-    /// `run_dir`, [`Source::DemoReplay`] from the demos and their scores).
+    /// `run_dir`, [`Source::DemoReplay`] from the demos and their scores) over the episodes
+    /// `specs` of one [`RolloutGroup`] (block reach's: all of them).
+    #[allow(clippy::too_many_arguments)]
     pub fn open_loop_rollouts(
         &self,
         arm: &Arm,
         study: &Study,
+        specs: &[EpisodeSpec],
         run_dir: &Path,
         demos: &[Demonstration],
         scored: &[Episode],
         normalization: &Normalization,
     ) -> Result<Vec<Episode>, TaskError> {
-        let Self::BlockReach(blocks) = self else {
-            return Err(TaskError::KitchenNotBuilt {
-                what: "open-loop arms",
-            });
+        let blocks = match self {
+            Self::BlockReach(blocks) => blocks,
+            Self::Kitchen(kitchen) => {
+                return match arm.source {
+                    Source::Optimizer => {
+                        kitchen::arms::oracle_rollouts(study, kitchen, specs, run_dir, demos)
+                    }
+                    Source::DemoReplay => {
+                        kitchen::arms::dataset_best_rollouts(study, kitchen, specs, demos, scored)
+                    }
+                    kind => Err(TaskError::NotOpenLoop {
+                        arm: arm.name.to_string(),
+                        kind: format!("{kind:?}"),
+                    }),
+                };
+            }
         };
         match arm.source {
             Source::Optimizer => block_reach::arms::oracle_rollouts(
@@ -323,9 +388,9 @@ impl Task {
                 normalization,
                 progress,
             ),
-            Self::Kitchen(_) => Err(TaskError::KitchenNotBuilt {
-                what: "policy rollouts",
-            }),
+            Self::Kitchen(kitchen) => {
+                kitchen::arms::policy_rollouts(study, kitchen, policy, specs, demos, progress)
+            }
         }
     }
 
@@ -334,8 +399,9 @@ impl Task {
     pub fn figure_scene(&self, study: &Study, run_dir: &Path) -> Result<FigureScene, TaskError> {
         match self {
             Self::BlockReach(blocks) => block_reach::arms::figure_scene(study, blocks, run_dir),
-            Self::Kitchen(_) => Err(TaskError::KitchenNotBuilt {
-                what: "report figures",
+            Self::Kitchen(_) => Err(TaskError::KitchenHasNo {
+                what: "block-reach figures",
+                instead: "its report draws each difficulty's timeline (report::kitchen)",
             }),
         }
     }

@@ -14,7 +14,7 @@ use super::plan::write_plan;
 use super::script::grasp_and_lift;
 use super::{Blocks, Criteria, Target, goal_observation, opposing, positions};
 use crate::engine::{Demonstration, Joints, MujocoSim, Vec3};
-use crate::eval::policy_rollout::RolloutGoals;
+use crate::eval::policy_rollout::{RolloutGoals, rollout_in_scene};
 use crate::eval::schedule::{EpisodeSpec, episode_specs, seeds_for};
 use crate::eval::{Episode, Trajectory};
 use crate::legibility::ScoreNormalization;
@@ -40,13 +40,6 @@ pub fn policy_rollouts(
         .filter_map(|demo| demo.gripper_opening.last())
         .sum::<f64>()
         / demos.len().max(1) as f64;
-    let sim = MujocoSim::load(
-        &study.scene.mjcf,
-        blocks.names(),
-        specs.len(),
-        study.scene.control_hz,
-        study.scene.jitter_m,
-    )?;
     // g* and g⁻ from where each episode's blocks lie after the reset.
     let goal = |start: &[Vec3], target: Target| match study.evaluation.goals {
         GoalSource::Synthesized => goal_observation(start, target, study, closed),
@@ -58,17 +51,11 @@ pub fn policy_rollouts(
         [goal(&start, target), goal(&start, other)]
     };
     let target_name = |target: Target| blocks.name(target).to_string();
-    let recordings = crate::eval::policy_rollout::rollout_policy(
-        &sim,
-        policy,
-        &RolloutGoals {
-            target_name: &target_name,
-            goals: &goals,
-        },
-        specs,
-        study,
-        progress,
-    )?;
+    let task = RolloutGoals {
+        target_name: &target_name,
+        goals: &goals,
+    };
+    let (_, recordings) = rollout_in_scene(study, blocks.names(), policy, &task, specs, progress)?;
     let settings = policy.settings();
     let mut all = Vec::new();
     for (spec, recording) in specs.iter().zip(recordings) {

@@ -151,6 +151,7 @@ pub fn episode(
             last_step,
         }),
         settings: context.settings,
+        kitchen: None,
     }
 }
 

@@ -17,6 +17,7 @@ use rand_chacha::ChaCha8Rng;
 use super::script::{GRIPPER_OPEN, Start, script};
 use super::{Blocks, Criteria, Failure, Mode, Target, judge, positions};
 use crate::demos::DemosError;
+use crate::demos::{Playing, play_scripts};
 use crate::engine::{Action, Demonstration, EngineError, MujocoSim};
 use crate::settings::Study;
 
@@ -199,6 +200,12 @@ fn run_batch(
         .iter()
         .map(|attempt| Demonstration::empty(blocks.name(attempt.target), Some(attempt.mode.name())))
         .collect();
-    crate::demos::play_scripts(sim, observation, &scripts, &mut demos)?;
+    play_scripts(
+        sim,
+        observation,
+        &scripts,
+        &mut demos,
+        Playing::UntilTheLastEnds,
+    )?;
     Ok(demos)
 }

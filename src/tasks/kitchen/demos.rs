@@ -27,6 +27,7 @@ use rand_chacha::ChaCha8Rng;
 use super::Kitchen;
 use super::script::{GRIPPER_OPEN, Start, script};
 use crate::demos::DemosError;
+use crate::demos::{Playing, play_scripts};
 use crate::engine::{Action, Dataset, Demonstration, EngineError, MujocoSim, dataset};
 use crate::settings::{DemoOrder, Study};
 
@@ -340,7 +341,13 @@ fn run_batch(
             Demonstration::empty(&order_name(kitchen, &attempt.order), Some(mode))
         })
         .collect();
-    crate::demos::play_scripts(sim, observation, &scripts, &mut demos)?;
+    play_scripts(
+        sim,
+        observation,
+        &scripts,
+        &mut demos,
+        Playing::UntilTheLastEnds,
+    )?;
     Ok(demos)
 }
 

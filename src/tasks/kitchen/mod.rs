@@ -15,7 +15,9 @@
 //! - Eq. 9 per episode ([`score`]) with `crate::legibility::selective_interaction_score`;
 //! - the scripted demonstrator ([`script`]) and its recording ([`demos`]).
 
+pub mod arms;
 pub mod demos;
+pub mod episode;
 pub mod script;
 
 use crate::engine::mjcf::{self, JointKind};

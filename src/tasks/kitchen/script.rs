@@ -3,7 +3,7 @@
 //!
 //! For each object, six motions, each timed by a minimum-jerk profile:
 //!
-//! 1. **transit** from where the last one ended to above the object's handle at
+//! 1. **transit** (skipped when already there) from where the last one ended to above the object's handle at
 //!    `kitchen.transit_height_m`, along the straight line plus `b(u) r ẑ` (a via-point raised
 //!    by r at fraction u_v, `b(u) = sin(π u^κ)` as block reach's) and correlated noise faded
 //!    in and out;
@@ -35,6 +35,9 @@ pub const GRIPPER_CLOSED: f64 = 1.0;
 
 /// The largest displacement a motion asks of one control step at its peak (m).
 pub const MAX_STEP_M: f64 = 0.03;
+
+/// A transit shorter than this is skipped (m).
+pub const SKIPPED_TRANSIT_M: f64 = 1e-3;
 
 /// Where a demo starts, as observed at reset.
 #[derive(Debug, Clone, PartialEq)]
@@ -68,20 +71,23 @@ pub fn script(
         let grasp = grasp_point(object, index, start, settings.grasp_height_m, handle_path)?;
         let above = [grasp[0], grasp[1], settings.transit_height_m];
 
-        // 1. transit, raised at its via-point, with noise.
-        let steps = steps_for(uniform(demos.transit_s, rng), distance(at, above), dt);
-        let via_fraction = uniform(demos.via_fraction, rng);
-        let raise = uniform(settings.raise_m, rng);
-        let noise = correlated_noise(steps, dt, demos.noise_m, demos.noise_time_s, rng);
-        for (k, u) in minimum_jerk_steps(steps).enumerate() {
-            let fade = (std::f64::consts::PI * (k + 1) as f64 / steps as f64).sin();
-            let bump = via_bump(u, via_fraction);
-            let mut point = lerp(at, above, u);
-            point[2] += bump * raise;
-            for axis in 0..3 {
-                point[axis] += fade * noise[k][axis];
+        // 1. transit, raised at its via-point, with noise (none when already above it: the
+        // oracle's optimized reach ends there).
+        if distance(at, above) > SKIPPED_TRANSIT_M {
+            let steps = steps_for(uniform(demos.transit_s, rng), distance(at, above), dt);
+            let via_fraction = uniform(demos.via_fraction, rng);
+            let raise = uniform(settings.raise_m, rng);
+            let noise = correlated_noise(steps, dt, demos.noise_m, demos.noise_time_s, rng);
+            for (k, u) in minimum_jerk_steps(steps).enumerate() {
+                let fade = (std::f64::consts::PI * (k + 1) as f64 / steps as f64).sin();
+                let bump = via_bump(u, via_fraction);
+                let mut point = lerp(at, above, u);
+                point[2] += bump * raise;
+                for axis in 0..3 {
+                    point[axis] += fade * noise[k][axis];
+                }
+                push(&mut actions, point, GRIPPER_OPEN);
             }
-            push(&mut actions, point, GRIPPER_OPEN);
         }
         // 2. descend, 3. close.
         let mut end = move_to(
@@ -140,7 +146,7 @@ pub fn script(
 
 /// Where the gripper closes on `object`: its handle at the start, at the grasp height; the
 /// kettle at its centre.
-fn grasp_point(
+pub(super) fn grasp_point(
     object: &KitchenObject,
     index: usize,
     start: &Start,

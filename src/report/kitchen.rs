@@ -1,0 +1,316 @@
+//! The kitchen's report (DESIGN.md, "Files a run writes"): `results.json` keyed by difficulty,
+//! Tables I and II with the paper's three selective-interaction columns beside ours, and a
+//! timeline figure per difficulty.
+//!
+//! - `results.json`: `{"difficulties": {"easy": <results>, ...}, "seconds_per_stage": ...}`,
+//!   each difficulty's results as block reach's ([`Results`]) over that difficulty's episodes:
+//!   `legibility_*` is Eq. 9, `objects_done_mean` / `_std` the count of g*'s objects done
+//!   (Table II), `success_rate` the fraction with all of them; Welch's tests of Legibility
+//!   Diffuser against every other arm on Eq. 9 (`eq9`) and on the count (`objects_done`).
+//! - `tables/kitchen_table1_legibility.{md,tex}`, `tables/kitchen_table2_objects.{md,tex}`.
+//! - `figures/kitchen_timeline_<difficulty>.{png,svg}` ([`crate::plot::timeline_view`]).
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use rand::Rng;
+use serde::{Deserialize, Serialize};
+
+use super::paper::{KITCHEN_DIFFICULTIES, kitchen_paper_row};
+use super::results::{ArmResult, EQ9, OBJECTS_DONE, Results, compute_results};
+use super::tables::{Cell, Table};
+use super::{DATASET, display_order};
+use crate::eval::Episode;
+use crate::files::{self, WriteError};
+use crate::plot::timeline_view::{TimelinePanel, TimelineRow, TimelineView};
+use crate::plot::{self, PlotError};
+
+/// The kitchen's `results.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct KitchenResults {
+    /// Difficulty → the results over its episodes.
+    pub difficulties: BTreeMap<String, Results>,
+    /// Stage name → wall-clock seconds.
+    pub seconds_per_stage: BTreeMap<String, f64>,
+}
+
+/// `episodes` (arm → its episodes of every difficulty) split by difficulty, arm by arm.
+pub fn by_difficulty(
+    episodes: &BTreeMap<String, Vec<Episode>>,
+) -> BTreeMap<String, BTreeMap<String, Vec<Episode>>> {
+    let mut split: BTreeMap<String, BTreeMap<String, Vec<Episode>>> = BTreeMap::new();
+    for (arm, list) in episodes {
+        for episode in list {
+            let Some(kitchen) = &episode.kitchen else {
+                continue;
+            };
+            split
+                .entry(kitchen.difficulty.clone())
+                .or_default()
+                .entry(arm.clone())
+                .or_default()
+                .push(episode.clone());
+        }
+    }
+    split
+}
+
+/// The statistics of every difficulty, difficulty after difficulty in name order, each arm's
+/// bootstrap drawn from `rng` in turn.
+pub fn compute_kitchen_results(
+    episodes: &BTreeMap<String, Vec<Episode>>,
+    seconds_per_stage: BTreeMap<String, f64>,
+    bootstrap_resamples: usize,
+    rng: &mut impl Rng,
+) -> KitchenResults {
+    let difficulties = by_difficulty(episodes)
+        .into_iter()
+        .map(|(difficulty, arms)| {
+            let results = compute_results(
+                &arms,
+                &BTreeMap::new(),
+                BTreeMap::new(),
+                bootstrap_resamples,
+                EQ9,
+                rng,
+            );
+            (difficulty, results)
+        })
+        .collect();
+    KitchenResults {
+        difficulties,
+        seconds_per_stage,
+    }
+}
+
+/// Writes `results` as pretty-printed JSON to `path`, atomically.
+pub fn write_kitchen_results(path: &Path, results: &KitchenResults) -> Result<(), WriteError> {
+    let mut text = serde_json::to_string_pretty(results).expect("results always serialize");
+    text.push('\n');
+    files::write_atomic(path, text.as_bytes())
+}
+
+/// The difficulties of `results` in the paper's order (easy, medium, hard), any others after.
+pub fn difficulty_order(results: &KitchenResults) -> Vec<&str> {
+    let rank = |name: &str| {
+        KITCHEN_DIFFICULTIES
+            .iter()
+            .position(|known| *known == name)
+            .unwrap_or(KITCHEN_DIFFICULTIES.len())
+    };
+    let mut names: Vec<&str> = results.difficulties.keys().map(String::as_str).collect();
+    names.sort_by_key(|name| (rank(name), *name));
+    names
+}
+
+/// Both kitchen tables, Markdown and LaTeX, under `out_dir/tables/`; returns the paths.
+pub fn write_kitchen_tables(
+    out_dir: &Path,
+    results: &KitchenResults,
+) -> Result<Vec<PathBuf>, WriteError> {
+    let folder = crate::run_dir::RunDir::new(out_dir).tables();
+    let mut written = Vec::new();
+    for (name, table) in [
+        (
+            "kitchen_table1_legibility",
+            table(results, Measure::Legibility),
+        ),
+        (
+            "kitchen_table2_objects",
+            table(results, Measure::ObjectsDone),
+        ),
+    ] {
+        for (extension, text) in [("md", table.markdown()), ("tex", table.latex())] {
+            let path = folder.join(format!("{name}.{extension}"));
+            files::write_atomic(&path, text.as_bytes())?;
+            written.push(path);
+        }
+    }
+    Ok(written)
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum Measure {
+    Legibility,
+    ObjectsDone,
+}
+
+/// One table: per arm, per difficulty the paper's value, ours (mean ± std) and Welch's p
+/// against Legibility Diffuser.
+fn table(results: &KitchenResults, measure: Measure) -> Table {
+    let difficulties = difficulty_order(results);
+    let mut arms: Vec<&str> = results
+        .difficulties
+        .values()
+        .flat_map(|r| r.arms.keys().map(String::as_str))
+        .collect();
+    arms.sort_unstable();
+    arms.dedup();
+    // The demos complete four objects, never a goal of five: Table II has no dataset row.
+    if measure == Measure::ObjectsDone {
+        arms.retain(|arm| *arm != DATASET);
+    }
+    let label = match measure {
+        Measure::Legibility => EQ9,
+        Measure::ObjectsDone => OBJECTS_DONE,
+    };
+    let rows = display_order(arms)
+        .into_iter()
+        .map(|arm| {
+            let paper = kitchen_paper_row(arm);
+            let mut cells = vec![
+                Cell::Text(arm.to_string()),
+                paper.map_or(Cell::Missing, |row| Cell::Text(row.method.into())),
+            ];
+            for difficulty in &difficulties {
+                let column = KITCHEN_DIFFICULTIES.iter().position(|d| d == difficulty);
+                let theirs = paper.zip(column).and_then(|(row, column)| match measure {
+                    Measure::Legibility => Some(row.legibility[column]),
+                    Measure::ObjectsDone => row.objects_done.map(|done| done[column]),
+                });
+                cells.push(
+                    theirs.map_or(Cell::Missing, |(mean, std)| Cell::MeanStd(mean, Some(std))),
+                );
+                let result = &results.difficulties[*difficulty];
+                let ours: Option<&ArmResult> = result.arms.get(arm);
+                let (mean, std) = match measure {
+                    Measure::Legibility => (
+                        ours.and_then(|o| o.legibility_mean),
+                        ours.and_then(|o| o.legibility_std),
+                    ),
+                    Measure::ObjectsDone => (
+                        ours.and_then(|o| o.objects_done_mean),
+                        ours.and_then(|o| o.objects_done_std),
+                    ),
+                };
+                cells.push(mean.map_or(Cell::Missing, |mean| Cell::MeanStd(mean, std)));
+                let test = result
+                    .ttests
+                    .iter()
+                    .find(|t| t.b == arm && t.measure == label);
+                cells.push(match test {
+                    Some(test) => Cell::PValue(test.p),
+                    None if result.ttests.iter().any(|t| t.a == arm) => {
+                        Cell::Text("(reference)".into())
+                    }
+                    None => Cell::Missing,
+                });
+            }
+            let n = difficulties
+                .first()
+                .and_then(|d| results.difficulties[*d].arms.get(arm))
+                .map_or(0, |r| r.n);
+            cells.push(Cell::Text(n.to_string()));
+            cells
+        })
+        .collect();
+    let mut header = vec!["arm".to_string(), "paper row".to_string()];
+    for difficulty in &difficulties {
+        header.push(format!("{difficulty}, paper"));
+        header.push(format!("{difficulty}, ours"));
+        header.push(format!("{difficulty}, Welch p"));
+    }
+    header.push("n".into());
+    let caption = match measure {
+        Measure::Legibility => {
+            "Table I, selective interaction (kitchen): legibility, Eq. 9 \
+             ((t_max − t_o*) / t_max if o* is done before o⁻, else 0; t_max the longest \
+             demo), mean ± sample std over seeds; Welch p against legibility-diffuser. \
+             Paper: Bronars, Cheng, Xu, Legibility Diffuser, Table I."
+        }
+        Measure::ObjectsDone => {
+            "Table II, selective interaction (kitchen): success, the number of g*'s five \
+             objects at their goal at the end of the episode, mean ± sample std over seeds; \
+             Welch p against legibility-diffuser. Paper: Bronars, Cheng, Xu, Legibility \
+             Diffuser, Table II."
+        }
+    };
+    Table {
+        caption: caption.into(),
+        label: match measure {
+            Measure::Legibility => "tab:kitchen-legibility",
+            Measure::ObjectsDone => "tab:kitchen-success",
+        },
+        header,
+        rows,
+    }
+}
+
+/// One timeline figure per difficulty of `episodes` (arm → episodes) under
+/// `out_dir/figures/`, arms in display order (the dataset's demos among them); `objects` the
+/// kitchen's, in sequence order.
+pub fn write_timelines(
+    out_dir: &Path,
+    episodes: &BTreeMap<String, Vec<Episode>>,
+    objects: &[String],
+) -> Result<Vec<PathBuf>, PlotError> {
+    let folder = crate::run_dir::RunDir::new(out_dir).figures();
+    let colours: Vec<(String, plotters::style::RGBColor)> = objects
+        .iter()
+        .map(|name| {
+            (
+                name.clone(),
+                crate::plot::rollouts_view::target_colour(objects, name),
+            )
+        })
+        .collect();
+    let mut written = Vec::new();
+    for (difficulty, arms) in by_difficulty(episodes) {
+        let Some(first) = arms.values().flatten().find_map(|e| e.kitchen.as_ref()) else {
+            continue;
+        };
+        let index = |name: &str| objects.iter().position(|o| o == name).unwrap_or(0);
+        let (o_star, o_minus) = (index(&first.o_star), index(&first.o_minus));
+        let mut steps = 0;
+        // The dataset's panel shows as many demos as an arm has rollouts.
+        let rollouts = arms
+            .iter()
+            .filter(|(arm, _)| arm.as_str() != DATASET)
+            .map(|(_, list)| list.len())
+            .max()
+            .unwrap_or(usize::MAX);
+        let panels = display_order(arms.keys().map(String::as_str))
+            .into_iter()
+            .map(|arm| {
+                let list = &arms[arm][..arms[arm].len().min(rollouts)];
+                let shown = if list.len() < arms[arm].len() {
+                    format!("the first {} of {} demos", list.len(), arms[arm].len())
+                } else {
+                    format!("{} rollouts", list.len())
+                };
+                steps = steps.max(list.iter().map(|e| e.ee_path.len()).max().unwrap_or(0));
+                let rows = list
+                    .iter()
+                    .filter_map(|e| e.kitchen.as_ref())
+                    .map(|k| TimelineRow {
+                        completions: objects
+                            .iter()
+                            .map(|name| k.completions.get(name).copied().flatten())
+                            .collect(),
+                    })
+                    .collect::<Vec<_>>();
+                let legible = list.iter().filter(|e| e.legibility_raw > 0.0).count();
+                TimelinePanel {
+                    title: format!("{arm}: {shown}, o* before o⁻ in {legible}"),
+                    rows,
+                }
+            })
+            .collect();
+        let view = TimelineView {
+            title: format!(
+                "kitchen {difficulty}: first completion of each object per rollout (o* = {}, o⁻ = {})",
+                first.o_star, first.o_minus
+            ),
+            panels,
+            objects: colours.clone(),
+            o_star,
+            o_minus,
+            steps: steps.max(first.t_max),
+        };
+        written.extend(plot::save(
+            &view,
+            &folder.join(format!("kitchen_timeline_{difficulty}")),
+        )?);
+    }
+    Ok(written)
+}
