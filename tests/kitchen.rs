@@ -444,3 +444,20 @@ fn a_quick_kitchen_study_scores_every_arm_by_eq9_on_every_difficulty() {
         assert!(out.join(format!("oracle/plan_{difficulty}.json")).exists());
     }
 }
+
+#[test]
+fn the_kitchen_sweep_is_refused_by_name_until_it_is_built() {
+    let dir = tempfile::tempdir().unwrap();
+    let output = legible()
+        .args(["sweep", "--quick", "--run"])
+        .arg(dir.path().join("run"))
+        .arg(root().join("studies/kitchen.toml"))
+        .output()
+        .unwrap();
+    assert!(!output.status.success());
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        stderr.contains("the kitchen's sweep (on kitchen.sweep_difficulty, its success read from the objects done) is not built yet"),
+        "{stderr}"
+    );
+}

@@ -65,6 +65,11 @@ pub enum SweepError {
     MissingShard { shard: String, given: Vec<String> },
     #[error("{dir}: {message}")]
     Incomplete { dir: PathBuf, message: String },
+    #[error(
+        "{}: the kitchen's sweep (on kitchen.sweep_difficulty, its success read from the objects done) is not built yet; `legible sweep` runs block-reach studies",
+        study.display()
+    )]
+    KitchenNotBuilt { study: PathBuf },
 }
 
 impl From<crate::tasks::TaskError> for SweepError {

@@ -97,6 +97,11 @@ pub fn point_file(shard_dir: &Path, point: &GridPoint) -> PathBuf {
 /// Runs the slice `options.shard` of the sweep of the study at `path`.
 pub fn run_shard(path: &Path, options: &SweepOptions) -> Result<ShardRun, SweepError> {
     let (mut study, name) = load_study(path, options.quick)?;
+    if study.kitchen.is_some() {
+        return Err(SweepError::KitchenNotBuilt {
+            study: path.to_path_buf(),
+        });
+    }
     study.evaluation.seeds = study.sweep.seeds;
     let run_dir = options
         .run_dir

@@ -95,6 +95,11 @@ pub enum TaskError {
     },
     #[error("{name:?} is not a target of the scene; the targets are {}", targets.join(", "))]
     UnknownTarget { name: String, targets: Vec<String> },
+    #[error(
+        "an open-loop kitchen arm runs one difficulty's episodes at a time; these ask for {}",
+        difficulties.join(", ")
+    )]
+    MixedDifficulties { difficulties: Vec<String> },
     #[error("the kitchen task has no {what}: {instead}")]
     KitchenHasNo {
         what: &'static str,

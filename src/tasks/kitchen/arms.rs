@@ -126,9 +126,22 @@ pub fn dataset_episodes(
     Ok(all)
 }
 
-/// The difficulty all of `specs` ask for (a kitchen group's episodes share one).
-fn difficulty_of<'a>(kitchen: &'a Kitchen, specs: &[EpisodeSpec]) -> &'a Difficulty {
-    &kitchen.difficulties()[specs.first().map_or(0, |spec| spec.target.index())]
+/// The difficulty all of `specs` ask for (an open-loop arm plays one difficulty's plan or
+/// demo: a study's group); an error if they ask for several.
+fn difficulty_of<'a>(
+    kitchen: &'a Kitchen,
+    specs: &[EpisodeSpec],
+) -> Result<&'a Difficulty, TaskError> {
+    let first = specs.first().map_or(0, |spec| spec.target.index());
+    if specs.iter().any(|spec| spec.target.index() != first) {
+        let mut difficulties: Vec<String> = specs
+            .iter()
+            .map(|spec| kitchen.difficulties()[spec.target.index()].name.clone())
+            .collect();
+        difficulties.dedup();
+        return Err(TaskError::MixedDifficulties { difficulties });
+    }
+    Ok(&kitchen.difficulties()[first])
 }
 
 /// `policy` over the episodes `specs` (one difficulty's), all in one batch of environments.
@@ -155,15 +168,20 @@ pub fn policy_rollouts(
     let (sim, recordings) =
         rollout_in_scene(study, kitchen.names(), policy, &task, specs, progress)?;
     let settings = policy.settings();
-    let seeds: Vec<u64> = specs.iter().map(|spec| spec.seed).collect();
-    episodes(
-        policy.name(),
-        recordings,
-        &seeds,
-        (study, kitchen, difficulty_of(kitchen, specs), &sim),
-        t_max(demos),
-        &settings,
-    )
+    // Each episode scored for its own difficulty (a study's group has one; any batch works).
+    let mut all = Vec::new();
+    for (spec, recording) in specs.iter().zip(recordings) {
+        let difficulty = &kitchen.difficulties()[spec.target.index()];
+        all.extend(episodes(
+            policy.name(),
+            vec![recording],
+            &[spec.seed],
+            (study, kitchen, difficulty, &sim),
+            t_max(demos),
+            &settings,
+        )?);
+    }
+    Ok(all)
 }
 
 /// Recordings scored as one difficulty's episodes of `arm`, one per seed.
@@ -311,7 +329,7 @@ pub fn oracle_rollouts(
     run_dir: &Path,
     demos: &[Demonstration],
 ) -> Result<Vec<Episode>, TaskError> {
-    let difficulty = difficulty_of(kitchen, specs);
+    let difficulty = difficulty_of(kitchen, specs)?;
     let path = &plan_paths(run_dir, kitchen)[specs.first().map_or(0, |s| s.target.index())];
     let ee_path: Vec<Vec3> = read_plan_field(path, "ee_path")?;
     if ee_path.len() < 2 {
@@ -349,7 +367,7 @@ pub fn dataset_best_rollouts(
     demos: &[Demonstration],
     scored: &[Episode],
 ) -> Result<Vec<Episode>, TaskError> {
-    let difficulty = difficulty_of(kitchen, specs);
+    let difficulty = difficulty_of(kitchen, specs)?;
     let best =
         scored
             .iter()
