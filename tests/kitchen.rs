@@ -443,6 +443,64 @@ fn a_quick_kitchen_study_scores_every_arm_by_eq9_on_every_difficulty() {
         );
         assert!(out.join(format!("oracle/plan_{difficulty}.json")).exists());
     }
+
+    // `legible report` redoes the same results.json from the run's files.
+    let written = std::fs::read(out.join("results.json")).unwrap();
+    common::assert_success(&legible().arg("report").arg(&out).output().unwrap());
+    assert_eq!(std::fs::read(out.join("results.json")).unwrap(), written);
+
+    // With a block-reach run: the combined tables of both tasks.
+    let block = dir.path().join("block");
+    common::assert_success(
+        &legible()
+            .args(["study", "--quick", "--quiet", "--out"])
+            .arg(&block)
+            .arg(root().join("studies/block_reach.toml"))
+            .output()
+            .unwrap(),
+    );
+    let combined = dir.path().join("combined");
+    common::assert_success(
+        &legible()
+            .arg("report")
+            .arg(&block)
+            .arg(&out)
+            .arg("--out")
+            .arg(&combined)
+            .output()
+            .unwrap(),
+    );
+    let table =
+        std::fs::read_to_string(combined.join("tables/combined_table1_legibility.md")).unwrap();
+    // Block reach's paper oracle is dataset-best's row, the kitchen's is the oracle's.
+    let row = |arm: &str| {
+        table
+            .lines()
+            .find(|line| line.starts_with(&format!("| {arm} |")))
+            .unwrap_or_else(|| panic!("no {arm} row in {table}"))
+            .to_string()
+    };
+    assert!(
+        row("dataset-best").starts_with("| dataset-best | 1.00 ± 0.00 |"),
+        "{table}"
+    );
+    assert!(row("oracle").starts_with("| oracle | — |"), "{table}");
+    assert!(row("oracle").contains("| 0.83 ± 0.01 |"), "{table}");
+    let success =
+        std::fs::read_to_string(combined.join("tables/combined_table2_success.md")).unwrap();
+    assert!(
+        success.contains("| legibility-diffuser | 100% |"),
+        "{success}"
+    );
+    assert!(success.contains("| 4.00 ± 0.35 |"), "{success}");
+    // Two runs of one task are refused by name.
+    let twice = legible()
+        .arg("report")
+        .arg(&out)
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&twice.stderr).contains("two kitchen runs given"));
 }
 
 #[test]

@@ -49,7 +49,10 @@ pub enum Command {
         quick: bool,
     },
     /// Redo a run's statistics, figures and tables from its files; --publish copies the figures
-    /// to figures/ and regenerates paper/README.md. Given sweep shard directories instead, merge
+    /// to figures/ and regenerates paper/README.md (a kitchen run: figures/kitchen/ and
+    /// paper/kitchen.md). Given a block-reach run and a kitchen run, each is redone and the
+    /// combined Tables I and II of both tasks are written to --out/tables (default
+    /// runs/combined; with --publish, paper/tables). Given sweep shard directories instead, merge
     /// them (they must cover the grid exactly once): sweep.json, Fig. 5-8, Table III; --publish
     /// regenerates paper/ablations.md.
     Report {
@@ -300,10 +303,12 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Report { runs, publish, out } => {
             if runs[0].join("manifest.json").exists() {
                 sweep::report(&runs, out, publish, cli.json)
-            } else if runs.len() > 1 || out.is_some() {
+            } else if runs.len() > 1 {
+                study::report_runs(&runs, out, publish, cli.json)
+            } else if out.is_some() {
                 anyhow::bail!(
-                    "{} is a study run: `legible report` takes one run directory and no --out \
-                     (several directories are for sweep shards)",
+                    "{} is a study run: --out is for several runs' combined tables or merged \
+                     sweep shards",
                     runs[0].display()
                 )
             } else {

@@ -10,6 +10,7 @@
 //! - [`paper`]: the paper's published block-reach numbers and which of our arms each row
 //!   corresponds to.
 //! - [`tables`]: `tables/table1_legibility.{md,tex}` and `tables/table2_success.{md,tex}`.
+//! - [`combined`]: Tables I and II over both tasks, from a block-reach and a kitchen run.
 //! - [`kitchen`]: the kitchen's `results.json` by difficulty, its Tables I and II columns and
 //!   its timeline figures.
 //!
@@ -17,6 +18,7 @@
 //! (`crate::arms`) names them. The dataset's own scores enter as the arm [`DATASET`]: one episode per
 //! demonstration, scored by the same Eq. 8 code (`tasks::block_reach::episode`).
 
+pub mod combined;
 pub mod distance;
 pub mod figures;
 pub mod kitchen;
