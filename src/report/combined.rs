@@ -13,9 +13,9 @@ use std::path::{Path, PathBuf};
 use super::kitchen::{KitchenResults, difficulty_order};
 use super::paper::{KITCHEN_DIFFICULTIES, kitchen_paper_row, paper_row};
 use super::results::Results;
-use super::tables::{Cell, Table};
+use super::tables::{Cell, Table, write_table_files};
 use super::{DATASET, display_order};
-use crate::files::{self, WriteError};
+use crate::files::WriteError;
 
 /// Writes both combined tables under `out_dir/tables/`; returns the four paths.
 pub fn write_combined_tables(
@@ -23,25 +23,19 @@ pub fn write_combined_tables(
     block_reach: &Results,
     kitchen: &KitchenResults,
 ) -> Result<Vec<PathBuf>, WriteError> {
-    let folder = crate::run_dir::RunDir::new(out_dir).tables();
-    let mut written = Vec::new();
-    for (name, table) in [
-        (
-            "combined_table1_legibility",
-            table(block_reach, kitchen, Measure::Legibility),
-        ),
-        (
-            "combined_table2_success",
-            table(block_reach, kitchen, Measure::Success),
-        ),
-    ] {
-        for (extension, text) in [("md", table.markdown()), ("tex", table.latex())] {
-            let path = folder.join(format!("{name}.{extension}"));
-            files::write_atomic(&path, text.as_bytes())?;
-            written.push(path);
-        }
-    }
-    Ok(written)
+    write_table_files(
+        out_dir,
+        [
+            (
+                "combined_table1_legibility",
+                table(block_reach, kitchen, Measure::Legibility),
+            ),
+            (
+                "combined_table2_success",
+                table(block_reach, kitchen, Measure::Success),
+            ),
+        ],
+    )
 }
 
 #[derive(Clone, Copy, PartialEq)]

@@ -18,7 +18,7 @@ use serde::{Deserialize, Serialize};
 
 use super::paper::{KITCHEN_DIFFICULTIES, kitchen_paper_row};
 use super::results::{ArmResult, EQ9, OBJECTS_DONE, Results, compute_results};
-use super::tables::{Cell, Table};
+use super::tables::{Cell, Table, write_table_files};
 use super::{DATASET, display_order};
 use crate::eval::Episode;
 use crate::files::{self, WriteError};
@@ -108,25 +108,19 @@ pub fn write_kitchen_tables(
     out_dir: &Path,
     results: &KitchenResults,
 ) -> Result<Vec<PathBuf>, WriteError> {
-    let folder = crate::run_dir::RunDir::new(out_dir).tables();
-    let mut written = Vec::new();
-    for (name, table) in [
-        (
-            "kitchen_table1_legibility",
-            table(results, Measure::Legibility),
-        ),
-        (
-            "kitchen_table2_objects",
-            table(results, Measure::ObjectsDone),
-        ),
-    ] {
-        for (extension, text) in [("md", table.markdown()), ("tex", table.latex())] {
-            let path = folder.join(format!("{name}.{extension}"));
-            files::write_atomic(&path, text.as_bytes())?;
-            written.push(path);
-        }
-    }
-    Ok(written)
+    write_table_files(
+        out_dir,
+        [
+            (
+                "kitchen_table1_legibility",
+                table(results, Measure::Legibility),
+            ),
+            (
+                "kitchen_table2_objects",
+                table(results, Measure::ObjectsDone),
+            ),
+        ],
+    )
 }
 
 #[derive(Clone, Copy, PartialEq)]

@@ -12,12 +12,23 @@ use crate::files::{self, WriteError};
 
 /// Writes both tables, Markdown and LaTeX, under `out_dir/tables/`; returns the four paths.
 pub fn write_tables(out_dir: &Path, results: &Results) -> Result<Vec<PathBuf>, WriteError> {
+    write_table_files(
+        out_dir,
+        [
+            ("table1_legibility", legibility_table(results)),
+            ("table2_success", success_table(results)),
+        ],
+    )
+}
+
+/// Writes each named table as `out_dir/tables/<name>.md` and `.tex`; returns the paths.
+pub(super) fn write_table_files<const N: usize>(
+    out_dir: &Path,
+    tables: [(&str, Table); N],
+) -> Result<Vec<PathBuf>, WriteError> {
     let folder = crate::run_dir::RunDir::new(out_dir).tables();
     let mut written = Vec::new();
-    for (name, table) in [
-        ("table1_legibility", legibility_table(results)),
-        ("table2_success", success_table(results)),
-    ] {
+    for (name, table) in tables {
         for (extension, text) in [("md", table.markdown()), ("tex", table.latex())] {
             let path = folder.join(format!("{name}.{extension}"));
             files::write_atomic(&path, text.as_bytes())?;
