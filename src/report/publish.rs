@@ -126,7 +126,7 @@ pub fn publish_kitchen(
     repository: &Path,
     study: &Study,
     results: &super::kitchen::KitchenResults,
-) -> Result<Vec<PathBuf>, PublishError> {
+) -> Result<Vec<PathBuf>, WriteError> {
     let mut written = copy_folder(
         &run_dir.join("figures"),
         &repository.join("figures").join("kitchen"),
