@@ -1,7 +1,7 @@
 //! Which object each kitchen rollout did when (`kitchen_timeline_<difficulty>.png|svg`): one
 //! panel per arm, one row per rollout, a mark at each object's first completion (control
 //! step), coloured by object; o* drawn as a large ringed disc, o⁻ as a large cross, so that a
-//! legible rollout shows o*'s disc first in its row.
+//! legible rollout shows o*'s disc first in its row; Eq. 9's t_max dashed.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -29,6 +29,8 @@ pub struct TimelineView {
     pub o_minus: usize,
     /// The x axis' end (control steps): the episode's length.
     pub steps: usize,
+    /// Eq. 9's t_max, drawn dashed: o* done at or after it scores 0.
+    pub t_max: usize,
 }
 
 /// A panel's height besides its rows, and each row's (px).
@@ -73,6 +75,15 @@ impl Figure for TimelineView {
                 .x_label_formatter(&|x| format!("{x:.0}"))
                 .y_label_formatter(&|y| format!("{y:.0}"))
                 .draw()
+                .map_err(text)?;
+            let t_max = self.t_max as f64;
+            chart
+                .draw_series(DashedLineSeries::new(
+                    [(t_max, -0.5), (t_max, rows - 0.5)],
+                    6,
+                    4,
+                    BLACK.mix(0.6).stroke_width(2),
+                ))
                 .map_err(text)?;
             for (row_index, row) in panel.rows.iter().enumerate() {
                 let y = row_index as f64;

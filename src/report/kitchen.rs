@@ -285,14 +285,16 @@ pub fn write_timelines(
                     .collect::<Vec<_>>();
                 let legible = list.iter().filter(|e| e.legibility_raw > 0.0).count();
                 TimelinePanel {
-                    title: format!("{arm}: {shown}, o* before o⁻ in {legible}"),
+                    title: format!(
+                        "{arm}: {shown}; o* before o⁻ and before t_max (Eq. 9 > 0) in {legible}"
+                    ),
                     rows,
                 }
             })
             .collect();
         let view = TimelineView {
             title: format!(
-                "kitchen {difficulty}: first completion of each object per rollout (o* = {}, o⁻ = {})",
+                "kitchen {difficulty}: first completion of each object per rollout (o* = {}, o⁻ = {}; dashed: t_max)",
                 first.o_star, first.o_minus
             ),
             panels,
@@ -300,6 +302,7 @@ pub fn write_timelines(
             o_star,
             o_minus,
             steps: steps.max(first.t_max),
+            t_max: first.t_max,
         };
         written.extend(plot::save(
             &view,
