@@ -294,7 +294,7 @@ pub fn write_timelines(
             .collect();
         let view = TimelineView {
             title: format!(
-                "kitchen {difficulty}: first completion of each object per rollout (o* = {}, o⁻ = {}; dashed: t_max)",
+                "kitchen {difficulty}: first completions; o* = {}, o⁻ = {}; dashed: t_max",
                 first.o_star, first.o_minus
             ),
             panels,
