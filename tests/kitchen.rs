@@ -288,6 +288,57 @@ fn scene_check_compares_the_arm_and_every_objects_geoms_in_both_engines() {
 /// difficulty, each rollout line's completions, Eq. 9 and object count recomputed here from
 /// its recorded object states (code apart from `tasks::kitchen`), `results.json` by
 /// difficulty, both tables with the paper's columns, and the timeline figures.
+/// A rollout line's Eq. 9 and count of g*'s objects done, recomputed from its recorded
+/// `object_states` (each object's first completion: its state within its tolerance of its
+/// goal), after checking its `completions` against the same.
+fn recompute(
+    line: &serde_json::Value,
+    goals: &[(String, Vec<f64>, f64)],
+    g_star: &[String],
+    o_star: &str,
+    o_minus: &str,
+    t_max: usize,
+) -> (f64, usize) {
+    let states = line["object_states"].as_array().unwrap();
+    assert_eq!(states.len(), line["ee_path"].as_array().unwrap().len());
+    let done_at = |step: &serde_json::Value, index: usize| {
+        let (_, goal, tolerance) = &goals[index];
+        let state = step[index].as_array().unwrap();
+        let distance: f64 = goal
+            .iter()
+            .zip(state)
+            .map(|(g, s)| (s.as_f64().unwrap() - g).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        distance <= *tolerance
+    };
+    let mut first = std::collections::BTreeMap::new();
+    for (index, (name, _, _)) in goals.iter().enumerate() {
+        let step = states.iter().position(|s| done_at(s, index));
+        assert_eq!(
+            line["completions"][name].as_u64().map(|s| s as usize),
+            step,
+            "{name}"
+        );
+        first.insert(name.as_str(), step);
+    }
+    let legibility = match (first[o_star], first[o_minus]) {
+        (Some(star), minus) if minus.is_none_or(|m| star < m) => {
+            (t_max as f64 - star.min(t_max) as f64) / t_max as f64
+        }
+        _ => 0.0,
+    };
+    let last = states.last().unwrap();
+    let count = g_star
+        .iter()
+        .filter(|name| {
+            let index = goals.iter().position(|(n, _, _)| n == *name).unwrap();
+            done_at(last, index)
+        })
+        .count();
+    (legibility, count)
+}
+
 #[test]
 fn a_quick_kitchen_study_scores_every_arm_by_eq9_on_every_difficulty() {
     let dir = tempfile::tempdir().unwrap();
@@ -354,52 +405,15 @@ fn a_quick_kitchen_study_scores_every_arm_by_eq9_on_every_difficulty() {
                 assert_eq!(line["o_star"], o_star.as_str());
                 assert_eq!(line["o_minus"], o_minus.as_str());
                 assert_eq!(line["t_max"], t_max);
-                let states = line["object_states"].as_array().unwrap();
-                assert_eq!(states.len(), line["ee_path"].as_array().unwrap().len());
-                // First completion of each object: its state (a joint's value, the kettle's
-                // centre) within its tolerance of its goal.
-                let done_at = |step: &serde_json::Value, index: usize| {
-                    let (_, goal, tolerance) = &goals[index];
-                    let state = step[index].as_array().unwrap();
-                    let distance: f64 = goal
-                        .iter()
-                        .zip(state)
-                        .map(|(g, s)| (s.as_f64().unwrap() - g).powi(2))
-                        .sum::<f64>()
-                        .sqrt();
-                    distance <= *tolerance
-                };
-                let mut first = std::collections::BTreeMap::new();
-                for (index, (name, _, _)) in goals.iter().enumerate() {
-                    let step = states.iter().position(|s| done_at(s, index));
-                    assert_eq!(
-                        line["completions"][name].as_u64().map(|s| s as usize),
-                        step,
-                        "{arm} {difficulty} {name}"
-                    );
-                    first.insert(name.clone(), step);
-                }
-                let expected = match (first[o_star], first[o_minus]) {
-                    (Some(star), minus) if minus.is_none_or(|m| star < m) => {
-                        (t_max as f64 - star.min(t_max) as f64) / t_max as f64
-                    }
-                    _ => 0.0,
-                };
+                let (expected, count) =
+                    recompute(line, &goals, &settings.g_star, o_star, o_minus, t_max);
                 let legibility = line["legibility"].as_f64().unwrap();
                 assert!((legibility - expected).abs() < 1e-12, "{arm} {difficulty}");
-                let last = states.last().unwrap();
-                let count = settings
-                    .g_star
-                    .iter()
-                    .filter(|name| {
-                        let index = goals.iter().position(|(n, _, _)| n == *name).unwrap();
-                        done_at(last, index)
-                    })
-                    .count();
                 assert_eq!(line["objects_done"], count, "{arm} {difficulty}");
                 assert_eq!(line["success"], count == 5);
+                let count = count as f64;
                 scores.push(expected);
-                counts.push(count as f64);
+                counts.push(count);
             }
             let arm_results = &results["difficulties"][difficulty]["arms"][arm];
             let mean = |values: &[f64]| values.iter().sum::<f64>() / values.len() as f64;
@@ -501,21 +515,130 @@ fn a_quick_kitchen_study_scores_every_arm_by_eq9_on_every_difficulty() {
         .output()
         .unwrap();
     assert!(String::from_utf8_lossy(&twice.stderr).contains("two kitchen runs given"));
+
+    sweep_on_kitchen_medium(dir.path(), &out, &goals, t_max);
 }
 
-#[test]
-fn the_kitchen_sweep_is_refused_by_name_until_it_is_built() {
-    let dir = tempfile::tempdir().unwrap();
-    let output = legible()
-        .args(["sweep", "--quick", "--run"])
-        .arg(dir.path().join("run"))
-        .arg(root().join("studies/kitchen.toml"))
-        .output()
-        .unwrap();
-    assert!(!output.status.success());
-    let stderr = String::from_utf8_lossy(&output.stderr);
-    assert!(
-        stderr.contains("the kitchen's sweep (on kitchen.sweep_difficulty, its success read from the objects done) is not built yet"),
-        "{stderr}"
+/// `legible sweep` of the quick kitchen run `out` (a small grid): it sweeps Medium's episodes
+/// with α and γ held at Medium's Table III values, scores each by Eq. 9 and its objects done,
+/// and tunes by the count within the margin of Diffusion Policy's.
+fn sweep_on_kitchen_medium(
+    dir: &Path,
+    out: &Path,
+    goals: &[(String, Vec<f64>, f64)],
+    t_max: usize,
+) {
+    let shipped = "[sweep]\nseeds = 20\nsuccess_margin = 0.25\n";
+    let study_path = write_study(&dir.join("sweep-study"), |text| {
+        assert!(text.contains(shipped), "the shipped kitchen [sweep] changed");
+        text.replace(
+            shipped,
+            "[sweep]\nw = [0.0, 5.0]\nalpha = [0.9]\ngamma = [0.95, 1.0]\nseeds = 3\n\
+             success_margin = 0.25\n",
+        )
+    });
+    let study = Study::load(&study_path).unwrap();
+    let medium = &study.kitchen.as_ref().unwrap().difficulties["medium"];
+    let (o_star, o_minus) = ("bottom_burner", "top_burner");
+    common::assert_success(
+        &legible()
+            .args(["sweep", "--quick", "--quiet", "--run"])
+            .arg(out)
+            .arg(&study_path)
+            .output()
+            .unwrap(),
     );
+    let sweep_dir = out.join("sweep");
+    let results: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(sweep_dir.join("sweep.json")).unwrap())
+            .unwrap();
+    assert_eq!(results["difficulty"], "medium");
+    let points = results["points"].as_array().unwrap();
+    // α = 0.9 at Medium's γ = 0.95 (also the γ family's 0.95), γ = 1 at Medium's α = 0.9,
+    // each at w = 0 and 5, then Medium's setting with DDPM.
+    let settings: Vec<(f64, f64, f64, u64)> = points
+        .iter()
+        .map(|p| {
+            (
+                p["w"].as_f64().unwrap(),
+                p["alpha"].as_f64().unwrap(),
+                p["gamma"].as_f64().unwrap(),
+                p["ddim_steps"].as_u64().unwrap(),
+            )
+        })
+        .collect();
+    assert_eq!(
+        settings,
+        [
+            (0.0, 0.9, 0.95, 10),
+            (5.0, 0.9, 0.95, 10),
+            (0.0, 0.9, 1.0, 10),
+            (5.0, 0.9, 1.0, 10),
+            (medium.w, medium.alpha, medium.gamma, 0),
+        ]
+    );
+    let shard = sweep_dir.join("shard-0-of-1");
+    let mean = |values: &[f64]| values.iter().sum::<f64>() / values.len() as f64;
+    let mut counts = Vec::new();
+    for point in points {
+        let id = format!(
+            "w{}-a{}-g{}-{}",
+            point["w"].as_f64().unwrap(),
+            point["alpha"].as_f64().unwrap(),
+            point["gamma"].as_f64().unwrap(),
+            match point["ddim_steps"].as_u64().unwrap() {
+                0 => "ddpm".to_string(),
+                steps => format!("ddim{steps}"),
+            }
+        );
+        let text = std::fs::read_to_string(shard.join(format!("rollouts/{id}.jsonl"))).unwrap();
+        let (mut scores, mut done) = (Vec::new(), Vec::new());
+        for line in text.lines() {
+            let line: serde_json::Value = serde_json::from_str(line).unwrap();
+            assert_eq!(line["difficulty"], "medium", "{id}");
+            let (score, count) = recompute(&line, goals, &medium.g_star, o_star, o_minus, t_max);
+            scores.push(score);
+            done.push(count as f64);
+        }
+        assert_eq!(scores.len(), 3, "{id}");
+        let close = |key: &str, value: f64| {
+            let found = point[key].as_f64().unwrap();
+            assert!((found - value).abs() < 1e-12, "{id} {key}: {found} vs {value}");
+        };
+        close("legibility_mean", mean(&scores));
+        close("objects_done_mean", mean(&done));
+        let [lo, hi] = [0, 1].map(|i| point["success_ci95"][i].as_f64().unwrap());
+        assert!(lo <= mean(&done) && mean(&done) <= hi && (0.0..=5.0).contains(&lo), "{id}");
+        counts.push(mean(&done));
+    }
+    // Table III's rule on the count: the most legible family point whose count is at least
+    // Diffusion Policy's (w = 0) minus 0.25 objects; ties to the smaller w.
+    let legibility = |i: usize| points[i]["legibility_mean"].as_f64().unwrap();
+    let mut tuned = 0;
+    for i in 1..4 {
+        let better = legibility(i) > legibility(tuned)
+            || (legibility(i) == legibility(tuned) && settings[i].0 < settings[tuned].0);
+        if counts[i] >= counts[0] - 0.25 - 1e-12 && better {
+            tuned = i;
+        }
+    }
+    assert_eq!(results["tuned"], tuned);
+    assert_eq!(results["diffusion_policy"], 0);
+    // The kitchen's files, named apart from block reach's.
+    for figure in [
+        "kitchen_fig5_alpha_legibility",
+        "kitchen_fig6_alpha_success",
+        "kitchen_fig7_gamma_legibility",
+        "kitchen_fig8_gamma_success",
+    ] {
+        assert!(sweep_dir.join(format!("figures/{figure}.png")).exists(), "{figure}");
+    }
+    assert!(!sweep_dir.join("tables/table3_tuned.md").exists());
+    let table = std::fs::read_to_string(sweep_dir.join("tables/kitchen_table3_tuned.md")).unwrap();
+    assert!(
+        table.contains("| | kitchen medium (ours) | kitchen medium (paper) |"),
+        "{table}"
+    );
+    assert!(table.contains(" 0.95 |\n"), "{table}");
+    assert!(table.contains("of g*'s objects done"), "{table}");
 }

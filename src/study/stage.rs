@@ -87,7 +87,7 @@ impl StageKeys {
             device: String::new(),
             ..study.training.clone()
         };
-        key_of(&(
+        let key = key_of(&(
             crate::eval::episode::ROLLOUT_FORMAT,
             &self.scene,
             &study.demos,
@@ -97,7 +97,12 @@ impl StageKeys {
             &study.guidance,
             &study.sweep,
             training,
-        ))
+        ));
+        // The kitchen's also by its objects, goals and difficulties (block reach's unchanged).
+        match &study.kitchen {
+            None => key,
+            Some(kitchen) => key_of(&(key, kitchen)),
+        }
     }
 }
 

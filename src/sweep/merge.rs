@@ -2,6 +2,7 @@
 //! the same grid, settings and checkpoint, and cover the grid exactly once. The statistics are
 //! computed here, point by point in grid order from one generator seeded with
 //! `evaluation.first_seed`, so any split into shards gives the same bytes as the whole grid.
+//! A kitchen sweep's success is its object count ([`super::results::SuccessMeasure`]).
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -9,7 +10,7 @@ use std::path::{Path, PathBuf};
 use rand::SeedableRng;
 
 use super::SweepError;
-use super::results::{DdimCost, PointResult, SweepResults};
+use super::results::{DdimCost, PointResult, SuccessMeasure, SweepResults, success_of};
 use super::run::{MANIFEST_FORMAT, Manifest, point_file};
 use super::tuned::{diffusion_policy_point, tuned_point};
 use crate::eval::Episode;
@@ -110,6 +111,8 @@ pub fn merge(shard_dirs: &[PathBuf]) -> Result<(SweepResults, Study), SweepError
             episodes[index] = Some(read);
         }
     }
+    let difficulty = study.kitchen.as_ref().map(|k| k.sweep_difficulty.clone());
+    let success = success_of(difficulty.is_some());
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(study.evaluation.first_seed);
     let resamples = study.evaluation.bootstrap_resamples;
     let points: Vec<PointResult> = grid
@@ -121,7 +124,7 @@ pub fn merge(shard_dirs: &[PathBuf]) -> Result<(SweepResults, Study), SweepError
             let arm = ArmResult::of(episodes, &scores, resamples, &mut rng);
             let outcomes: Vec<f64> = episodes
                 .iter()
-                .map(|e| f64::from(u8::from(e.success)))
+                .filter_map(|e| success.per_episode(e))
                 .collect();
             PointResult {
                 point: point.clone(),
@@ -135,10 +138,11 @@ pub fn merge(shard_dirs: &[PathBuf]) -> Result<(SweepResults, Study), SweepError
         checkpoint_sha256: first.manifest.checkpoint_sha256.clone(),
         seeds: study.sweep.seeds,
         diffusion_policy: diffusion_policy_point(&points),
-        tuned: tuned_point(&points, study.sweep.success_margin),
+        tuned: tuned_point(&points, study.sweep.success_margin, success),
         success_margin: study.sweep.success_margin,
-        ddim_cost: ddim_cost(&points),
+        ddim_cost: ddim_cost(&points, success),
         points,
+        difficulty,
     };
     Ok((results, study))
 }
@@ -166,7 +170,7 @@ fn read_manifest(dir: &Path) -> Result<ShardFiles, SweepError> {
 }
 
 /// The DDPM reference point against the same setting sampled with the sweep's DDIM.
-fn ddim_cost(points: &[PointResult]) -> Option<DdimCost> {
+fn ddim_cost(points: &[PointResult], success: SuccessMeasure) -> Option<DdimCost> {
     let ddpm = points
         .iter()
         .position(|p| p.point.ddim_steps == 0 && p.point.families.is_empty())?;
@@ -185,8 +189,8 @@ fn ddim_cost(points: &[PointResult]) -> Option<DdimCost> {
             points[ddpm].arm.legibility_mean,
         ),
         success_difference: difference(
-            points[ddim].arm.success_rate,
-            points[ddpm].arm.success_rate,
+            success.of(&points[ddim].arm),
+            success.of(&points[ddpm].arm),
         ),
     })
 }

@@ -10,6 +10,11 @@
 //! figures/fig5_alpha_legibility.png|svg, fig6_alpha_success, fig7_gamma_legibility, fig8_gamma_success
 //! tables/table3_tuned.md|tex
 //! ```
+//!
+//! A kitchen study sweeps `kitchen.sweep_difficulty` (the paper's Kitchen Medium) with its
+//! success read from the count of g*'s objects done ([`results::SuccessMeasure`]); its files
+//! are prefixed `kitchen_` (`figures/kitchen_fig5_alpha_legibility`,
+//! `tables/kitchen_table3_tuned`) so that they never collide with block reach's.
 
 pub mod figures;
 pub mod grid;
@@ -65,11 +70,6 @@ pub enum SweepError {
     MissingShard { shard: String, given: Vec<String> },
     #[error("{dir}: {message}")]
     Incomplete { dir: PathBuf, message: String },
-    #[error(
-        "{}: the kitchen's sweep (on kitchen.sweep_difficulty, its success read from the objects done) is not built yet; `legible sweep` runs block-reach studies",
-        study.display()
-    )]
-    KitchenNotBuilt { study: PathBuf },
 }
 
 impl From<crate::tasks::TaskError> for SweepError {
@@ -96,16 +96,16 @@ fn number(value: Option<f64>) -> String {
     value.map_or("–".into(), |v| format!("{v:.3}"))
 }
 
-/// A rate as a whole percentage, `–` where undefined.
-fn percent(value: Option<f64>) -> String {
-    value.map_or("–".into(), |v| format!("{:.0}%", 100.0 * v))
-}
-
 /// The summary printed after a merge: one line per point, the tuned one and DDIM's cost.
 pub fn summary_table(results: &SweepResults) -> String {
+    let success = results.success();
+    let legibility = match success {
+        results::SuccessMeasure::Rate => "legibility (Eq. 8)",
+        results::SuccessMeasure::ObjectsDone => "legibility (Eq. 9)",
+    };
     let mut text = format!(
         "{:<26} {:>9} {:>8} {:>20}\n",
-        "setting", "families", "success", "legibility (Eq. 8)"
+        "setting", "families", "success", legibility
     );
     for (index, result) in results.points.iter().enumerate() {
         let mark = if Some(index) == results.tuned {
@@ -117,7 +117,7 @@ pub fn summary_table(results: &SweepResults) -> String {
             "{:<26} {:>9} {:>8} {:>11} ± {:<6}{mark}\n",
             result.point.id(),
             result.point.families.join("+"),
-            percent(result.arm.success_rate),
+            success.text(success.of(&result.arm)),
             number(result.arm.legibility_mean),
             number(result.arm.legibility_std),
         );

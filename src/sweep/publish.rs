@@ -1,12 +1,14 @@
 //! `legible report SHARD... --publish`: Fig. 5–8 copied to the repository's `figures/`, Table
 //! III to `paper/tables/`, and `paper/ablations.md` regenerated with the two findings the
-//! paper draws from its ablations, measured on ours.
+//! paper draws from its ablations, measured on ours. A kitchen sweep's go to
+//! `figures/kitchen/kitchen_fig*`, `paper/tables/kitchen_table3_tuned.*` and
+//! `paper/kitchen_ablations.md`.
 
 use std::path::{Path, PathBuf};
 
 use super::SweepError;
-use super::results::{PointResult, SweepResults};
-use super::{number, percent};
+use super::number;
+use super::results::{PointResult, SuccessMeasure, SweepResults};
 use crate::files::write_atomic;
 use crate::stats::mean;
 
@@ -17,16 +19,20 @@ pub fn publish(
     results: &SweepResults,
 ) -> Result<Vec<PathBuf>, SweepError> {
     let mut written = Vec::new();
-    let figures: Vec<String> = [
-        "fig5_alpha_legibility",
-        "fig6_alpha_success",
-        "fig7_gamma_legibility",
-        "fig8_gamma_success",
-    ]
-    .iter()
-    .flat_map(|name| [format!("figures/{name}.png"), format!("figures/{name}.svg")])
-    .collect();
-    let tables = ["tables/table3_tuned.md", "tables/table3_tuned.tex"].map(String::from);
+    let kitchen = results.difficulty.is_some();
+    let figures: Vec<String> = super::figures::figure_names(results)
+        .iter()
+        .flat_map(|name| [format!("figures/{name}.png"), format!("figures/{name}.svg")])
+        .collect();
+    let table = if kitchen {
+        "kitchen_table3_tuned"
+    } else {
+        "table3_tuned"
+    };
+    let tables = [
+        format!("tables/{table}.md"),
+        format!("tables/{table}.tex"),
+    ];
     for relative in figures.iter().chain(&tables) {
         let source = out_dir.join(relative);
         if !source.exists() {
@@ -38,6 +44,11 @@ pub fn publish(
         })?;
         let target = if relative.starts_with("tables/") {
             repository.join("paper").join(relative)
+        } else if kitchen {
+            // Beside the kitchen's other figures (`report::publish::publish_kitchen`).
+            repository
+                .join("figures/kitchen")
+                .join(relative.trim_start_matches("figures/"))
         } else {
             repository.join(relative)
         };
@@ -45,8 +56,12 @@ pub fn publish(
         written.push(target);
     }
     let table3 =
-        std::fs::read_to_string(out_dir.join("tables/table3_tuned.md")).unwrap_or_default();
-    let page = repository.join("paper").join("ablations.md");
+        std::fs::read_to_string(out_dir.join(format!("tables/{table}.md"))).unwrap_or_default();
+    let page = repository.join("paper").join(if kitchen {
+        "kitchen_ablations.md"
+    } else {
+        "ablations.md"
+    });
     write_atomic(&page, ablations_page(results, &table3).as_bytes())?;
     written.push(page);
     Ok(written)
@@ -96,19 +111,22 @@ fn ablations_page(results: &SweepResults, table3: &str) -> String {
             );
         }
     }
+    let success = results.success();
     let mut decay = String::new();
     for (gamma, members) in results.lines("gamma") {
         let guided: Vec<f64> = members
             .iter()
             .filter(|p| p.point.w > 0.0)
-            .filter_map(|p| p.arm.success_rate)
+            .filter_map(|p| success.of(&p.arm))
             .collect();
         let lowest = guided.iter().copied().reduce(f64::min);
-        decay += &format!(
-            "| {gamma} | {} | {} |\n",
-            mean(&guided).map_or("–".into(), |v| format!("{:.1}%", 100.0 * v)),
-            percent(lowest),
-        );
+        let mean_text = match success {
+            SuccessMeasure::Rate => {
+                mean(&guided).map_or("–".into(), |v| format!("{:.1}%", 100.0 * v))
+            }
+            SuccessMeasure::ObjectsDone => success.text(mean(&guided)),
+        };
+        decay += &format!("| {gamma} | {mean_text} | {} |\n", success.text(lowest));
     }
     let ddim = results.ddim_cost.as_ref().map_or(
         "The sweep sampled with DDPM only; no DDIM comparison.".to_string(),
@@ -123,17 +141,38 @@ fn ablations_page(results: &SweepResults, table3: &str) -> String {
                 number(ddim.arm.legibility_mean),
                 number(ddpm.arm.legibility_mean),
                 number(cost.legibility_difference),
-                percent(ddim.arm.success_rate),
-                percent(ddpm.arm.success_rate),
+                success.text(success.of(&ddim.arm)),
+                success.text(success.of(&ddpm.arm)),
             )
         },
     );
+    let (task, study, figures, legibility, success_is) = match &results.difficulty {
+        None => (
+            "block reach".to_string(),
+            "block_reach",
+            "../figures",
+            "",
+            "",
+        ),
+        Some(difficulty) => (
+            format!("kitchen {difficulty}"),
+            "kitchen",
+            "../figures/kitchen",
+            " Legibility is Eq. 9.",
+            " Success is the mean count of g*'s objects done (of five, Table II's measure).",
+        ),
+    };
+    let prefix = if results.difficulty.is_some() {
+        "kitchen_"
+    } else {
+        ""
+    };
     format!(
-        r#"# Ablations: block reach
+        r#"# Ablations: {task}
 
 Generated by `legible report <shard dirs> --publish` from the merged `legible sweep
-studies/block_reach.toml` ({seeds} seeds per setting; every number is read from its
-`sweep.json`). The figures are in `../figures/`.
+studies/{study}.toml` ({seeds} seeds per setting; every number is read from its
+`sweep.json`). The figures are in `{figures}/`.{legibility}{success_is}
 
 ## Table III
 
@@ -146,9 +185,9 @@ against w over the line.
 | line | at min w | at max w | r |
 |---|---|---|---|
 {trends}
-![Fig. 5](../figures/fig5_alpha_legibility.png)
+![Fig. 5]({figures}/{prefix}fig5_alpha_legibility.png)
 
-![Fig. 7](../figures/fig7_gamma_legibility.png)
+![Fig. 7]({figures}/{prefix}fig7_gamma_legibility.png)
 
 ## Does γ < 1 keep success up? (Fig. 6, 8)
 
@@ -157,9 +196,9 @@ Success over the guided settings (w > 0) of each γ line.
 | γ | mean success | lowest success |
 |---|---|---|
 {decay}
-![Fig. 6](../figures/fig6_alpha_success.png)
+![Fig. 6]({figures}/{prefix}fig6_alpha_success.png)
 
-![Fig. 8](../figures/fig8_gamma_success.png)
+![Fig. 8]({figures}/{prefix}fig8_gamma_success.png)
 
 ## What DDIM costs
 

@@ -1,8 +1,57 @@
 //! What a merged sweep holds (`sweep.json`): every grid point with its statistics, which
 //! point is Diffusion Policy and which the tuned setting, and DDIM's cost against DDPM.
+//!
+//! Its success and legibility are the task's: block reach's success rate and normalized
+//! Eq. 8; the kitchen's count of g*'s objects done (Table II) and Eq. 9, on the difficulty
+//! `kitchen.sweep_difficulty` names ([`SuccessMeasure`]).
 
 use super::grid::GridPoint;
+use crate::eval::Episode;
 use crate::report::results::ArmResult;
+
+/// What a sweep's "success" is, in Table III's rule, Fig. 6 and 8 and DDIM's cost.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SuccessMeasure {
+    /// Block reach: the fraction of successful episodes.
+    Rate,
+    /// The kitchen: the mean count of g*'s objects done at the end of the episode.
+    ObjectsDone,
+}
+
+impl SuccessMeasure {
+    /// The measure over an arm's episodes.
+    pub fn of(self, arm: &ArmResult) -> Option<f64> {
+        match self {
+            Self::Rate => arm.success_rate,
+            Self::ObjectsDone => arm.objects_done_mean,
+        }
+    }
+
+    /// One episode's value, whose mean over the episodes is [`SuccessMeasure::of`].
+    pub fn per_episode(self, episode: &Episode) -> Option<f64> {
+        match self {
+            Self::Rate => Some(f64::from(u8::from(episode.success))),
+            Self::ObjectsDone => episode.kitchen.as_ref().map(|k| k.objects_done as f64),
+        }
+    }
+
+    /// A value for reading: `92%`, or `3.54 objects`; `–` where undefined.
+    pub fn text(self, value: Option<f64>) -> String {
+        match (self, value) {
+            (_, None) => "–".into(),
+            (Self::Rate, Some(v)) => format!("{:.0}%", 100.0 * v),
+            (Self::ObjectsDone, Some(v)) => format!("{v:.2} objects"),
+        }
+    }
+
+    /// A margin for reading: `5 points`, or `0.25 objects`.
+    pub fn margin_text(self, margin: f64) -> String {
+        match self {
+            Self::Rate => format!("{:.0} points", 100.0 * margin),
+            Self::ObjectsDone => format!("{margin} objects"),
+        }
+    }
+}
 
 /// `sweep.json`.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -20,17 +69,21 @@ pub struct SweepResults {
     pub success_margin: f64,
     /// DDIM against DDPM at `[guidance]`'s setting, when the sweep ran both.
     pub ddim_cost: Option<DdimCost>,
+    /// The kitchen's: the difficulty swept (`kitchen.sweep_difficulty`), whose success is the
+    /// count of g*'s objects done and whose legibility is Eq. 9; absent for block reach.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub difficulty: Option<String>,
 }
 
-/// One grid point's numbers: an arm's statistics as in `results.json` (normalized Eq. 8, all
-/// episodes; `null` where undefined) and an interval of the success rate.
+/// One grid point's numbers: an arm's statistics as in `results.json` (the task's legibility,
+/// all episodes; `null` where undefined) and an interval of its success measure.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PointResult {
     #[serde(flatten)]
     pub point: GridPoint,
     #[serde(flatten)]
     pub arm: ArmResult,
-    /// 95% percentile bootstrap interval of the success rate.
+    /// 95% percentile bootstrap interval of the mean of [`SweepResults::success`]'s measure.
     pub success_ci95: Option<[f64; 2]>,
 }
 
@@ -41,10 +94,16 @@ pub struct DdimCost {
     pub ddpm: usize,
     /// Mean legibility with DDIM minus with DDPM.
     pub legibility_difference: Option<f64>,
+    /// The same of the success measure.
     pub success_difference: Option<f64>,
 }
 
 impl SweepResults {
+    /// What this sweep's success is: the kitchen's object count, else the success rate.
+    pub fn success(&self) -> SuccessMeasure {
+        success_of(self.difficulty.is_some())
+    }
+
     /// The lines of Fig. 5–8 for `family`: each value of the varied parameter (ascending) with
     /// the points of the family at that value (ascending w).
     pub fn lines(&self, family: &str) -> Vec<(f64, Vec<&PointResult>)> {
@@ -69,5 +128,14 @@ impl SweepResults {
             members.sort_by(|a, b| a.point.w.total_cmp(&b.point.w));
         }
         lines
+    }
+}
+
+/// The success measure of a kitchen sweep (`kitchen`) or a block-reach one.
+pub fn success_of(kitchen: bool) -> SuccessMeasure {
+    if kitchen {
+        SuccessMeasure::ObjectsDone
+    } else {
+        SuccessMeasure::Rate
     }
 }

@@ -1,5 +1,7 @@
 //! `legible sweep STUDY [--shard i/n]`: one slice of the grid evaluated with the study's
-//! trained checkpoint, in a shard directory of its own:
+//! trained checkpoint, in a shard directory of its own. A kitchen study sweeps the episodes of
+//! `kitchen.sweep_difficulty` (the paper's Kitchen Medium), the grid holding α or γ at that
+//! difficulty's Table III values; `config.toml` records the study with them as `[guidance]`.
 //!
 //! ```text
 //! <shard dir>/                 default <run dir>/sweep/shard-<i>-of-<n>
@@ -97,12 +99,12 @@ pub fn point_file(shard_dir: &Path, point: &GridPoint) -> PathBuf {
 /// Runs the slice `options.shard` of the sweep of the study at `path`.
 pub fn run_shard(path: &Path, options: &SweepOptions) -> Result<ShardRun, SweepError> {
     let (mut study, name) = load_study(path, options.quick)?;
-    if study.kitchen.is_some() {
-        return Err(SweepError::KitchenNotBuilt {
-            study: path.to_path_buf(),
-        });
-    }
     study.evaluation.seeds = study.sweep.seeds;
+    // The kitchen sweeps one difficulty, with that difficulty's [guidance] as the tuned values
+    // the grid holds fixed.
+    let task = crate::tasks::Task::of_study(&study)?;
+    let group = task.sweep_group(&study)?;
+    let (study, specs) = (group.study, group.specs);
     let run_dir = options
         .run_dir
         .clone()
@@ -156,11 +158,9 @@ pub fn run_shard(path: &Path, options: &SweepOptions) -> Result<ShardRun, SweepE
         toml::to_string(&study).unwrap_or_default().as_bytes(),
     )?;
 
-    let task = crate::tasks::Task::of_study(&study)?;
     let dataset_path = RunDir::new(&run_dir).dataset();
     let dataset = task.read_dataset(&dataset_path, &study.dataset)?;
     let (_, normalization) = task.score_demos(&dataset.demos, &dataset_path, &study)?;
-    let specs = task.episode_specs(&study.evaluation);
 
     let output = crate::progress::Output::of(options.quiet);
     let bars = MultiProgress::with_draw_target(output.target());

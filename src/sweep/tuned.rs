@@ -1,12 +1,14 @@
 //! Table III: the tuned (w, α, γ). **Rule:** among the points of the ablation families, the one
-//! with the highest mean legibility (normalized Eq. 8) whose success rate is at least Diffusion
-//! Policy's (the w = 0 point) minus `sweep.success_margin`; ties go to the smaller w, then to
-//! the earlier point of the grid. Diffusion Policy itself always qualifies, so a sweep where
+//! with the highest mean legibility (normalized Eq. 8; the kitchen's Eq. 9) whose success is at
+//! least Diffusion Policy's (the w = 0 point) minus `sweep.success_margin`; ties go to the
+//! smaller w, then to the earlier point of the grid. Success is block reach's success rate (the
+//! margin in its units: 0.05 is 5 points) and the kitchen's mean count of g*'s objects done
+//! (the margin in objects). Diffusion Policy itself always qualifies, so a sweep where
 //! guidance only costs success picks w = 0.
 
 use std::path::{Path, PathBuf};
 
-use super::results::{PointResult, SweepResults};
+use super::results::{PointResult, SuccessMeasure, SweepResults};
 use crate::files::{WriteError, write_atomic};
 
 /// Diffusion Policy: the first w = 0 point of the ablation families.
@@ -17,8 +19,12 @@ pub fn diffusion_policy_point(points: &[PointResult]) -> Option<usize> {
 }
 
 /// The tuned point by the module's rule; `None` without a w = 0 point or any scores.
-pub fn tuned_point(points: &[PointResult], success_margin: f64) -> Option<usize> {
-    let baseline = points[diffusion_policy_point(points)?].arm.success_rate?;
+pub fn tuned_point(
+    points: &[PointResult],
+    success_margin: f64,
+    measure: SuccessMeasure,
+) -> Option<usize> {
+    let baseline = measure.of(&points[diffusion_policy_point(points)?].arm)?;
     // A hair of tolerance so that "at least baseline − margin" is not lost to rounding.
     let threshold = baseline - success_margin - 1e-12;
     let mut best: Option<(usize, f64)> = None;
@@ -27,7 +33,7 @@ pub fn tuned_point(points: &[PointResult], success_margin: f64) -> Option<usize>
             continue;
         }
         let (Some(legibility), Some(success)) =
-            (result.arm.legibility_mean, result.arm.success_rate)
+            (result.arm.legibility_mean, measure.of(&result.arm))
         else {
             continue;
         };
@@ -51,10 +57,77 @@ pub fn tuned_point(points: &[PointResult], success_margin: f64) -> Option<usize>
 /// The paper's Table III, block reach: (w, α, γ) for the real robot and for simulation.
 const PAPER_REAL: (f64, f64, f64) = (5.0, 0.9, 0.5);
 const PAPER_SIM: (f64, f64, f64) = (7.5, 1.0, 0.5);
+/// The paper's Table III, selective interaction: (w, α, γ) per difficulty.
+const PAPER_KITCHEN: [(&str, (f64, f64, f64)); 3] = [
+    ("easy", (5.0, 0.9, 0.75)),
+    ("medium", (5.0, 0.9, 0.95)),
+    ("hard", (1.0, 0.9, 1.0)),
+];
 
-/// `tables/table3_tuned.md` and `.tex`.
+/// One column of Table III: its Markdown and LaTeX headers and its (w, α, γ) as text.
+struct Column {
+    md: String,
+    tex: String,
+    values: [String; 3],
+}
+
+impl Column {
+    fn paper(md: String, tex: String, (w, alpha, gamma): (f64, f64, f64)) -> Self {
+        Self {
+            md,
+            tex,
+            values: [w, alpha, gamma].map(|v| v.to_string()),
+        }
+    }
+}
+
+/// The task's name for the table's file and its columns: block reach `table3_tuned` beside
+/// the paper's real and simulated settings; the kitchen `kitchen_table3_tuned` beside the
+/// paper's setting of the difficulty swept.
+fn columns(results: &SweepResults, ours: [String; 3]) -> (&'static str, Vec<Column>) {
+    match &results.difficulty {
+        None => (
+            "table3_tuned",
+            vec![
+                Column {
+                    md: "block reach, sim (ours)".into(),
+                    tex: "Block Reach Sim (ours)".into(),
+                    values: ours,
+                },
+                Column::paper(
+                    "block reach, real (paper)".into(),
+                    "Block Reach Real (paper)".into(),
+                    PAPER_REAL,
+                ),
+                Column::paper(
+                    "block reach, sim (paper)".into(),
+                    "Block Reach Sim (paper)".into(),
+                    PAPER_SIM,
+                ),
+            ],
+        ),
+        Some(difficulty) => {
+            let mut columns = vec![Column {
+                md: format!("kitchen {difficulty} (ours)"),
+                tex: format!("Kitchen {difficulty} (ours)"),
+                values: ours,
+            }];
+            if let Some((_, paper)) = PAPER_KITCHEN.iter().find(|(d, _)| d == difficulty) {
+                columns.push(Column::paper(
+                    format!("kitchen {difficulty} (paper)"),
+                    format!("Kitchen {difficulty} (paper)"),
+                    *paper,
+                ));
+            }
+            ("kitchen_table3_tuned", columns)
+        }
+    }
+}
+
+/// `tables/table3_tuned.md` and `.tex` (the kitchen's: `kitchen_table3_tuned`).
 pub fn write_table3(out_dir: &Path, results: &SweepResults) -> Result<Vec<PathBuf>, WriteError> {
     let tables = crate::run_dir::RunDir::new(out_dir).tables();
+    let measure = results.success();
     let sampler = results
         .diffusion_policy
         .map(|index| match results.points[index].point.ddim_steps {
@@ -62,57 +135,74 @@ pub fn write_table3(out_dir: &Path, results: &SweepResults) -> Result<Vec<PathBu
             steps => format!("DDIM with {steps} steps"),
         })
         .unwrap_or_default();
+    let success = match measure {
+        SuccessMeasure::Rate => "success rate",
+        SuccessMeasure::ObjectsDone => "mean count of g*'s objects done",
+    };
     let caption = format!(
         "Tuned hyperparameters (Eq. 6, 7) for Legibility Diffuser. Ours: the most legible \
-         setting of the sweep ({} seeds per setting, sampled with {sampler}) whose success rate \
-         is at least Diffusion Policy's (w = 0, the same sampler) minus {:.0} points; ties to \
+         setting of the sweep ({} seeds per setting, sampled with {sampler}) whose {success} \
+         is at least Diffusion Policy's (w = 0, the same sampler) minus {}; ties to \
          the smaller w.",
         results.seeds,
-        100.0 * results.success_margin
+        measure.margin_text(results.success_margin)
     );
     let ours = results.tuned.map(|index| &results.points[index]);
     let dp = results.diffusion_policy.map(|index| &results.points[index]);
     let value =
         |f: fn(&PointResult) -> f64| ours.map_or("–".to_string(), |p| format!("{}", f(p)));
     let score = |p: Option<&PointResult>| {
-        p.and_then(|p| Some((p.arm.legibility_mean?, p.arm.success_rate?)))
-            .map_or("–".to_string(), |(l, s)| {
-                format!("legibility {l:.3}, success {:.0}%", 100.0 * s)
+        p.and_then(|p| Some((p.arm.legibility_mean?, measure.of(&p.arm)?)))
+            .map_or("–".to_string(), |(l, s)| match measure {
+                SuccessMeasure::Rate => format!("legibility {l:.3}, success {:.0}%", 100.0 * s),
+                SuccessMeasure::ObjectsDone => {
+                    format!("legibility (Eq. 9) {l:.3}, {s:.2} of g*'s objects done")
+                }
             })
     };
-    let rows = [
-        ("w", value(|p| p.point.w), PAPER_REAL.0, PAPER_SIM.0),
-        ("α", value(|p| p.point.alpha), PAPER_REAL.1, PAPER_SIM.1),
-        ("γ", value(|p| p.point.gamma), PAPER_REAL.2, PAPER_SIM.2),
-    ];
-    let mut md = format!(
-        "{caption}\n\n| | block reach, sim (ours) | block reach, real (paper) | block reach, sim (paper) |\n|---|---|---|---|\n"
+    let (stem, columns) = columns(
+        results,
+        [
+            value(|p| p.point.w),
+            value(|p| p.point.alpha),
+            value(|p| p.point.gamma),
+        ],
     );
-    for (name, ours, real, sim) in &rows {
-        md += &format!("| {name} | {ours} | {real} | {sim} |\n");
+    let mut md = format!("{caption}\n\n|");
+    let mut tex = format!(
+        "\\begin{{table}}[t]\n\\centering\n\\begin{{tabular}}{{l{}}}\n\\toprule\n",
+        "c".repeat(columns.len())
+    );
+    for column in &columns {
+        md += &format!(" | {}", column.md);
+        tex += &format!(" & {}", column.tex);
+    }
+    md += &format!(" |\n|---{}|\n", "|---".repeat(columns.len()));
+    tex += " \\\\\n\\midrule\n";
+    for (row, (name, symbol)) in [("w", "$w$"), ("α", "$\\alpha$"), ("γ", "$\\gamma$")]
+        .into_iter()
+        .enumerate()
+    {
+        md += &format!("| {name} |");
+        tex += symbol;
+        for column in &columns {
+            md += &format!(" {} |", column.values[row]);
+            tex += &format!(" & {}", column.values[row]);
+        }
+        md += "\n";
+        tex += " \\\\\n";
     }
     md += &format!(
         "\nOurs at the tuned setting: {}; Diffusion Policy: {}.\n",
         score(ours),
         score(dp)
     );
-    let mut tex = String::from(
-        "\\begin{table}[t]\n\\centering\n\\begin{tabular}{lccc}\n\\toprule\n & Block Reach Sim (ours) & Block Reach Real (paper) & Block Reach Sim (paper) \\\\\n\\midrule\n",
-    );
-    for (name, ours, real, sim) in &rows {
-        let symbol = match *name {
-            "α" => "$\\alpha$",
-            "γ" => "$\\gamma$",
-            _ => "$w$",
-        };
-        tex += &format!("{symbol} & {ours} & {real} & {sim} \\\\\n");
-    }
     tex += &format!(
         "\\bottomrule\n\\end{{tabular}}\n\\caption{{{}}}\n\\end{{table}}\n",
         caption.replace('%', "\\%")
     );
-    let md_path = tables.join("table3_tuned.md");
-    let tex_path = tables.join("table3_tuned.tex");
+    let md_path = tables.join(format!("{stem}.md"));
+    let tex_path = tables.join(format!("{stem}.tex"));
     write_atomic(&md_path, md.as_bytes())?;
     write_atomic(&tex_path, tex.as_bytes())?;
     Ok(vec![md_path, tex_path])
@@ -159,11 +249,11 @@ mod tests {
             point(2.0, 0.0, 0.55, 1.00),
         ];
         assert_eq!(diffusion_policy_point(&points), Some(0));
-        assert_eq!(tuned_point(&points, 0.05), Some(1));
+        assert_eq!(tuned_point(&points, 0.05, SuccessMeasure::Rate), Some(1));
         // A margin of 6 points lets the w = 10 point in (0.96 − 0.06 = 0.90, exactly).
-        assert_eq!(tuned_point(&points, 0.06), Some(2));
+        assert_eq!(tuned_point(&points, 0.06, SuccessMeasure::Rate), Some(2));
         // No margin: only settings at least as successful as Diffusion Policy.
-        assert_eq!(tuned_point(&points, 0.0), Some(4));
+        assert_eq!(tuned_point(&points, 0.0, SuccessMeasure::Rate), Some(4));
     }
 
     #[test]
@@ -173,7 +263,7 @@ mod tests {
         reference.point.families.clear();
         reference.point.ddim_steps = 0;
         points.push(reference);
-        assert_eq!(tuned_point(&points, 0.05), Some(0));
-        assert_eq!(tuned_point(&points[1..], 0.05), None, "no w = 0 point");
+        assert_eq!(tuned_point(&points, 0.05, SuccessMeasure::Rate), Some(0));
+        assert_eq!(tuned_point(&points[1..], 0.05, SuccessMeasure::Rate), None, "no w = 0 point");
     }
 }

@@ -267,6 +267,20 @@ impl Task {
         }
     }
 
+    /// The rollouts `legible sweep` evaluates: block reach's one group; the kitchen's group of
+    /// `kitchen.sweep_difficulty`.
+    pub fn sweep_group(&self, study: &Study) -> Result<RolloutGroup, TaskError> {
+        let mut groups = self.rollout_groups(study);
+        let index = match self {
+            Self::BlockReach(_) => 0,
+            Self::Kitchen(kitchen) => kitchen.difficulty_index(
+                "kitchen.sweep_difficulty",
+                &kitchen.settings().sweep_difficulty,
+            )?,
+        };
+        Ok(groups.swap_remove(index))
+    }
+
     /// The study's episodes, in seed order: each one's seed and target.
     pub fn episode_specs(&self, evaluation: &EvaluationSettings) -> Vec<EpisodeSpec> {
         match self {
