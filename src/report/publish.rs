@@ -188,6 +188,12 @@ the cross.
 
 {timelines}![the dataset](../figures/kitchen/dataset.png)
 
+## Ablation on Medium
+
+The sweep over w × α × γ on Kitchen Medium (the paper's Fig. 5–8 and its Table III row) is in
+[kitchen_ablations.md](kitchen_ablations.md) (`legible sweep studies/kitchen.toml`, merged by
+`legible report`).
+
 ## Time per stage (s, this 2-core machine)
 
 | stage | seconds |
@@ -341,7 +347,8 @@ The paper's second task, its Easy, Medium and Hard columns of Tables I and II, i
 ## Ablations
 
 The sweep over w × α × γ (the paper's Fig. 5–8 and Table III) is in
-[ablations.md](ablations.md) (`legible sweep`, merged by `legible report`).
+[ablations.md](ablations.md) (`legible sweep`, merged by `legible report`); the kitchen's, on
+Medium, in [kitchen_ablations.md](kitchen_ablations.md).
 "#,
         learned = learned_differences(study, results),
         learned_figure = if results.arms.contains_key(super::LEGIBILITY_DIFFUSER) {
