@@ -126,12 +126,13 @@ pub fn dataset_episodes(
     Ok(all)
 }
 
-/// The difficulty all of `specs` ask for (an open-loop arm plays one difficulty's plan or
-/// demo: a study's group); an error if they ask for several.
+/// The difficulty all of `specs` ask for, with its index in [`Kitchen::difficulties`] (an
+/// open-loop arm plays one difficulty's plan or demo: a study's group); an error if they ask
+/// for several.
 fn difficulty_of<'a>(
     kitchen: &'a Kitchen,
     specs: &[EpisodeSpec],
-) -> Result<&'a Difficulty, TaskError> {
+) -> Result<(usize, &'a Difficulty), TaskError> {
     let first = specs.first().map_or(0, |spec| spec.target.index());
     if specs.iter().any(|spec| spec.target.index() != first) {
         let mut difficulties: Vec<String> = specs
@@ -141,7 +142,7 @@ fn difficulty_of<'a>(
         difficulties.dedup();
         return Err(TaskError::MixedDifficulties { difficulties });
     }
-    Ok(&kitchen.difficulties()[first])
+    Ok((first, &kitchen.difficulties()[first]))
 }
 
 /// `policy` over the episodes `specs` (one difficulty's), all in one batch of environments.
@@ -329,8 +330,8 @@ pub fn oracle_rollouts(
     run_dir: &Path,
     demos: &[Demonstration],
 ) -> Result<Vec<Episode>, TaskError> {
-    let difficulty = difficulty_of(kitchen, specs)?;
-    let path = &plan_paths(run_dir, kitchen)[specs.first().map_or(0, |s| s.target.index())];
+    let (index, difficulty) = difficulty_of(kitchen, specs)?;
+    let path = &plan_paths(run_dir, kitchen)[index];
     let ee_path: Vec<Vec3> = read_plan_field(path, "ee_path")?;
     if ee_path.len() < 2 {
         return Ok(Vec::new());
@@ -367,7 +368,7 @@ pub fn dataset_best_rollouts(
     demos: &[Demonstration],
     scored: &[Episode],
 ) -> Result<Vec<Episode>, TaskError> {
-    let difficulty = difficulty_of(kitchen, specs)?;
+    let (_, difficulty) = difficulty_of(kitchen, specs)?;
     let best =
         scored
             .iter()
