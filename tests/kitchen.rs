@@ -530,7 +530,10 @@ fn sweep_on_kitchen_medium(
 ) {
     let shipped = "[sweep]\nseeds = 20\nsuccess_margin = 0.25\n";
     let study_path = write_study(&dir.join("sweep-study"), |text| {
-        assert!(text.contains(shipped), "the shipped kitchen [sweep] changed");
+        assert!(
+            text.contains(shipped),
+            "the shipped kitchen [sweep] changed"
+        );
         text.replace(
             shipped,
             "[sweep]\nw = [0.0, 5.0]\nalpha = [0.9]\ngamma = [0.95, 1.0]\nseeds = 3\n\
@@ -603,12 +606,18 @@ fn sweep_on_kitchen_medium(
         assert_eq!(scores.len(), 3, "{id}");
         let close = |key: &str, value: f64| {
             let found = point[key].as_f64().unwrap();
-            assert!((found - value).abs() < 1e-12, "{id} {key}: {found} vs {value}");
+            assert!(
+                (found - value).abs() < 1e-12,
+                "{id} {key}: {found} vs {value}"
+            );
         };
         close("legibility_mean", mean(&scores));
         close("objects_done_mean", mean(&done));
         let [lo, hi] = [0, 1].map(|i| point["success_ci95"][i].as_f64().unwrap());
-        assert!(lo <= mean(&done) && mean(&done) <= hi && (0.0..=5.0).contains(&lo), "{id}");
+        assert!(
+            lo <= mean(&done) && mean(&done) <= hi && (0.0..=5.0).contains(&lo),
+            "{id}"
+        );
         counts.push(mean(&done));
     }
     // Table III's rule on the count: the most legible family point whose count is at least
@@ -631,7 +640,10 @@ fn sweep_on_kitchen_medium(
         "kitchen_fig7_gamma_legibility",
         "kitchen_fig8_gamma_success",
     ] {
-        assert!(sweep_dir.join(format!("figures/{figure}.png")).exists(), "{figure}");
+        assert!(
+            sweep_dir.join(format!("figures/{figure}.png")).exists(),
+            "{figure}"
+        );
     }
     assert!(!sweep_dir.join("tables/table3_tuned.md").exists());
     let table = std::fs::read_to_string(sweep_dir.join("tables/kitchen_table3_tuned.md")).unwrap();

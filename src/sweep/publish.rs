@@ -29,10 +29,7 @@ pub fn publish(
     } else {
         "table3_tuned"
     };
-    let tables = [
-        format!("tables/{table}.md"),
-        format!("tables/{table}.tex"),
-    ];
+    let tables = [format!("tables/{table}.md"), format!("tables/{table}.tex")];
     for relative in figures.iter().chain(&tables) {
         let source = out_dir.join(relative);
         if !source.exists() {

@@ -264,6 +264,10 @@ mod tests {
         reference.point.ddim_steps = 0;
         points.push(reference);
         assert_eq!(tuned_point(&points, 0.05, SuccessMeasure::Rate), Some(0));
-        assert_eq!(tuned_point(&points[1..], 0.05, SuccessMeasure::Rate), None, "no w = 0 point");
+        assert_eq!(
+            tuned_point(&points[1..], 0.05, SuccessMeasure::Rate),
+            None,
+            "no w = 0 point"
+        );
     }
 }
