@@ -41,11 +41,7 @@ impl Measure {
 /// The figures' names: block reach `fig5_alpha_legibility` …, the kitchen's prefixed
 /// `kitchen_`, so that both tasks' figures can lie side by side.
 pub fn figure_names(results: &SweepResults) -> Vec<String> {
-    let prefix = if results.difficulty.is_some() {
-        "kitchen_"
-    } else {
-        ""
-    };
+    let prefix = results.file_prefix();
     FIGURES
         .iter()
         .map(|(number, family, measure)| {

@@ -24,11 +24,7 @@ pub fn publish(
         .iter()
         .flat_map(|name| [format!("figures/{name}.png"), format!("figures/{name}.svg")])
         .collect();
-    let table = if kitchen {
-        "kitchen_table3_tuned"
-    } else {
-        "table3_tuned"
-    };
+    let table = super::tuned::table3_name(results);
     let tables = [format!("tables/{table}.md"), format!("tables/{table}.tex")];
     for relative in figures.iter().chain(&tables) {
         let source = out_dir.join(relative);
@@ -54,11 +50,9 @@ pub fn publish(
     }
     let table3 =
         std::fs::read_to_string(out_dir.join(format!("tables/{table}.md"))).unwrap_or_default();
-    let page = repository.join("paper").join(if kitchen {
-        "kitchen_ablations.md"
-    } else {
-        "ablations.md"
-    });
+    let page = repository
+        .join("paper")
+        .join(format!("{}ablations.md", results.file_prefix()));
     write_atomic(&page, ablations_page(results, &table3).as_bytes())?;
     written.push(page);
     Ok(written)
@@ -159,11 +153,7 @@ fn ablations_page(results: &SweepResults, table3: &str) -> String {
             " Success is the mean count of g*'s objects done (of five, Table II's measure).",
         ),
     };
-    let prefix = if results.difficulty.is_some() {
-        "kitchen_"
-    } else {
-        ""
-    };
+    let prefix = results.file_prefix();
     format!(
         r#"# Ablations: {task}
 

@@ -104,6 +104,16 @@ impl SweepResults {
         success_of(self.difficulty.is_some())
     }
 
+    /// The prefix of this sweep's figure, table and page names: the kitchen's `kitchen_`, so
+    /// that they never collide with block reach's; block reach's none.
+    pub fn file_prefix(&self) -> &'static str {
+        if self.difficulty.is_some() {
+            "kitchen_"
+        } else {
+            ""
+        }
+    }
+
     /// The lines of Fig. 5–8 for `family`: each value of the varied parameter (ascending) with
     /// the points of the family at that value (ascending w).
     pub fn lines(&self, family: &str) -> Vec<(f64, Vec<&PointResult>)> {

@@ -81,31 +81,32 @@ impl Column {
     }
 }
 
-/// The task's name for the table's file and its columns: block reach `table3_tuned` beside
-/// the paper's real and simulated settings; the kitchen `kitchen_table3_tuned` beside the
-/// paper's setting of the difficulty swept.
-fn columns(results: &SweepResults, ours: [String; 3]) -> (&'static str, Vec<Column>) {
+/// The name of Table III's files: `table3_tuned`, the kitchen's `kitchen_table3_tuned`.
+pub fn table3_name(results: &SweepResults) -> String {
+    format!("{}table3_tuned", results.file_prefix())
+}
+
+/// Table III's columns: block reach's beside the paper's real and simulated settings; the
+/// kitchen's beside the paper's setting of the difficulty swept.
+fn columns(results: &SweepResults, ours: [String; 3]) -> Vec<Column> {
     match &results.difficulty {
-        None => (
-            "table3_tuned",
-            vec![
-                Column {
-                    md: "block reach, sim (ours)".into(),
-                    tex: "Block Reach Sim (ours)".into(),
-                    values: ours,
-                },
-                Column::paper(
-                    "block reach, real (paper)".into(),
-                    "Block Reach Real (paper)".into(),
-                    PAPER_REAL,
-                ),
-                Column::paper(
-                    "block reach, sim (paper)".into(),
-                    "Block Reach Sim (paper)".into(),
-                    PAPER_SIM,
-                ),
-            ],
-        ),
+        None => vec![
+            Column {
+                md: "block reach, sim (ours)".into(),
+                tex: "Block Reach Sim (ours)".into(),
+                values: ours,
+            },
+            Column::paper(
+                "block reach, real (paper)".into(),
+                "Block Reach Real (paper)".into(),
+                PAPER_REAL,
+            ),
+            Column::paper(
+                "block reach, sim (paper)".into(),
+                "Block Reach Sim (paper)".into(),
+                PAPER_SIM,
+            ),
+        ],
         Some(difficulty) => {
             let mut columns = vec![Column {
                 md: format!("kitchen {difficulty} (ours)"),
@@ -119,7 +120,7 @@ fn columns(results: &SweepResults, ours: [String; 3]) -> (&'static str, Vec<Colu
                     *paper,
                 ));
             }
-            ("kitchen_table3_tuned", columns)
+            columns
         }
     }
 }
@@ -160,7 +161,8 @@ pub fn write_table3(out_dir: &Path, results: &SweepResults) -> Result<Vec<PathBu
                 }
             })
     };
-    let (stem, columns) = columns(
+    let stem = table3_name(results);
+    let columns = columns(
         results,
         [
             value(|p| p.point.w),
