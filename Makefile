@@ -13,7 +13,7 @@ export PATH := $(dir $(PYTHON)):$(PATH)
 
 LEGIBLE := target/release/legible
 
-.PHONY: build study kitchen test bench
+.PHONY: build study kitchen test test-golden bench
 build:
 	cargo build --release
 
@@ -26,9 +26,18 @@ kitchen: build
 	$(LEGIBLE) doctor
 	$(LEGIBLE) study studies/kitchen.toml
 
+# Every target runs and reports (--no-fail-fast; pytest after cargo whatever cargo found); the
+# exit status is non-zero when anything failed.
 test:
-	cargo test --release
-	$(PYTHON) -m pytest python -q
+	@status=0; \
+	cargo test --release --no-fail-fast || status=1; \
+	$(PYTHON) -m pytest python -q || status=1; \
+	if [ $$status -ne 0 ]; then echo "make test: some tests failed (see above)"; fi; \
+	exit $$status
+
+# The golden tests under every ATEN_CPU_CAPABILITY this CPU offers, with 1 and 2 threads.
+test-golden: build
+	tests/golden_matrix.sh
 
 bench:
 	cargo bench --bench engine

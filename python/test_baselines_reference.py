@@ -11,7 +11,8 @@ and scipy:
   iterations (`scipy.cluster.vq.kmeans2`, minit="matrix") make of them.
 
 Each file is written when missing or when LEGIBLE_REGENERATE_GOLDEN=1; otherwise the test checks
-that the committed file is what this code produces.
+that the committed file is what this code produces on this machine, to the precision the
+arithmetic has (golden.py: terms × ε × each family's scale).
 """
 
 import numpy as np
@@ -19,7 +20,20 @@ import torch
 from scipy.cluster.vq import kmeans2
 
 import baselines_reference as ref
-from test_diffusion_reference import DATA, check_or_write, float64  # noqa: F401 (a fixture)
+from golden import DATA, check_or_write, network_terms
+from test_diffusion_reference import DRAWN_TERMS, float64  # noqa: F401 (a fixture)
+
+
+def model_families(tensors: dict, positions: int, outputs: list) -> list:
+    """The drawn inputs and weights; each output its own family; the gradients one family
+    against the model's largest; terms from the model's layers (golden.network_terms)."""
+    weights = [v for n, v in tensors.items() if n.startswith("param.")]
+    terms = network_terms(weights, positions)
+    computed = {member for _, members in outputs for member in members}
+    drawn = [n for n in tensors if n not in computed and not n.startswith("grad.")]
+    return ([("drawn", drawn, DRAWN_TERMS)]
+            + [(name, members, terms) for name, members in outputs]
+            + [("gradients", ["grad."], terms)])
 
 
 def perturbed(model, seed):
@@ -58,7 +72,10 @@ def ibc_golden_tensors() -> dict:
 def test_ibc_golden_file(float64):
     tensors = ibc_golden_tensors()
     assert tensors["logits"].shape == (3, 6)
-    check_or_write(DATA / "ibc_golden.safetensors", tensors)
+    # InfoNCE's loss is logsumexp(logits) − logit₀: held to the logits' scale with them.
+    # Positions: 3 examples × 6 samples, what the weights' gradients sum over.
+    check_or_write(DATA / "ibc_golden.safetensors", tensors,
+                   model_families(tensors, 3 * 6, [("logits", ["logits", "loss"])]))
 
 
 def test_info_nce_is_the_cross_entropy_written_out(float64):
@@ -86,7 +103,9 @@ def cbet_golden_tensors() -> dict:
 def test_cbet_golden_file(float64):
     tensors = cbet_golden_tensors()
     assert tensors["offsets"].shape == (2, 3, 4, 2)
-    check_or_write(DATA / "cbet_golden.safetensors", tensors)
+    # Positions: 2 windows × (3 + 3) tokens, goal and observations.
+    check_or_write(DATA / "cbet_golden.safetensors", tensors, model_families(
+        tensors, 2 * 6, [("logits", ["logits"]), ("offsets", ["offsets"]), ("loss", ["loss"])]))
 
 
 def test_the_goal_tokens_come_first_and_the_mask_is_causal(float64):
@@ -119,4 +138,7 @@ def test_kmeans_golden_file():
     tensors = kmeans_golden_tensors()
     # Lloyd's moved the centres off the first blob onto the three blobs.
     assert sorted(np.bincount(tensors["labels"]).tolist()) == [40, 40, 40]
-    check_or_write(DATA / "kmeans_golden.safetensors", tensors)
+    # A centre is the mean of at most the 120 points: 120 terms at the points' scale.
+    check_or_write(DATA / "kmeans_golden.safetensors", tensors,
+                   [("points", ["points", "initial"], DRAWN_TERMS),
+                    ("centers", ["centers"], len(tensors["points"]))])

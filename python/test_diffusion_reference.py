@@ -9,40 +9,27 @@ against:
   (independently of diffusion_reference and of the Rust code).
 
 Each file is written when missing or when LEGIBLE_REGENERATE_GOLDEN=1; otherwise the test checks
-that the committed file is what this code produces.
+that the committed file is what this code produces on this machine, to the precision the
+arithmetic has (golden.py: terms × ε × each family's scale).
 """
 
 import json
 import math
-import os
-from pathlib import Path
 
 import numpy as np
 import pytest
 import torch
 
 import diffusion_reference as ref
+from golden import DATA, check_or_write, family_errors, network_terms
 
-DATA = Path(__file__).resolve().parent.parent / "tests" / "data"
-REGENERATE = os.environ.get("LEGIBLE_REGENERATE_GOLDEN") == "1"
+# Values drawn by a seeded generator (Box–Muller's or the ziggurat's log and cosine): a few ulps.
+DRAWN_TERMS = 4
 
 # The tiny network of the golden file: three levels, n_groups 4 (the final block keeps 8).
 GOLDEN_CONFIG = {"input_dim": 4, "global_cond_dim": 6, "diffusion_step_embed_dim": 8,
                  "down_dims": [8, 8, 16], "kernel_size": 3, "n_groups": 4,
                  "batch": 3, "horizon": 16}
-
-
-def check_or_write(path: Path, tensors: dict) -> None:
-    """Writes `tensors` to `path` when missing or regenerating, else compares to the file."""
-    if REGENERATE or not path.exists():
-        path.parent.mkdir(parents=True, exist_ok=True)
-        ref.save_safetensors(str(path), tensors)
-        return
-    stored = ref.load_safetensors(str(path))
-    assert sorted(stored) == sorted(tensors)
-    for name, value in tensors.items():
-        value = value.detach().numpy() if isinstance(value, torch.Tensor) else value
-        np.testing.assert_allclose(stored[name], value, rtol=1e-12, atol=1e-14, err_msg=name)
 
 
 def small_network(**overrides):
@@ -111,8 +98,9 @@ def test_safetensors_round_trip(tmp_path):
         np.testing.assert_array_equal(back[name], array)
 
 
-def golden_network_tensors() -> dict:
-    """Call with torch's default dtype float64."""
+def golden_network_tensors(moved: str = "") -> dict:
+    """Call with torch's default dtype float64. `moved` names a parameter whose first weight is
+    moved by a millionth of itself after the draw."""
     config = GOLDEN_CONFIG
     torch.manual_seed(0)
     network = ref.ConditionalUnet1D(
@@ -122,6 +110,8 @@ def golden_network_tensors() -> dict:
     with torch.no_grad():
         for parameter in network.parameters():
             parameter.add_(0.1 * torch.randn_like(parameter))
+        if moved:
+            network.get_parameter(moved).view(-1)[0] *= 1 + 1e-6
     batch, horizon = config["batch"], config["horizon"]
     sample = torch.randn(batch, horizon, config["input_dim"], dtype=torch.float64,
                          requires_grad=True)
@@ -141,16 +131,45 @@ def golden_network_tensors() -> dict:
     return tensors
 
 
+def unet_families(tensors: dict) -> list:
+    weights = [v for n, v in tensors.items() if n.startswith("param.")]
+    terms = network_terms(weights, GOLDEN_CONFIG["batch"] * GOLDEN_CONFIG["horizon"])
+    return [
+        # Drawn by torch's seeded generator: Box–Muller's log, sqrt and cosine, a few ulps.
+        ("drawn", ["param.", "input."], DRAWN_TERMS),
+        ("output", ["output"], terms),
+        # Every gradient against the network's largest (final_conv.0.block.0.bias's is zero
+        # analytically: one channel a GroupNorm group cancels it).
+        ("gradients", ["grad.", "grad_input."], terms),
+    ]
+
+
 def test_unet_golden_file(float64):
     tensors = golden_network_tensors()
     assert len([n for n in tensors if n.startswith("grad.")]) == \
         len([n for n in tensors if n.startswith("param.")])
-    check_or_write(DATA / "unet_golden.safetensors", tensors)
+    check_or_write(DATA / "unet_golden.safetensors", tensors, unet_families(tensors))
+
+
+def test_a_weight_moved_by_a_millionth_fails_the_golden_bound(float64):
+    # The weight whose gradient differed most between two CPUs (issue #28), moved by 1e-6 of
+    # itself: the output or the gradients leave their bound (the weights themselves are put
+    # back, so that only what the network computes from them is compared).
+    stored = ref.load_safetensors(str(DATA / "unet_golden.safetensors"))
+    tensors = golden_network_tensors(moved="down_modules.1.0.blocks.1.block.0.weight")
+    tensors.update({n: stored[n] for n in tensors if n.startswith("param.")})
+    errors = family_errors(stored, tensors, unet_families(tensors))
+    assert any(e["difference"] > e["bound"] for e in errors[1:]), errors
 
 
 # --- The schedule, written out from Ho et al. (2020) and Nichol & Dhariwal (2021) ---------------
 
 K = 100
+# Terms of every computed value of the scheduler's file: the K factors of ᾱ, each carrying a β's
+# error of about 16 ulps (two squared cosines, a ratio, a difference near 1), and a reverse
+# step's few dozen operations (x̂₀'s 1/√ᾱ_k, at most √(1/0.001) ≈ 32 after the posterior
+# coefficient). tests/diffusion.rs bounds its own schedule by the same count.
+SCHEDULE_TERMS = 17 * K + 64
 
 
 def independent_schedule():
@@ -213,7 +232,13 @@ def test_the_reference_schedule_agrees_with_the_independent_formulas():
 
 
 def test_scheduler_golden_file():
-    check_or_write(DATA / "scheduler_golden.safetensors", scheduler_golden_tensors())
+    check_or_write(DATA / "scheduler_golden.safetensors", scheduler_golden_tensors(), [
+        ("drawn", ["x", "epsilon", "noise"], DRAWN_TERMS),
+        ("betas", ["betas"], SCHEDULE_TERMS),
+        ("alphas_cumprod", ["alphas_cumprod"], SCHEDULE_TERMS),
+        ("posterior_variance", ["posterior_variance"], SCHEDULE_TERMS),
+        ("steps", ["ddpm.", "ddim10."], SCHEDULE_TERMS),
+    ])
 
 
 @pytest.mark.parametrize("clip", [True, False])

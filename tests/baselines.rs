@@ -18,47 +18,27 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use tch::{Device, Kind, Tensor};
 
-fn data(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/data")
-        .join(name)
-}
+mod common;
+use common::golden::{
+    assert_within, data, family_scale, float64_bound, max_difference, network_terms, values,
+};
 
-fn values(tensor: &Tensor) -> Vec<f64> {
-    Vec::try_from(tensor.to_kind(Kind::Double).flatten(0, -1)).unwrap()
-}
-
-/// max |a − b| / max |b|, the scale at least `floor`.
-fn error_above(a: &Tensor, b: &Tensor, floor: f64) -> f64 {
-    let (a, b) = (values(a), values(b));
-    assert_eq!(a.len(), b.len());
-    let scale = b.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(floor);
-    let difference = a
-        .iter()
-        .zip(&b)
-        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
-    difference / scale
-}
-
-/// max |a − b| / max |b|.
-fn relative_error(a: &Tensor, b: &Tensor) -> f64 {
-    error_above(a, b, 1e-300)
-}
-
-/// Every gradient of `parameters` against the file's `grad.<name>`, to 1e-9 relative (of at
-/// least 1e-6: the last bias of an InfoNCE energy has a zero gradient, Σ softmax − 1, which
-/// both sides compute as rounding noise).
-fn check_gradients(parameters: &Parameters, file: &TensorFile) {
-    assert!(!parameters.named().is_empty());
-    for (name, parameter) in parameters.named() {
-        let error = error_above(
+/// Every gradient of `parameters` against the file's `grad.<name>`, one family: terms × ε × the
+/// model's largest gradient (`common::golden`), terms from its layers and `positions` (what a
+/// weight's gradient sums over). The last bias of an InfoNCE energy has a gradient that is zero
+/// analytically (Σ softmax − 1): rounding noise on both sides, held to that family bound.
+fn check_gradients(parameters: &Parameters, file: &TensorFile, positions: i64) {
+    let named = parameters.named();
+    assert!(!named.is_empty());
+    let terms = network_terms(named.iter().map(|(_, p)| p), positions);
+    let reference = |name: &str| file.tensor(&format!("grad.{name}")).unwrap();
+    let bound = float64_bound(terms, family_scale(named.iter().map(|(n, _)| reference(n))));
+    for (name, parameter) in named {
+        assert_within(
+            &format!("gradient of {name}"),
             &parameter.grad(),
-            file.tensor(&format!("grad.{name}")).unwrap(),
-            1e-6,
-        );
-        assert!(
-            error <= 1e-9,
-            "gradient of {name}: relative error {error:e}"
+            reference(name),
+            bound,
         );
     }
 }
@@ -80,14 +60,17 @@ fn ibc_energy_and_info_nce_match_pytorch_with_every_gradient() {
     let positive = tensor("positive").squeeze_dim(1);
     let negatives = tensor("negatives").squeeze_dim(2);
     let samples = Tensor::cat(&[positive.unsqueeze(1), negatives.shallow_clone()], 1);
+    // 3 examples × 6 samples (the positive and 5 negatives).
+    let positions = 3 * 6;
+    let terms = network_terms(parameters.named().iter().map(|(_, p)| p), positions);
+    // The logits and the loss (logsumexp(logits) − logit₀) at the logits' scale.
+    let bound = float64_bound(terms, family_scale([&tensor("logits")]));
     let logits = model.forward(&condition, &samples, None);
-    let error = relative_error(&logits, &tensor("logits"));
-    assert!(error <= 1e-12, "logits: relative error {error:e}");
+    assert_within("logits", &logits, &tensor("logits"), bound);
     let loss = model.info_nce(&condition, &positive, &negatives, None);
-    let error = relative_error(&loss.reshape([1]), &tensor("loss"));
-    assert!(error <= 1e-12, "loss: relative error {error:e}");
+    assert_within("loss", &loss.reshape([1]), &tensor("loss"), bound);
     loss.backward();
-    check_gradients(&parameters, &file);
+    check_gradients(&parameters, &file, positions);
 }
 
 #[test]
@@ -106,21 +89,25 @@ fn the_behavior_transformer_and_its_loss_match_pytorch_with_every_gradient() {
     let model = BehaviorTransformer::new(&store.root(), shape, tensor("centers"), 0.0, &mut rng);
     let parameters = Parameters::of(store);
     parameters.load(&file, "param.").unwrap();
+    // 2 windows × (3 goal + 3 observation tokens).
+    let positions = 2 * 6;
+    let terms = network_terms(parameters.named().iter().map(|(_, p)| p), positions);
     let (logits, offsets) = model.forward(&tensor("obs"), &tensor("goal"), None);
     for (name, ours) in [("logits", &logits), ("offsets", &offsets)] {
-        let error = relative_error(ours, &tensor(name));
-        assert!(error <= 1e-12, "{name}: relative error {error:e}");
+        let bound = float64_bound(terms, family_scale([&tensor(name)]));
+        assert_within(name, ours, &tensor(name), bound);
     }
     let actions = tensor("actions");
     assert_eq!(
         values(&model.bins_of(&actions.reshape([-1, 2]))),
         values(&tensor("bins"))
     );
+    // The focal loss plus the offsets' MSE: a sum of non-negative terms, at its own scale.
     let loss = model.loss(&tensor("obs"), &tensor("goal"), &actions, 2.0, 10.0, None);
-    let error = relative_error(&loss.reshape([1]), &tensor("loss"));
-    assert!(error <= 1e-12, "loss: relative error {error:e}");
+    let bound = float64_bound(terms, family_scale([&tensor("loss")]));
+    assert_within("loss", &loss.reshape([1]), &tensor("loss"), bound);
     loss.backward();
-    check_gradients(&parameters, &file);
+    check_gradients(&parameters, &file, positions);
 }
 
 #[test]
@@ -135,11 +122,14 @@ fn kmeans_matches_scipys_lloyd_iterations() {
     let mut rng = ChaCha8Rng::seed_from_u64(0);
     let (centres, labels) = kmeans::lloyd(&rows("points"), rows("initial"), 50, &mut rng);
     let expected = rows("centers");
-    for (ours, theirs) in centres.iter().zip(&expected) {
-        for (a, b) in ours.iter().zip(theirs) {
-            assert!((a - b).abs() < 1e-12, "{centres:?} vs {expected:?}");
-        }
-    }
+    // A centre is the mean of at most all the points: that many terms at the points' scale.
+    let points = file.tensor("points").unwrap();
+    let bound = float64_bound(rows("points").len() as f64, family_scale([points]));
+    let difference = max_difference(&centres.concat(), &expected.concat());
+    assert!(
+        difference <= bound,
+        "{centres:?} vs {expected:?}: {difference:e} > {bound:e}"
+    );
     let expected: Vec<usize> = values(file.tensor("labels").unwrap())
         .iter()
         .map(|&l| l as usize)

@@ -18,33 +18,13 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use tch::{Device, Kind, Tensor};
 
-fn data(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/data")
-        .join(name)
-}
+mod common;
+use common::golden::{
+    assert_within, data, family_scale, float64_bound, max_difference, network_terms, values,
+};
 
-fn values(tensor: &Tensor) -> Vec<f64> {
-    Vec::try_from(tensor.to_kind(Kind::Double).flatten(0, -1)).unwrap()
-}
-
-/// max |a − b| / max |b|.
-fn relative_error(a: &Tensor, b: &Tensor) -> f64 {
-    let (a, b) = (values(a), values(b));
-    assert_eq!(a.len(), b.len());
-    let scale = b.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-300);
-    let difference = a
-        .iter()
-        .zip(&b)
-        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
-    difference / scale
-}
-
-// --- The network and the schedule against PyTorch -----------------------------------------
-
-#[test]
-fn the_network_matches_pytorch_forward_and_every_gradient() {
-    let file = TensorFile::open(&data("unet_golden.safetensors")).unwrap();
+/// The golden network of `unet_golden.safetensors` (its config), with the file's weights.
+fn golden_network(file: &TensorFile) -> Network {
     let config: serde_json::Value =
         serde_json::from_slice(&file.bytes("config.json").unwrap()).unwrap();
     let dims = |key: &str| config[key].as_i64().unwrap();
@@ -69,63 +49,166 @@ fn the_network_matches_pytorch_forward_and_every_gradient() {
     );
     // Every parameter is named as in diffusion_policy's state_dict and found in the file.
     network.load(&file, "param.").unwrap();
+    network
+}
 
-    let sample = file
-        .tensor("input.sample")
-        .unwrap()
-        .copy()
-        .set_requires_grad(true);
-    let steps = file.tensor("input.timestep").unwrap();
-    let condition = file.tensor("input.global_cond").unwrap();
-    let output = network.forward(&sample, steps, condition);
-    let forward_error = relative_error(&output, file.tensor("output").unwrap());
-    (&output * file.tensor("input.loss_weights").unwrap())
+/// One family of the golden network's comparison: its worst difference and its bound.
+#[derive(Debug)]
+struct FamilyError {
+    family: &'static str,
+    worst: (String, f64),
+    bound: f64,
+}
+
+impl FamilyError {
+    fn holds(&self) -> bool {
+        self.worst.1 <= self.bound
+    }
+}
+
+/// The golden network's forward pass and the gradients of Σ output ⊙ loss_weights against the
+/// file's, each family to terms × ε × its scale (`common::golden`): the output to the largest
+/// |output|, every gradient (the input sample's and every parameter's) to the largest gradient
+/// of the whole network. terms = 2 × layers × widest reduction (`network_terms`).
+fn compare_with_golden(network: &Network, file: &TensorFile) -> [FamilyError; 2] {
+    let tensor = |name: &str| file.tensor(name).unwrap();
+    let sample = tensor("input.sample").copy().set_requires_grad(true);
+    let output = network.forward(
+        &sample,
+        tensor("input.timestep"),
+        tensor("input.global_cond"),
+    );
+    (&output * tensor("input.loss_weights"))
         .sum(Kind::Double)
         .backward();
 
-    let mut worst = (
-        String::from("input.sample"),
-        relative_error(&sample.grad(), file.tensor("grad_input.sample").unwrap()),
+    let parameters = network.parameters();
+    let [batch, horizon, _] = sample.size()[..] else {
+        panic!("input.sample is (B, T, D)")
+    };
+    let terms = network_terms(parameters.iter().map(|(_, p)| p), batch * horizon);
+    let mut gradients = vec![("input.sample".to_string(), sample.grad())];
+    gradients.extend(
+        parameters
+            .iter()
+            .map(|(name, p)| (format!("grad.{name}"), p.grad())),
     );
-    for (name, parameter) in network.parameters() {
-        let error = relative_error(
-            &parameter.grad(),
-            file.tensor(&format!("grad.{name}")).unwrap(),
-        );
+    let reference = |name: &str| {
+        tensor(if name == "input.sample" {
+            "grad_input.sample"
+        } else {
+            name
+        })
+    };
+    let gradient_scale = family_scale(gradients.iter().map(|(name, _)| reference(name)));
+    let worst_gradient = gradients
+        .iter()
+        .map(|(name, ours)| {
+            let difference = max_difference(&values(ours), &values(reference(name)));
+            (name.clone(), difference)
+        })
+        .fold((String::new(), -1.0), |worst, next| {
+            if next.1 > worst.1 { next } else { worst }
+        });
+    let output_difference = max_difference(&values(&output), &values(tensor("output")));
+    [
+        FamilyError {
+            family: "output",
+            worst: ("output".into(), output_difference),
+            bound: float64_bound(terms, family_scale([tensor("output")])),
+        },
+        FamilyError {
+            family: "gradients",
+            worst: worst_gradient,
+            bound: float64_bound(terms, gradient_scale),
+        },
+    ]
+}
+
+#[test]
+fn the_network_matches_pytorch_forward_and_every_gradient() {
+    let file = TensorFile::open(&data("unet_golden.safetensors")).unwrap();
+    let network = golden_network(&file);
+    let families = compare_with_golden(&network, &file);
+    for family in &families {
+        println!("golden network: {family:?}");
+        assert!(family.holds(), "{}: {family:?}", family.family);
+    }
+    // The final block's GroupNorm has one channel a group, so the bias of the convolution
+    // before it cancels: its gradient is zero analytically, rounding noise on both sides, held
+    // to the network's gradient bound, not to its own size.
+    let bias = "final_conv.0.block.0.bias";
+    let gradient = network
+        .parameters()
+        .iter()
+        .find(|(name, _)| name == bias)
+        .map(|(_, p)| values(&p.grad()))
+        .unwrap();
+    let zero = max_difference(&gradient, &vec![0.0; gradient.len()]);
+    assert!(zero <= families[1].bound, "{bias}: |gradient| {zero:e}");
+}
+
+/// The bound is tight enough to matter: one weight moved by 1e-6 of itself, in any parameter
+/// tensor but the one whose effect cancels exactly, fails the comparison.
+#[test]
+fn a_weight_perturbed_by_a_millionth_fails_the_golden_comparison() {
+    let file = TensorFile::open(&data("unet_golden.safetensors")).unwrap();
+    let names: Vec<String> = golden_network(&file)
+        .parameters()
+        .iter()
+        .map(|(name, _)| name.clone())
+        .filter(|name| name != "final_conv.0.block.0.bias")
+        .collect();
+    // The least any perturbation leaves its bound by: (tensor, difference / bound).
+    let mut weakest = (String::new(), f64::INFINITY);
+    for name in names {
+        let network = golden_network(&file);
+        let parameters = network.parameters();
+        let (_, parameter) = parameters.iter().find(|(n, _)| *n == name).unwrap();
+        tch::no_grad(|| {
+            let mut first = parameter.flatten(0, -1).get(0);
+            let moved = &first * (1.0 + 1e-6);
+            first.copy_(&moved);
+        });
+        let families = compare_with_golden(&network, &file);
         assert!(
-            error <= 1e-5,
-            "gradient of {name}: relative error {error:e}"
+            families.iter().any(|family| !family.holds()),
+            "{name}[0] × (1 + 1e-6) passed: {families:?}"
         );
-        if error > worst.1 {
-            worst = (name.clone(), error);
+        let ratio = families
+            .iter()
+            .map(|family| family.worst.1 / family.bound)
+            .fold(0.0, f64::max);
+        if ratio < weakest.1 {
+            weakest = (name, ratio);
         }
     }
     println!(
-        "golden network: {} parameters; forward relative error {forward_error:e}, worst gradient {} {:e}",
-        network.parameters().len(),
-        worst.0,
-        worst.1
+        "a millionth of one weight: at least {:.0} × the bound ({})",
+        weakest.1, weakest.0
     );
-    assert!(
-        forward_error <= 1e-5,
-        "forward relative error {forward_error:e}"
-    );
-    assert!(worst.1 <= 1e-5, "{worst:?}");
 }
+
+/// Terms of every value of the scheduler's golden file (as `python/test_diffusion_reference.py`
+/// counts them): the K = 100 factors of ᾱ, each carrying a β's error of about 16 ulps (two
+/// squared cosines, a ratio, a difference near 1), and a reverse step's few dozen operations
+/// (x̂₀'s 1/√ᾱ_k is at most √(1/0.001) ≈ 32 after the posterior coefficient).
+const SCHEDULE_TERMS: f64 = 17.0 * 100.0 + 64.0;
 
 #[test]
 fn the_schedule_and_the_reverse_steps_match_the_formulas() {
     let file = TensorFile::open(&data("scheduler_golden.safetensors")).unwrap();
     let schedule = NoiseSchedule::squaredcos_cap_v2(100);
+    // Each schedule array against its own largest value (β's is 0.999, ᾱ's and the variance's
+    // about 1): terms × ε × that scale.
     let close = |ours: &[f64], name: &str| {
-        let theirs = values(file.tensor(name).unwrap());
-        assert_eq!(ours.len(), theirs.len(), "{name}");
-        for (k, (a, b)) in ours.iter().zip(&theirs).enumerate() {
-            assert!(
-                (a - b).abs() <= 1e-12 * b.abs().max(1e-12),
-                "{name}[{k}]: {a} vs {b}"
-            );
-        }
+        let theirs = file.tensor(name).unwrap();
+        let bound = float64_bound(SCHEDULE_TERMS, family_scale([theirs]));
+        let difference = max_difference(ours, &values(theirs));
+        assert!(
+            difference <= bound,
+            "{name}: {difference:e} above {bound:e}"
+        );
     };
     close(schedule.betas(), "betas");
     close(schedule.alphas_cumprod(), "alphas_cumprod");
@@ -135,10 +218,23 @@ fn the_schedule_and_the_reverse_steps_match_the_formulas() {
     let x = file.tensor("x").unwrap();
     let epsilon = file.tensor("epsilon").unwrap();
     let noise = file.tensor("noise").unwrap();
+    // The reverse steps, one family: terms × ε × the largest of them.
+    let step_names = [
+        "ddpm.99",
+        "ddpm.50",
+        "ddpm.1",
+        "ddpm.0",
+        "ddim10.90",
+        "ddim10.0",
+    ];
+    let steps_bound = float64_bound(
+        SCHEDULE_TERMS,
+        family_scale(step_names.map(|name| file.tensor(name).unwrap())),
+    );
     for k in [99, 50, 1, 0] {
         let stepped = schedule.ddpm_step(x, epsilon, k, noise);
-        let error = relative_error(&stepped, file.tensor(&format!("ddpm.{k}")).unwrap());
-        assert!(error <= 1e-12, "DDPM step at k = {k}: {error:e}");
+        let name = format!("ddpm.{k}");
+        assert_within(&name, &stepped, file.tensor(&name).unwrap(), steps_bound);
     }
     let ddim = Sampler::Ddim { steps: 10 };
     let timesteps = ddim.timesteps(&schedule);
@@ -147,8 +243,7 @@ fn the_schedule_and_the_reverse_steps_match_the_formulas() {
     assert_eq!(timesteps.len(), 10);
     for (k, previous, name) in [(90, Some(80), "ddim10.90"), (0, None, "ddim10.0")] {
         let stepped = schedule.ddim_step(x, epsilon, k, previous);
-        let error = relative_error(&stepped, file.tensor(name).unwrap());
-        assert!(error <= 1e-12, "{name}: {error:e}");
+        assert_within(name, &stepped, file.tensor(name).unwrap(), steps_bound);
     }
     assert_eq!(Sampler::Ddpm.timesteps(&schedule).len(), 100);
     assert_eq!(Sampler::Ddpm.timesteps(&schedule)[0], (99, Some(98)));

@@ -2,6 +2,8 @@
 //! wrote. Each test binary uses only some of them.
 #![allow(dead_code)]
 
+pub mod golden;
+
 use std::path::Path;
 use std::process::{Command, Output};
 
