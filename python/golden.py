@@ -27,6 +27,11 @@ REGENERATE = os.environ.get("LEGIBLE_REGENERATE_GOLDEN") == "1"
 EPSILON = float(np.finfo(np.float64).eps)
 
 
+def float64_bound(terms: float, scale: float) -> float:
+    """The bound of a float64 kernel: terms × ε × scale."""
+    return terms * EPSILON * scale
+
+
 def network_terms(weights, positions: int) -> float:
     """Terms of one value of a network's forward and backward pass: 2 × layers × the widest
     reduction, each weight (`[out, in, ...]`) a layer, its fan-in (in × kernel) a reduction, and
@@ -57,7 +62,7 @@ def family_errors(stored: dict, tensors: dict, families: list) -> list:
         scale = max(float(np.abs(stored[n]).max()) for n in names)
         worst = max(((float(np.abs(as_array(tensors[n]) - stored[n]).max()), n) for n in names))
         errors.append({"family": family, "tensor": worst[1], "difference": worst[0],
-                       "bound": terms * EPSILON * scale})
+                       "bound": float64_bound(terms, scale)})
     return errors
 
 

@@ -21,7 +21,7 @@ import pytest
 import torch
 
 import diffusion_reference as ref
-from golden import DATA, check_or_write, family_errors, network_terms
+from golden import DATA, check_or_write, family_errors, float64_bound, network_terms
 
 # Values drawn by a seeded generator (Box–Muller's or the ziggurat's log and cosine): a few ulps.
 DRAWN_TERMS = 4
@@ -218,17 +218,22 @@ def scheduler_golden_tensors() -> dict:
 
 def test_the_reference_schedule_agrees_with_the_independent_formulas():
     betas, alphas_cumprod, _, _ = independent_schedule()
-    np.testing.assert_allclose(ref.squaredcos_cap_v2_betas(K), betas, rtol=1e-14)
+    # β = 1 − a ratio near 1: an absolute error at scale 1, not relative to a small β.
+    np.testing.assert_allclose(ref.squaredcos_cap_v2_betas(K), betas, rtol=0,
+                               atol=float64_bound(SCHEDULE_TERMS, 1.0))
     # Without the cap, ᾱ_k telescopes to ᾱ((k+1)/K)/ᾱ(0).
     s = np.arange(1, K + 1) / K
     telescoped = np.cos((s + 0.008) / 1.008 * np.pi / 2) ** 2 / np.cos(0.008 / 1.008 * np.pi / 2) ** 2
+    # A product of k ratios against one ratio: about 4k ulps relative (k < 100), per element.
     np.testing.assert_allclose(alphas_cumprod[:-1], telescoped[:-1], rtol=1e-12)
     assert betas[-1] == 0.999
     tensors = scheduler_golden_tensors()
     x, eps, noise = (torch.from_numpy(tensors[n]) for n in ("x", "epsilon", "noise"))
+    steps_scale = max(np.abs(tensors[f"ddpm.{k}"]).max() for k in (99, 50, 1, 0))
     for k in (99, 50, 1, 0):
         np.testing.assert_allclose(ref.ddpm_step(x, eps, k, betas, noise).numpy(),
-                                   tensors[f"ddpm.{k}"], rtol=1e-12, atol=1e-14)
+                                   tensors[f"ddpm.{k}"], rtol=0,
+                                   atol=float64_bound(SCHEDULE_TERMS, steps_scale))
 
 
 def test_scheduler_golden_file():

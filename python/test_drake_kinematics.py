@@ -93,6 +93,8 @@ def test_jacobian_matches_finite_differences(arm):
     q = random_q(50, seed=1)
     _, jac = arm.fk_jacobian(q)
     fd = central_difference(lambda x: arm.fk_jacobian(x)[0], q, 1e-6)
+    # h = 1e-6: ε|x|/h ≈ 2e-10 m of rounding, h²|x‴|/6 of truncation (|x| ≈ 1 m): 1e-6 is
+    # three orders above both.
     assert np.abs(jac - fd).max() <= 1e-6
 
 

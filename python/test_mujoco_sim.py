@@ -145,6 +145,8 @@ def test_fk_jacobian_matches_finite_differences():
     h = 1e-6
     fd = np.stack([(sim.fk_jacobian(q + h * e)[0] - sim.fk_jacobian(q - h * e)[0]) / (2 * h)
                    for e in np.eye(7)], axis=-1)
+    # h = 1e-6: ε|x|/h ≈ 2e-10 m of rounding, h²|x‴|/6 of truncation (|x| ≈ 1 m): 1e-6 is
+    # three orders above both.
     assert np.abs(jac - fd).max() <= 1e-6
 
 

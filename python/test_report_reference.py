@@ -28,6 +28,8 @@ CASES = [
 @pytest.mark.parametrize("a, b, t, df, p", CASES)
 def test_report_ttests_match_scipy(a, b, t, df, p):
     result = scipy.stats.ttest_ind(SCORES[a], SCORES[b], equal_var=False)
+    # scipy now against scipy when the constants were pasted: the same algorithms, another
+    # CPU's libm at most (a few ulps per call, some hundred calls): 1e-12 is thousands of ε.
     assert float(result.statistic) == pytest.approx(t, rel=1e-12, abs=0)
     assert float(result.df) == pytest.approx(df, rel=1e-12, abs=0)
     assert float(result.pvalue) == pytest.approx(p, rel=1e-12, abs=0)

@@ -30,6 +30,8 @@ CASES = {
 def test_welch_reference_matches_scipy(name):
     a, b, t, df, p = CASES[name]
     result = scipy.stats.ttest_ind(a, b, equal_var=False)
+    # scipy now against scipy when the constants were pasted: the same algorithms, another
+    # CPU's libm at most (a few ulps per call, some hundred calls): 1e-12 is thousands of ε.
     assert float(result.statistic) == pytest.approx(t, rel=1e-12, abs=0)
     assert float(result.df) == pytest.approx(df, rel=1e-12, abs=0)
     assert float(result.pvalue) == pytest.approx(p, rel=1e-12, abs=0)

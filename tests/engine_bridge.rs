@@ -24,6 +24,9 @@ fn drake_and_mujoco_agree_on_kinematics_to_1e_9() {
     let mujoco = MujocoSim::load(&scene(), &objects(), 1, 20.0, 0.0).unwrap();
     let agreement = compare_engines(&drake, &mujoco, 100, 7).unwrap();
     assert_eq!(agreement.configurations, 100);
+    // DESIGN.md's target, not a rounding bound: two engines' chains of seven transforms are
+    // some hundred operations on values ≤ 1 m (about 1e-14 m); 1e-9 leaves the room of the
+    // scene's printed digits, and a link offset that differs by more than that fails it.
     assert!(agreement.max_position_error <= 1e-9, "{agreement:?}");
     assert!(agreement.max_jacobian_error <= 1e-9, "{agreement:?}");
 }
@@ -96,6 +99,8 @@ fn signed_distance_gradients_match_finite_differences() {
             let length = normal.iter().map(|n| n * n).sum::<f64>().sqrt();
             assert!((length - 1.0).abs() < 1e-9, "pair {pair}: |n| = {length}");
         }
+        // Central differences at h = 1e-6: ε|φ|/h ≈ 2e-10 |φ| of rounding, h²|φ‴|/6 of
+        // truncation; 1e-6 (of the slope, at least 1) is three orders above both.
         let h = 1e-6;
         for pair in 0..pairs {
             // Skip pairs whose closest features may switch under the step (deep contact).

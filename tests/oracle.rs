@@ -99,6 +99,8 @@ fn every_gradient_matches_central_differences() {
             problem.evaluate(&moved).unwrap()
         };
         let (plus, minus) = (shifted(1.0), shifted(-1.0));
+        // Central differences at h = 1e-6: ε|f|/h ≈ 2e-10 |f| of rounding, h²|f‴|/6 of
+        // truncation; 1e-6 of the value (at least 1e-2) is three orders above both.
         let close = |analytic: f64, numeric: f64, what: &str| {
             let error = (analytic - numeric).abs();
             assert!(

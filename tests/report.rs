@@ -189,6 +189,10 @@ fn results(arms: &BTreeMap<String, Vec<Episode>>, seed: u64) -> Results {
     )
 }
 
+/// |actual − expected| ≤ tolerance × max(|expected|, 1). The means and deviations below are a
+/// few dozen operations on ≤ 6 values, written out here in another order (1e-12 is thousands
+/// of ε); the t-tests are statrs against scipy's constants (1e-9: two incomplete-beta
+/// algorithms, `src/stats/welch.rs`).
 fn assert_close(actual: f64, expected: f64, tolerance: f64) {
     assert!(
         (actual - expected).abs() <= tolerance * expected.abs().max(1.0),

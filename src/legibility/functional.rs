@@ -163,7 +163,9 @@ mod tests {
     const RIGHT: [f64; 3] = [0.5, -0.1, 0.0];
 
     /// Largest |analytic − central difference| over all entries, relative to the largest
-    /// analytic entry.
+    /// analytic entry. At h = 1e-6 the difference carries ε|f|/h ≈ 2e-10 |f| of rounding and
+    /// h²|f‴|/6 ≈ 2e-13 |f‴| of truncation: the tests' 1e-6 leaves three orders above both, and
+    /// a gradient term dropped or mis-signed shows at order 1.
     fn finite_difference_mismatch<const N: usize>(
         objective: impl Fn(&[[f64; N]]) -> f64,
         at: &[[f64; N]],

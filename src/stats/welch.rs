@@ -63,6 +63,10 @@ mod tests {
     const OVERLAPPING_A: [f64; 10] = [1.2, 0.8, 1.9, 1.4, 0.6, 1.1, 1.7, 0.9, 1.3, 1.5];
     const OVERLAPPING_B: [f64; 5] = [1.6, 2.1, 1.1, 2.4, 1.8];
 
+    /// 1e-9 of the value: statrs's regularized incomplete beta (Lentz's continued fraction to
+    /// ε/2, at most 140 terms, after a ln Γ prefactor) and scipy's Boost `ibeta` are two
+    /// algorithms, each good to about 1e-14; t and df are a dozen operations on ≤ 10 values.
+    /// The pooled-variance t-test, the wrong formula, is off by 5 % in t and 37–46 % in p here.
     fn assert_close(actual: f64, expected: f64) {
         assert!(
             (actual - expected).abs() <= 1e-9 * expected.abs(),
