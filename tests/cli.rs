@@ -4,14 +4,7 @@ mod common;
 
 use std::path::Path;
 
-use common::{assert_success, legible};
-
-fn scene() -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("studies/scenes/block_reach.xml")
-        .display()
-        .to_string()
-}
+use common::{assert_success, block_reach_scene, legible};
 
 #[test]
 fn doctor_loads_every_engine_with_the_environments_libpython() {
@@ -98,7 +91,12 @@ fn doctor_fails_with_the_reason_when_python_is_missing() {
 #[test]
 fn scene_check_reports_the_largest_deviation_and_passes() {
     let output = legible()
-        .args(["scene", "check", &scene(), "--json"])
+        .args([
+            "scene",
+            "check",
+            &block_reach_scene().display().to_string(),
+            "--json",
+        ])
         .output()
         .unwrap();
     let result = common::json_of(output);
@@ -122,7 +120,12 @@ fn scene_check_of_a_missing_file_names_it() {
 fn scene_show_writes_both_views_as_png_and_svg() {
     let out = tempfile::tempdir().unwrap();
     let output = legible()
-        .args(["scene", "show", &scene(), "--out"])
+        .args([
+            "scene",
+            "show",
+            &block_reach_scene().display().to_string(),
+            "--out",
+        ])
         .arg(out.path())
         .output()
         .unwrap();

@@ -9,19 +9,14 @@ use legible::scene::{compare_engines, random_configurations};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-fn scene() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/scenes/block_reach.xml")
-}
-
-/// The scene's movable objects (its two blocks).
-fn objects() -> Vec<String> {
-    legible::engine::mjcf::free_bodies(&scene()).unwrap()
-}
+mod common;
+use common::{block_reach_objects, block_reach_scene};
 
 #[test]
 fn drake_and_mujoco_agree_on_kinematics_to_1e_9() {
-    let drake = DrakeArm::load(&scene(), &objects()).unwrap();
-    let mujoco = MujocoSim::load(&scene(), &objects(), 1, 20.0, 0.0).unwrap();
+    let drake = DrakeArm::load(&block_reach_scene(), &block_reach_objects()).unwrap();
+    let mujoco =
+        MujocoSim::load(&block_reach_scene(), &block_reach_objects(), 1, 20.0, 0.0).unwrap();
     let agreement = compare_engines(&drake, &mujoco, 100, 7).unwrap();
     assert_eq!(agreement.configurations, 100);
     // DESIGN.md's target, not a rounding bound: two engines' chains of seven transforms are
@@ -60,7 +55,7 @@ fn central_difference<const D: usize>(
 
 #[test]
 fn the_drake_jacobian_is_the_derivative_of_forward_kinematics() {
-    let drake = DrakeArm::load(&scene(), &objects()).unwrap();
+    let drake = DrakeArm::load(&block_reach_scene(), &block_reach_objects()).unwrap();
     for q in configurations(&drake, 10, 3) {
         let analytic = drake.fk_jacobian(&[q]).unwrap()[0].jacobian;
         let numeric = central_difference(&q, 1e-6, |batch| {
@@ -87,7 +82,7 @@ fn the_drake_jacobian_is_the_derivative_of_forward_kinematics() {
 
 #[test]
 fn signed_distance_gradients_match_finite_differences() {
-    let drake = DrakeArm::load(&scene(), &objects()).unwrap();
+    let drake = DrakeArm::load(&block_reach_scene(), &block_reach_objects()).unwrap();
     let pairs = drake.pair_names().len();
     assert!(pairs > 0);
     assert!(drake.pair_names().iter().any(|name| name.contains("table")));
@@ -132,7 +127,7 @@ fn signed_distance_gradients_match_finite_differences() {
 
 #[test]
 fn home_is_clear_of_the_world() {
-    let drake = DrakeArm::load(&scene(), &objects()).unwrap();
+    let drake = DrakeArm::load(&block_reach_scene(), &block_reach_objects()).unwrap();
     let home = drake.home().unwrap();
     let distances = drake.signed_distances(&[home]).unwrap();
     let (pair, phi) = distances.closest(0);
@@ -145,7 +140,7 @@ fn home_is_clear_of_the_world() {
 
 #[test]
 fn a_batch_steps_every_environment_and_seeds_repeat() {
-    let sim = MujocoSim::load(&scene(), &objects(), 3, 20.0, 0.02).unwrap();
+    let sim = MujocoSim::load(&block_reach_scene(), &block_reach_objects(), 3, 20.0, 0.02).unwrap();
     let first = sim.reset(&[1, 2, 1]).unwrap();
     assert_eq!(first.objects[0], first.objects[2]);
     assert_ne!(first.objects[0], first.objects[1]);
@@ -189,7 +184,7 @@ fn bad_scenes_are_errors_not_aborts() {
         matches!(malformed, EngineError::Mjcf(MjcfError::Malformed { .. })),
         "{malformed}"
     );
-    let text = std::fs::read_to_string(scene()).unwrap();
+    let text = std::fs::read_to_string(block_reach_scene()).unwrap();
     let massless = zero_first_inertial_mass(&text);
     let error = DrakeArm::load(&write_scene("massless.xml", &massless), &[])
         .err()

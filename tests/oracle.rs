@@ -2,7 +2,7 @@
 //! plan against the predictable one with each constraint asserted, the two QP backends on a
 //! QP saved from a real iteration, and an infeasible budget.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::Arc;
 
 use legible::engine::{DrakeArm, Joints};
@@ -15,9 +15,8 @@ use legible::oracle::{OracleSettings, PlanStatus, plan_reach, pregrasp};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-fn scene() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/scenes/block_reach.xml")
-}
+mod common;
+use common::{block_reach_objects, block_reach_scene};
 
 /// The scene's blocks at rest (studies/scenes/block_reach.xml).
 const BLOCKS: [[f64; 3]; 2] = [[0.55, 0.10, 0.025], [0.55, -0.10, 0.025]];
@@ -25,11 +24,6 @@ const PREGRASP_HEIGHT_M: f64 = 0.10;
 
 fn goals(blocks: [[f64; 3]; 2]) -> Vec<[f64; 3]> {
     blocks.map(|b| pregrasp(b, PREGRASP_HEIGHT_M)).to_vec()
-}
-
-/// The scene's two blocks, the world side of the collision pairs with the table.
-fn objects() -> Vec<String> {
-    legible::engine::mjcf::free_bodies(&scene()).unwrap()
 }
 
 /// The left-block problem and its predictable trajectory.
@@ -67,7 +61,7 @@ fn left_problem(arm: &Arc<DrakeArm>, settings: &OracleSettings) -> (LegibleReach
 
 #[test]
 fn every_gradient_matches_central_differences() {
-    let arm = Arc::new(DrakeArm::load(&scene(), &objects()).unwrap());
+    let arm = Arc::new(DrakeArm::load(&block_reach_scene(), &block_reach_objects()).unwrap());
     let settings = OracleSettings {
         waypoints: 12,
         ..OracleSettings::default()
@@ -139,7 +133,7 @@ fn every_gradient_matches_central_differences() {
 
 #[test]
 fn the_optimized_plan_is_more_legible_and_keeps_every_constraint() {
-    let arm = Arc::new(DrakeArm::load(&scene(), &objects()).unwrap());
+    let arm = Arc::new(DrakeArm::load(&block_reach_scene(), &block_reach_objects()).unwrap());
     let settings = OracleSettings::default();
     let plan = plan_reach(&arm, &goals(BLOCKS), 0, &settings).unwrap();
     let outcome = &plan.outcome;
@@ -186,7 +180,7 @@ fn the_optimized_plan_is_more_legible_and_keeps_every_constraint() {
 
 #[test]
 fn a_budget_below_the_straight_path_is_infeasible() {
-    let arm = Arc::new(DrakeArm::load(&scene(), &objects()).unwrap());
+    let arm = Arc::new(DrakeArm::load(&block_reach_scene(), &block_reach_objects()).unwrap());
     let settings = OracleSettings {
         budget: 0.9,
         ..OracleSettings::default()
@@ -198,7 +192,7 @@ fn a_budget_below_the_straight_path_is_infeasible() {
 
 #[test]
 fn an_unreachable_target_is_a_status() {
-    let arm = Arc::new(DrakeArm::load(&scene(), &objects()).unwrap());
+    let arm = Arc::new(DrakeArm::load(&block_reach_scene(), &block_reach_objects()).unwrap());
     let far = [[3.0, 0.1, 0.025], [3.0, -0.1, 0.025]];
     let plan = plan_reach(&arm, &goals(far), 0, &OracleSettings::default()).unwrap();
     assert_eq!(plan.outcome.status, PlanStatus::Unreachable);
@@ -212,7 +206,7 @@ const SAVED_QP: &str = concat!(
 );
 
 fn first_qp() -> QpProblem {
-    let arm = Arc::new(DrakeArm::load(&scene(), &objects()).unwrap());
+    let arm = Arc::new(DrakeArm::load(&block_reach_scene(), &block_reach_objects()).unwrap());
     let settings = OracleSettings::default();
     let (problem, initial) = left_problem(&arm, &settings);
     let evaluation = problem.evaluate(&initial).unwrap();

@@ -13,26 +13,17 @@ mod common;
 
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Output, Stdio};
+use std::process::{Child, Command, Stdio};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
-use common::{assert_success, json_of, legible, small_sweep_study};
+use common::{assert_success, json_of, run, small_sweep_study};
 
 /// `local_cluster.sh`'s exit status when SLURM cannot be had.
 const UNAVAILABLE: i32 = 77;
 
 fn repo() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn run(args: &[&str], paths: &[&Path]) -> Output {
-    let mut command = legible();
-    command.args(args).current_dir(repo());
-    for path in paths {
-        command.arg(path);
-    }
-    command.output().unwrap()
 }
 
 /// `local_cluster.sh run -- sh -c 'echo "$SLURM_CONF"; exec cat'`: the cluster is up while

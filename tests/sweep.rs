@@ -7,16 +7,7 @@ mod common;
 use std::path::Path;
 use std::process::Output;
 
-use common::{episodes, json_of, legible, small_sweep_study};
-
-fn run(args: &[&str], paths: &[&Path]) -> Output {
-    let mut command = legible();
-    command.args(args).current_dir(env!("CARGO_MANIFEST_DIR"));
-    for path in paths {
-        command.arg(path);
-    }
-    command.output().unwrap()
-}
+use common::{episodes, json_of, legible, run, small_sweep_study};
 
 fn error(output: Output) -> String {
     assert!(!output.status.success(), "expected a failure");

@@ -4,7 +4,7 @@
 
 pub mod golden;
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 use legible::eval::Episode;
@@ -21,6 +21,26 @@ pub fn assert_success(output: &Output) {
         "{}",
         String::from_utf8_lossy(&output.stderr)
     );
+}
+
+/// `legible ARGS PATHS…` run from the repository root.
+pub fn run(args: &[&str], paths: &[&Path]) -> Output {
+    let mut command = legible();
+    command.args(args).current_dir(env!("CARGO_MANIFEST_DIR"));
+    for path in paths {
+        command.arg(path);
+    }
+    command.output().unwrap()
+}
+
+/// `studies/scenes/block_reach.xml`, by absolute path.
+pub fn block_reach_scene() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/scenes/block_reach.xml")
+}
+
+/// Block reach's movable objects (its two blocks, the scene's free bodies).
+pub fn block_reach_objects() -> Vec<String> {
+    legible::engine::mjcf::free_bodies(&block_reach_scene()).unwrap()
 }
 
 /// The JSON a successful `--json` run printed.
