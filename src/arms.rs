@@ -30,13 +30,10 @@ pub enum Source {
     Optimizer,
     /// The most legible demo per target replayed open loop; depends on the demos.
     DemoReplay,
-    /// The trained diffusion network, with the study's `[guidance]` (`guided`) or with w = 0;
-    /// depends on the training and the guidance.
-    Diffusion { guided: bool },
-    /// The trained energy model of `[ibc]`; depends on its training.
-    Ibc,
-    /// The trained Behavior Transformer of `[c_bet]`; depends on its training.
-    CBet,
+    /// A learned method's checkpoint (the method whose `arms()` name it, `crate::policy::
+    /// method_of`: the diffusion network, IBC, C-BeT); depends on its training and on how the
+    /// method samples it (the diffusion arms: the `[guidance]`).
+    Learned,
 }
 
 /// One arm of the study.
@@ -55,10 +52,7 @@ impl Arm {
     /// Whether it is learned from the demonstrations (what `learned_vs_optimized` compares
     /// with the oracle): not the optimizer, the replay or the dataset itself.
     pub fn is_learned(&self) -> bool {
-        matches!(
-            self.source,
-            Source::Diffusion { .. } | Source::Ibc | Source::CBet
-        )
+        self.source == Source::Learned
     }
 
     /// Whether the study runs it over its episodes.
@@ -73,25 +67,25 @@ pub const ARMS: [Arm; 7] = [
     Arm {
         name: IBC,
         colour: (140, 86, 75),
-        source: Source::Ibc,
+        source: Source::Learned,
         stage: Some("rollouts-ibc"),
     },
     Arm {
         name: C_BET,
         colour: (227, 119, 194),
-        source: Source::CBet,
+        source: Source::Learned,
         stage: Some("rollouts-c-bet"),
     },
     Arm {
         name: DIFFUSION_POLICY,
         colour: (255, 127, 14),
-        source: Source::Diffusion { guided: false },
+        source: Source::Learned,
         stage: Some("rollouts-diffusion-policy"),
     },
     Arm {
         name: LEGIBILITY_DIFFUSER,
         colour: (44, 160, 44),
-        source: Source::Diffusion { guided: true },
+        source: Source::Learned,
         stage: Some("rollouts-legibility-diffuser"),
     },
     Arm {

@@ -1,8 +1,8 @@
 //! # legible
 //!
 //! A planning-versus-learning study of *legible* robot motion: motion that lets an observer
-//! tell the robot's goal early (Dragan & Srinivasa 2013). Three arms act in the same MuJoCo
-//! scenes and are scored by the same code:
+//! tell the robot's goal early (Dragan & Srinivasa 2013). Its arms (`arms::ARMS`) act in the
+//! same MuJoCo scenes and are scored by the same code; the three it is built around:
 //!
 //! - an **oracle** that maximizes Dragan's legibility functional
 //!   `legibility[ξ] = Σ_t P(G* | ξ_{0→t}) f(t) / Σ_t f(t)` over a joint trajectory ξ, subject to a
@@ -21,9 +21,12 @@
 //!   arms, as data), [`progress`] (bars on a terminal, plain lines in a log);
 //! - [`scene`] (both engines on one scene) and the dataset format ([`engine::dataset`]);
 //! - the machinery every task shares: [`demos`] (what scripted demonstrators are made of),
-//!   [`oracle`] (the optimizer), [`diffusion`] (the network, its training and guided sampling),
-//!   [`policy`] (the arms behind one `Policy` trait, the learned methods behind one
-//!   `LearnedMethod` trait), [`eval`] (any policy in any scene; the rollout line);
+//!   [`oracle`] (the optimizer), [`learning`] (what every learned method shares: parameters,
+//!   AdamW, normalizer, seeded streams, windows, checkpoints, the one resume path),
+//!   [`diffusion`] (the network, its training and guided sampling), [`baselines`] (IBC and
+//!   C-BeT), [`policy`] (the arms behind one `Policy` trait, the learned methods behind one
+//!   `LearnedMethod` trait and their `METHODS` registry), [`eval`] (any policy in any scene; the
+//!   rollout line);
 //! - [`tasks`]: each task on the machinery, with its objects, targets, goals, success rule,
 //!   scores, demonstrator and oracle problem (block reach in `tasks::block_reach`);
 //! - [`study`] (the stages in order, keyed), [`sweep`] (the ablation grid), [`report`]
@@ -40,6 +43,7 @@ pub mod diffusion;
 pub mod engine;
 pub mod eval;
 pub mod files;
+pub mod learning;
 pub mod legibility;
 pub mod oracle;
 pub mod plot;

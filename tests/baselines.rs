@@ -9,9 +9,9 @@ use std::path::{Path, PathBuf};
 use indicatif::ProgressBar;
 use legible::baselines::kmeans;
 use legible::baselines::{Baseline, BehaviorTransformer, EnergyMlp, Trained};
-use legible::diffusion::parameters::Parameters;
-use legible::diffusion::{TensorFile, TrainOptions, TrainingReport};
 use legible::engine::dataset::{self, Dataset, Demonstration};
+use legible::learning::parameters::Parameters;
+use legible::learning::{TensorFile, TrainOptions, TrainingReport};
 use legible::policy::{Goals, TrainedMethod};
 use legible::settings::Study;
 use rand::{Rng, SeedableRng};
@@ -56,7 +56,7 @@ fn ibc_energy_and_info_nce_match_pytorch_with_every_gradient() {
     parameters.load(&file, "param.").unwrap();
     let tensor = |name: &str| file.tensor(name).unwrap().shallow_clone();
     let condition =
-        legible::diffusion::data::global_condition(&tensor("obs"), Some(&tensor("goal")));
+        legible::learning::data::global_condition(&tensor("obs"), Some(&tensor("goal")));
     let positive = tensor("positive").squeeze_dim(1);
     let negatives = tensor("negatives").squeeze_dim(2);
     let samples = Tensor::cat(&[positive.unsqueeze(1), negatives.shallow_clone()], 1);
@@ -247,8 +247,8 @@ where
 {
     let trained = Trained::<M>::load(checkpoint, Device::Cpu).unwrap();
     let demo = &demos.demos[0];
-    let observations = legible::diffusion::data::observations(demo);
-    let goal = legible::diffusion::data::goal(demo);
+    let observations = legible::learning::data::observations(demo);
+    let goal = legible::learning::data::goal(demo);
     let study = Study::default();
     let arm = legible::arms::arm(arm).unwrap();
     let rngs = (0..200).map(ChaCha8Rng::seed_from_u64).collect();
@@ -353,8 +353,8 @@ fn sampling_is_reproducible_from_the_seeds_and_independent_of_batch_mates() {
                 )
             };
             let demo = &demos.demos[0];
-            let observations = legible::diffusion::data::observations(demo);
-            let goal = legible::diffusion::data::goal(demo);
+            let observations = legible::learning::data::observations(demo);
+            let goal = legible::learning::data::goal(demo);
             let rngs = seeds
                 .iter()
                 .map(|&s| ChaCha8Rng::seed_from_u64(s))

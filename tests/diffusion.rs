@@ -9,10 +9,11 @@ use std::path::{Path, PathBuf};
 use indicatif::ProgressBar;
 use legible::diffusion::schedule::{NoiseSchedule, Sampler};
 use legible::diffusion::{
-    Conditioning, DiffusionError, Guidance, Network, Noise, NoisePredictor, TensorFile,
-    TrainOptions, TrainedModel, UnetConfig, guided_noise, sample_chunk, train,
+    Conditioning, Guidance, Network, Noise, NoisePredictor, TrainedModel, UnetConfig, guided_noise,
+    sample_chunk, train,
 };
 use legible::engine::dataset::{self, Dataset, Demonstration};
+use legible::learning::{LearningError, TensorFile, TrainOptions};
 use legible::settings::Study;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -457,7 +458,7 @@ fn run(
     dataset: &Path,
     out: &Path,
     options: TrainOptions,
-) -> Result<legible::diffusion::TrainingReport, DiffusionError> {
+) -> Result<legible::learning::TrainingReport, LearningError> {
     let demos = dataset::read(dataset, &study.dataset.with_masks_of(&[]))?;
     train(study, &demos, dataset, out, options, &ProgressBar::hidden())
 }
@@ -515,8 +516,8 @@ fn a_tiny_run_overfits_four_demos() {
         (16, 2, 4)
     );
     let demo = reach(0, 30);
-    let observation = legible::diffusion::data::observations(&demo);
-    let goal = legible::diffusion::data::goal(&demo);
+    let observation = legible::learning::data::observations(&demo);
+    let goal = legible::learning::data::goal(&demo);
     let window: Vec<f64> = [observation[0].clone(), observation[0].clone()].concat();
     let mut rng = ChaCha8Rng::seed_from_u64(0);
     let chunk = model
@@ -922,7 +923,10 @@ fn legible_train_killed_and_resumed_equals_the_uninterrupted_run() {
     }
     child.kill().unwrap(); // SIGKILL
     child.wait().unwrap();
-    let step = TensorFile::open(&checkpoint).unwrap().meta().unwrap().step;
+    let file = TensorFile::open(&checkpoint).unwrap();
+    let step = legible::diffusion::checkpoint::read_meta(&file)
+        .unwrap()
+        .step;
     assert!(step < 150, "the run finished before it was killed");
 
     let output = legible(&killed, true).output().unwrap();
@@ -958,7 +962,7 @@ fn the_training_race_trains_what_train_trains() {
     )
     .unwrap();
     let file =
-        legible::diffusion::TensorFile::open(&folder.join("run").join("checkpoint.safetensors"))
+        legible::learning::TensorFile::open(&folder.join("run").join("checkpoint.safetensors"))
             .unwrap();
     let history = file.values("history.validation", &[4, 2]).unwrap();
 

@@ -5,7 +5,7 @@ Each demo's goal is rebuilt from its own start as the sampler builds an episode'
 effector at the lift pose above the lifted block, the gripper at the demos' mean final opening,
 that block raised by the lift height, the others where they started. Printed per dimension as a
 Markdown table, in the goal normalizer's units (min-max to [-1, 1]; a dimension whose range is
-below 1e-4 is shifted only, as `diffusion::normalizer` does) and in millimetres.
+below 1e-4 is shifted only, as `learning::normalizer` does) and in millimetres.
 
     python goal_gap.py RUN/dataset.hdf5 [--lift 0.10]
 """

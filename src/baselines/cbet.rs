@@ -17,12 +17,12 @@ use tch::{Kind, Tensor, nn};
 use super::gpt::{Gpt, GptShape};
 use super::kmeans;
 use super::train::Optimization;
-use crate::diffusion::DiffusionError;
-use crate::diffusion::checkpoint::TensorFile;
-use crate::diffusion::data::{WindowShape, Windows};
-use crate::diffusion::parameters::for_file;
-use crate::diffusion::random::{self, multinomial};
 use crate::engine::ACTION_DIM;
+use crate::learning::LearningError;
+use crate::learning::checkpoint::TensorFile;
+use crate::learning::data::{WindowShape, Windows};
+use crate::learning::parameters::for_file;
+use crate::learning::random::{self, multinomial};
 use crate::settings::{CBetSettings, Study};
 
 /// The network and its bins.
@@ -175,11 +175,24 @@ impl super::train::Baseline for BehaviorTransformer {
     const NAME: &'static str = crate::arms::C_BET;
     const CHECKPOINT: &'static str = "checkpoint-c-bet.safetensors";
     const SECTION: &'static str = "c_bet";
+    const STAGE: &'static str = "train-c-bet";
     const ACTING_KEYS: &'static [&'static str] = &[];
     type Settings = CBetSettings;
 
     fn settings(study: &Study) -> &CBetSettings {
         &study.c_bet
+    }
+
+    fn settings_mut(study: &mut Study) -> &mut CBetSettings {
+        &mut study.c_bet
+    }
+
+    fn quick(c_bet: &mut CBetSettings) {
+        c_bet.layers = 1;
+        c_bet.width = 16;
+        c_bet.batch_size = 16;
+        c_bet.steps = 20;
+        c_bet.checkpoint_every = 10;
     }
 
     fn optimization(settings: &CBetSettings) -> Optimization {
@@ -212,7 +225,7 @@ impl super::train::Baseline for BehaviorTransformer {
         windows: &Windows,
         path: &nn::Path,
         rng: &mut ChaCha8Rng,
-    ) -> Result<Self, DiffusionError> {
+    ) -> Result<Self, LearningError> {
         let actions = windows
             .actions
             .select(1, settings.window as i64 - 1)
@@ -221,7 +234,7 @@ impl super::train::Baseline for BehaviorTransformer {
         let values: Vec<f64> = Vec::try_from(actions.flatten(0, -1)).expect("doubles");
         let points: Vec<Vec<f64>> = values.chunks(ACTION_DIM).map(<[f64]>::to_vec).collect();
         if points.len() < settings.bins {
-            return Err(DiffusionError::Input(format!(
+            return Err(LearningError::Input(format!(
                 "c_bet.bins = {}: more bins than the dataset's {} actions",
                 settings.bins,
                 points.len()
@@ -247,7 +260,7 @@ impl super::train::Baseline for BehaviorTransformer {
         observation_dim: usize,
         file: &TensorFile,
         path: &nn::Path,
-    ) -> Result<Self, DiffusionError> {
+    ) -> Result<Self, LearningError> {
         let shape = [settings.bins as i64, ACTION_DIM as i64];
         let centres = Tensor::from_slice(&file.values(CENTRES, &shape)?)
             .reshape(shape)

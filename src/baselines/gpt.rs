@@ -7,13 +7,13 @@
 //! Weights start as minGPT's `_init_weights`: linear weights N(0, 0.02²), biases zero,
 //! LayerNorms one and zero, the position embedding zero; drawn from the generator passed in.
 //! Dropout's masks come from the generator passed to `forward` while training (none:
-//! evaluation), `crate::diffusion::random::dropout`.
+//! evaluation), `crate::learning::random::dropout`.
 
 use rand_chacha::ChaCha8Rng;
 use tch::{Kind, Tensor, nn};
 
-use crate::diffusion::layers::Linear;
-use crate::diffusion::random::dropout;
+use crate::learning::layers::Linear;
+use crate::learning::random::dropout;
 
 /// minGPT's initial weight std.
 const INIT_STD: f64 = 0.02;

@@ -1,6 +1,6 @@
 //! Implicit BC (Florence et al. 2021) as diffusion_policy's `IbcDfoLowdimPolicy`, goal-conditioned
 //! as the authors' `ibc_dfo_lowdim_goal_policy.py`: an energy MLP over the condition
-//! `[s_1..s_τs, g × τ_s]` (the diffusion network's layout, `diffusion::data::global_condition`)
+//! `[s_1..s_τs, g × τ_s]` (the diffusion network's layout, `learning::data::global_condition`)
 //! and one action, trained with InfoNCE against uniform negatives, sampled by derivative-free
 //! optimization. Everything is in the normalized ranges ([−1, 1] per dimension).
 //!
@@ -16,12 +16,12 @@ use rand_chacha::ChaCha8Rng;
 use tch::{Kind, Tensor, nn};
 
 use super::train::Optimization;
-use crate::diffusion::DiffusionError;
-use crate::diffusion::checkpoint::TensorFile;
-use crate::diffusion::data::{WindowShape, Windows, global_condition, global_condition_dim};
-use crate::diffusion::layers::Linear;
-use crate::diffusion::random::{self, gaussian, multinomial};
 use crate::engine::ACTION_DIM;
+use crate::learning::LearningError;
+use crate::learning::checkpoint::TensorFile;
+use crate::learning::data::{WindowShape, Windows, global_condition, global_condition_dim};
+use crate::learning::layers::Linear;
+use crate::learning::random::{self, gaussian, multinomial};
 use crate::settings::{IbcSettings, Selection, Study};
 
 /// Std of the noise added to the positive action (upstream's).
@@ -183,12 +183,27 @@ impl super::train::Baseline for EnergyMlp {
     const NAME: &'static str = crate::arms::IBC;
     const CHECKPOINT: &'static str = "checkpoint-ibc.safetensors";
     const SECTION: &'static str = "ibc";
+    const STAGE: &'static str = "train-ibc";
     const ACTING_KEYS: &'static [&'static str] =
         &["samples", "iterations", "resample_std", "selection"];
     type Settings = IbcSettings;
 
     fn settings(study: &Study) -> &IbcSettings {
         &study.ibc
+    }
+
+    fn settings_mut(study: &mut Study) -> &mut IbcSettings {
+        &mut study.ibc
+    }
+
+    fn quick(ibc: &mut IbcSettings) {
+        ibc.width = 32;
+        ibc.negatives = 16;
+        ibc.batch_size = 16;
+        ibc.steps = 20;
+        ibc.warmup_steps = 2;
+        ibc.samples = 32;
+        ibc.checkpoint_every = 10;
     }
 
     fn optimization(settings: &IbcSettings) -> Optimization {
@@ -219,7 +234,7 @@ impl super::train::Baseline for EnergyMlp {
         _windows: &Windows,
         path: &nn::Path,
         rng: &mut ChaCha8Rng,
-    ) -> Result<Self, DiffusionError> {
+    ) -> Result<Self, LearningError> {
         Ok(Self::of(settings, observation_dim, path, rng))
     }
 
@@ -228,7 +243,7 @@ impl super::train::Baseline for EnergyMlp {
         observation_dim: usize,
         _file: &TensorFile,
         path: &nn::Path,
-    ) -> Result<Self, DiffusionError> {
+    ) -> Result<Self, LearningError> {
         let mut rng = random::generator(settings.seed, random::Stream::Weights);
         Ok(Self::of(settings, observation_dim, path, &mut rng))
     }

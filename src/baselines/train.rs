@@ -20,7 +20,6 @@
 
 use std::fmt::Debug;
 use std::path::Path;
-use std::time::Instant;
 
 use indicatif::ProgressBar;
 use rand::Rng;
@@ -29,15 +28,16 @@ use serde::Serialize;
 use serde::de::DeserializeOwned;
 use tch::{Device, Kind, Tensor, nn};
 
-use crate::diffusion::checkpoint::{self, DatasetRecord, TensorFile, normalizer_tensors};
-use crate::diffusion::data::{WindowShape, Windows, fit_normalizer, observation_dim};
-use crate::diffusion::normalizer::Normalizer;
-use crate::diffusion::optim::{AdamW, clip_grad_norm, cosine_with_warmup};
-use crate::diffusion::parameters::{Parameters, for_file};
-use crate::diffusion::random::{self, Stream};
-use crate::diffusion::train::first_and_final_loss;
-use crate::diffusion::{DiffusionError, TrainOptions, TrainingReport};
 use crate::engine::{ACTION_DIM, Dataset, Demonstration};
+use crate::learning::checkpoint::{self, DatasetRecord, TensorFile, normalizer_tensors};
+use crate::learning::data::{WindowShape, Windows, fit_normalizer, observation_dim};
+use crate::learning::optim::{AdamW, clip_grad_norm, cosine_with_warmup};
+use crate::learning::parameters::Parameters;
+use crate::learning::random::{self, Stream};
+use crate::learning::resume::{
+    Progress, Schedule, existing_checkpoint, file_sha256, first_and_final_loss, run_steps,
+};
+use crate::learning::{LearningError, Normalizer, TrainOptions, TrainingReport};
 use crate::settings::Study;
 
 /// Version of the checkpoint layout above.
@@ -67,11 +67,17 @@ pub trait Baseline: Sized {
     const CHECKPOINT: &'static str;
     /// Its study section's name (`ibc`, `c_bet`).
     const SECTION: &'static str;
+    /// The study stage that trains it (`train-<NAME>`).
+    const STAGE: &'static str;
     /// The keys of its section that change how it acts, not what it learns: a rollout takes
     /// them from the study, a resumed training does not compare them.
     const ACTING_KEYS: &'static [&'static str];
     type Settings: Clone + PartialEq + Debug + Serialize + DeserializeOwned;
     fn settings(study: &Study) -> &Self::Settings;
+    fn settings_mut(study: &mut Study) -> &mut Self::Settings;
+    /// Its part of the `--quick` smoke profile (`crate::study::quick_profile`): a tiny model
+    /// trained for a few steps.
+    fn quick(settings: &mut Self::Settings);
     fn optimization(settings: &Self::Settings) -> Optimization;
     /// The training windows: τ_s (or W) observations and the actions at the same steps.
     fn window_shape(settings: &Self::Settings) -> WindowShape;
@@ -83,14 +89,14 @@ pub trait Baseline: Sized {
         windows: &Windows,
         path: &nn::Path,
         rng: &mut ChaCha8Rng,
-    ) -> Result<Self, DiffusionError>;
+    ) -> Result<Self, LearningError>;
     /// The model `file` holds, built on `path` (its weights are loaded afterwards).
     fn restored(
         settings: &Self::Settings,
         observation_dim: usize,
         file: &TensorFile,
         path: &nn::Path,
-    ) -> Result<Self, DiffusionError>;
+    ) -> Result<Self, LearningError>;
     /// Its tensors that are not parameters, as the checkpoint names them.
     fn extra_tensors(&self) -> Vec<(String, Tensor)>;
     /// Whether AdamW decays the parameter `name`.
@@ -143,7 +149,7 @@ impl<M: Baseline> Model<M> {
         observation_dim: usize,
         windows: &Windows,
         device: Device,
-    ) -> Result<Self, DiffusionError> {
+    ) -> Result<Self, LearningError> {
         let store = Parameters::store(device, Kind::Float);
         let mut rng = random::generator(M::optimization(settings).seed, Stream::Weights);
         let model = M::fresh(settings, observation_dim, windows, &store.root(), &mut rng)?;
@@ -158,7 +164,7 @@ impl<M: Baseline> Model<M> {
         observation_dim: usize,
         file: &TensorFile,
         device: Device,
-    ) -> Result<Self, DiffusionError> {
+    ) -> Result<Self, LearningError> {
         let store = Parameters::store(device, Kind::Float);
         let model = M::restored(settings, observation_dim, file, &store.root())?;
         let parameters = Parameters::of(store);
@@ -178,7 +184,7 @@ pub struct Trained<M: Baseline> {
 
 impl<M: Baseline> Trained<M> {
     /// The model, normalizer and settings of `path`, on `device`, frozen.
-    pub fn load(path: &Path, device: Device) -> Result<Self, DiffusionError> {
+    pub fn load(path: &Path, device: Device) -> Result<Self, LearningError> {
         let file = TensorFile::open(path)?;
         let meta = read_meta(&file, M::NAME)?;
         let settings: M::Settings = serde_json::from_value(meta.settings.clone())
@@ -199,7 +205,7 @@ impl<M: Baseline> Trained<M> {
     }
 }
 
-fn read_meta(file: &TensorFile, method: &str) -> Result<BaselineMeta, DiffusionError> {
+fn read_meta(file: &TensorFile, method: &str) -> Result<BaselineMeta, LearningError> {
     let bytes = file.bytes("meta.json")?;
     let meta: BaselineMeta = serde_json::from_slice(&bytes).map_err(|error| {
         file.error(format!(
@@ -221,10 +227,7 @@ fn read_meta(file: &TensorFile, method: &str) -> Result<BaselineMeta, DiffusionE
 /// Everything that changes from step to step.
 struct State<M> {
     model: Model<M>,
-    optimizer: AdamW,
-    rng: ChaCha8Rng,
-    step: usize,
-    losses: Vec<f32>,
+    progress: Progress,
 }
 
 /// Trains baseline `M` of `study` on `dataset` (read from `dataset_path`) into
@@ -237,15 +240,15 @@ pub fn train<M: Baseline>(
     out: &Path,
     options: TrainOptions,
     progress: &ProgressBar,
-) -> Result<TrainingReport, DiffusionError> {
+) -> Result<TrainingReport, LearningError> {
     let settings = M::settings(study);
     let optimization = M::optimization(settings);
-    let device = crate::diffusion::device(&study.training.device)?;
-    let sha256 = crate::diffusion::train::file_sha256(dataset_path)?;
+    let device = crate::learning::device(&study.training.device)?;
+    let sha256 = file_sha256(dataset_path)?;
     let path = out.join(M::CHECKPOINT);
     let dim = dataset.demos.first().map_or(0, observation_dim);
     let demos: Vec<&Demonstration> = dataset.demos.iter().collect();
-    let no_demos = || DiffusionError::Dataset {
+    let no_demos = || LearningError::Dataset {
         path: dataset_path.to_path_buf(),
         message: "holds no demonstrations".into(),
     };
@@ -258,80 +261,45 @@ pub fn train<M: Baseline>(
             device,
         )
     };
-    let (state, normalizer, windows, record, resumed_from) = if path.exists() {
-        if !options.resume {
-            return Err(DiffusionError::Input(format!(
-                "{} exists: pass --resume to continue that run, or choose another --out",
-                path.display()
-            )));
-        }
-        let file = TensorFile::open(&path)?;
-        let meta = read_meta(&file, M::NAME)?;
-        check_same_run::<M>(&file, &meta, settings, &sha256, dataset_path)?;
-        let normalizer = file.normalizer(dim, ACTION_DIM)?;
-        let windows = windows_of(&normalizer);
-        let model = Model::<M>::restored(settings, dim, &file, device)?;
-        let mut optimizer = optimizer_of(&model.parameters, &optimization);
-        let moments = |kind: &str| -> Result<Vec<Tensor>, DiffusionError> {
-            model
-                .parameters
-                .named()
-                .iter()
-                .map(|(name, parameter)| {
-                    let values =
-                        file.values(&format!("optimizer.{kind}.{name}"), &parameter.size())?;
-                    Ok(Tensor::from_slice(&values)
-                        .reshape(parameter.size())
-                        .to_kind(parameter.kind())
-                        .to_device(device))
-                })
-                .collect()
+    let (state, normalizer, windows, record, resumed_from) =
+        match existing_checkpoint(&path, options)? {
+            Some(file) => {
+                let meta = read_meta(&file, M::NAME)?;
+                check_same_run::<M>(&file, &meta, settings, &sha256, dataset_path)?;
+                let normalizer = file.normalizer(dim, ACTION_DIM)?;
+                let windows = windows_of(&normalizer);
+                let model = Model::<M>::restored(settings, dim, &file, device)?;
+                let optimizer = optimizer_of(&model.parameters, &optimization);
+                let named = model.parameters.named();
+                let progress = Progress::restore(&file, named, optimizer, meta.step)?;
+                let state = State { model, progress };
+                (state, normalizer, windows, meta.dataset, Some(meta.step))
+            }
+            None => {
+                let normalizer = fit_normalizer(&demos).ok_or_else(no_demos)?;
+                let windows = windows_of(&normalizer);
+                if windows.is_empty() {
+                    return Err(LearningError::Dataset {
+                        path: dataset_path.to_path_buf(),
+                        message: "no training window: every demo is too short".into(),
+                    });
+                }
+                let model = Model::<M>::fresh(settings, dim, &windows, device)?;
+                let optimizer = optimizer_of(&model.parameters, &optimization);
+                let rng = random::generator(optimization.seed, Stream::Batches);
+                let state = State {
+                    model,
+                    progress: Progress::fresh(optimizer, rng),
+                };
+                let record = DatasetRecord {
+                    path: dataset_path.to_path_buf(),
+                    sha256,
+                    training_demos: (0..dataset.demos.len()).collect(),
+                    validation_demos: Vec::new(),
+                };
+                (state, normalizer, windows, record, None)
+            }
         };
-        optimizer.exp_avg = moments("exp_avg")?;
-        optimizer.exp_avg_sq = moments("exp_avg_sq")?;
-        optimizer.steps = meta.step as i64;
-        let rng = random::from_state_bytes(&file.bytes("state.rng")?).ok_or_else(|| {
-            file.error("tensor `state.rng` is not a ChaCha8 state (56 bytes)".into())
-        })?;
-        let losses = file
-            .values("history.loss", &[meta.step as i64])?
-            .into_iter()
-            .map(|v| v as f32)
-            .collect();
-        let state = State {
-            model,
-            optimizer,
-            rng,
-            step: meta.step,
-            losses,
-        };
-        (state, normalizer, windows, meta.dataset, Some(meta.step))
-    } else {
-        let normalizer = fit_normalizer(&demos).ok_or_else(no_demos)?;
-        let windows = windows_of(&normalizer);
-        if windows.is_empty() {
-            return Err(DiffusionError::Dataset {
-                path: dataset_path.to_path_buf(),
-                message: "no training window: every demo is too short".into(),
-            });
-        }
-        let model = Model::<M>::fresh(settings, dim, &windows, device)?;
-        let optimizer = optimizer_of(&model.parameters, &optimization);
-        let state = State {
-            model,
-            optimizer,
-            rng: random::generator(optimization.seed, Stream::Batches),
-            step: 0,
-            losses: Vec::new(),
-        };
-        let record = DatasetRecord {
-            path: dataset_path.to_path_buf(),
-            sha256,
-            training_demos: (0..dataset.demos.len()).collect(),
-            validation_demos: Vec::new(),
-        };
-        (state, normalizer, windows, record, None)
-    };
     let mut state = state;
     let decayed: Vec<bool> = state
         .model
@@ -341,7 +309,7 @@ pub fn train<M: Baseline>(
         .map(|(name, _)| M::decayed(name))
         .collect();
     let tensors = state.model.parameters.tensors();
-    let save = |state: &State<M>| -> Result<(), DiffusionError> {
+    let save = |state: &State<M>| -> Result<(), LearningError> {
         let meta = BaselineMeta {
             format: FORMAT,
             legible_version: env!("CARGO_PKG_VERSION").into(),
@@ -349,57 +317,56 @@ pub fn train<M: Baseline>(
             settings: serde_json::to_value(settings).expect("settings serialize"),
             observation_dim: dim,
             action_dim: ACTION_DIM,
-            step: state.step,
+            step: state.progress.step,
             dataset: record.clone(),
         };
         checkpoint::write(&path, &state_tensors(state, &meta, &normalizer))
     };
-    let stop = options
-        .stop_after
-        .map_or(optimization.steps, |stop| stop.min(optimization.steps));
-    progress.set_length(optimization.steps as u64);
-    progress.set_position(state.step as u64);
-    let started = Instant::now();
-    let first_step = state.step;
-    while state.step < stop {
+    let schedule = Schedule::of(
+        optimization.steps,
+        optimization.checkpoint_every,
+        options,
+        resumed_from.is_some(),
+    );
+    let advance = |state: &mut State<M>| {
+        let progress = &mut state.progress;
         let indices: Vec<i64> = (0..optimization.batch_size)
-            .map(|_| state.rng.random_range(0..windows.len()) as i64)
+            .map(|_| progress.rng.random_range(0..windows.len()) as i64)
             .collect();
         let index = Tensor::from_slice(&indices).to_device(device);
         let loss = state
             .model
             .model
-            .loss(settings, &windows, &index, &mut state.rng);
+            .loss(settings, &windows, &index, &mut progress.rng);
         loss.backward();
         if let Some(max) = optimization.grad_clip {
             clip_grad_norm(&tensors, max);
         }
         let lr = optimization.learning_rate
             * optimization.cosine_warmup.map_or(1.0, |warmup| {
-                cosine_with_warmup(state.step, warmup, optimization.steps)
+                cosine_with_warmup(progress.step, warmup, optimization.steps)
             });
-        state.optimizer.step_decaying(&tensors, lr, Some(&decayed));
+        progress
+            .optimizer
+            .step_decaying(&tensors, lr, Some(&decayed));
         state.model.parameters.zero_grad();
-        state.losses.push(loss.double_value(&[]) as f32);
-        state.step += 1;
-        if state.step % optimization.checkpoint_every == 0 || state.step == stop {
-            save(&state)?;
-        }
-        progress.set_position(state.step as u64);
-        progress.set_message(format!(
-            "loss {:.4} · {:.2} steps/s",
-            state.losses.last().copied().unwrap_or(f32::NAN),
-            (state.step - first_step) as f64 / started.elapsed().as_secs_f64().max(1e-9),
-        ));
-    }
-    if state.step == first_step && resumed_from.is_none() {
-        save(&state)?;
-    }
-    let seconds = started.elapsed().as_secs_f64();
-    let (first_loss, final_loss) = first_and_final_loss(&state.losses);
+        progress.losses.push(loss.double_value(&[]) as f32);
+        progress.step += 1;
+    };
+    let (first_step, seconds) = run_steps(
+        &mut state,
+        |state| &state.progress,
+        advance,
+        save,
+        schedule,
+        progress,
+        |state, rate| format!("loss {:.4} · {rate:.2} steps/s", state.progress.last_loss()),
+    )?;
+    let step = state.progress.step;
+    let (first_loss, final_loss) = first_and_final_loss(&state.progress.losses);
     Ok(TrainingReport {
         checkpoint: path,
-        step: state.step,
+        step,
         steps: optimization.steps,
         resumed_from,
         parameters: state.model.parameters.count(),
@@ -411,7 +378,7 @@ pub fn train<M: Baseline>(
         final_loss,
         validation_loss: None,
         seconds,
-        steps_per_second: (state.step - first_step) as f64 / seconds.max(1e-9),
+        steps_per_second: (step - first_step) as f64 / seconds.max(1e-9),
         device: format!("{device:?}"),
     })
 }
@@ -449,7 +416,7 @@ fn check_same_run<M: Baseline>(
     settings: &M::Settings,
     sha256: &str,
     dataset_path: &Path,
-) -> Result<(), DiffusionError> {
+) -> Result<(), LearningError> {
     let ours = serde_json::to_value(settings).expect("settings serialize");
     let differences: Vec<String> =
         crate::settings::differing_keys(&meta.settings, &ours, &skipped::<M>())
@@ -470,20 +437,9 @@ fn state_tensors<M: Baseline>(
     let mut tensors = vec![("meta.json".to_string(), Tensor::from_slice(&meta_json))];
     let parameters = &state.model.parameters;
     tensors.extend(parameters.named_for_file("model."));
-    for (kind, moments) in [
-        ("exp_avg", &state.optimizer.exp_avg),
-        ("exp_avg_sq", &state.optimizer.exp_avg_sq),
-    ] {
-        for ((name, _), moment) in parameters.named().iter().zip(moments) {
-            tensors.push((format!("optimizer.{kind}.{name}"), for_file(moment)));
-        }
-    }
+    tensors.extend(state.progress.optimizer_tensors(parameters.named()));
     tensors.extend(normalizer_tensors(normalizer));
     tensors.extend(state.model.model.extra_tensors());
-    tensors.push((
-        "state.rng".into(),
-        Tensor::from_slice(&random::state_bytes(&state.rng)),
-    ));
-    tensors.push(("history.loss".into(), Tensor::from_slice(&state.losses)));
+    tensors.extend(state.progress.state_tensors());
     tensors
 }

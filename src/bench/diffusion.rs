@@ -24,15 +24,15 @@ use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 use tch::{Device, Kind, Reduction, Tensor};
 
-use crate::diffusion::data::global_condition;
-use crate::diffusion::optim::AdamW;
-use crate::diffusion::random::gaussian;
 use crate::diffusion::train::network_config;
 use crate::diffusion::{
-    Conditioning, DiffusionError, Guidance, Network, Noise, NoiseSchedule, Sampler, UnetConfig,
-    sample_chunk,
+    Conditioning, Guidance, Network, Noise, NoiseSchedule, Sampler, UnetConfig, sample_chunk,
 };
 use crate::engine::interpreter::{import, with_python};
+use crate::learning::LearningError;
+use crate::learning::data::global_condition;
+use crate::learning::optim::AdamW;
+use crate::learning::random::gaussian;
 use crate::settings::TrainingSettings;
 
 /// Medians of the two comparisons.
@@ -116,7 +116,7 @@ pub fn bench_diffusion(
     batch: usize,
     environments: usize,
     repeats: usize,
-) -> Result<DiffusionBench, DiffusionError> {
+) -> Result<DiffusionBench, LearningError> {
     let config = network_config(settings, observation_dim);
     let mut rng = ChaCha8Rng::seed_from_u64(0);
     let network = Network::new(&config, Device::Cpu, Kind::Float, &mut rng);
@@ -164,7 +164,7 @@ pub fn bench_diffusion(
     };
     let mut network = network;
     network.freeze();
-    let chunk = |alpha: f64| -> Result<ChunkBench, DiffusionError> {
+    let chunk = |alpha: f64| -> Result<ChunkBench, LearningError> {
         let guidance = Guidance { weight: 1.0, alpha };
         let pytorch = pytorch_chunk(&config, settings, observation_dim, environments, guidance)?;
         let [batched, separate, pytorch] = in_turn(
@@ -288,7 +288,7 @@ fn pytorch_training_step(
     batch: usize,
     horizon: usize,
     bf16: bool,
-) -> Result<Py<PyAny>, DiffusionError> {
+) -> Result<Py<PyAny>, LearningError> {
     Ok(with_python("bench_diffusion.TrainingStep", |py| {
         Ok(import(py, "bench_diffusion")?
             .getattr("TrainingStep")?
@@ -320,7 +320,7 @@ fn pytorch_chunk(
     observation_dim: usize,
     environments: usize,
     guidance: Guidance,
-) -> Result<Py<PyAny>, DiffusionError> {
+) -> Result<Py<PyAny>, LearningError> {
     Ok(with_python("bench_diffusion.GuidedChunk", |py| {
         let arguments = (
             config_dict(py, config)?,
@@ -355,7 +355,7 @@ fn config_dict<'py>(py: Python<'py>, config: &UnetConfig) -> PyResult<Bound<'py,
 fn call_python<T: for<'a, 'py> FromPyObjectOwned<'py>>(
     timer: &Py<PyAny>,
     call: &str,
-) -> Result<T, DiffusionError> {
+) -> Result<T, LearningError> {
     Ok(with_python(call, |py| {
         timer.bind(py).call0()?.extract().map_err(Into::into)
     })?)
@@ -399,8 +399,8 @@ fn separate_passes(
 /// round r runs them starting from body r mod N.
 fn in_turn<T, const N: usize>(
     repeats: usize,
-    bodies: [&mut dyn FnMut() -> Result<T, DiffusionError>; N],
-) -> Result<[Vec<T>; N], DiffusionError> {
+    bodies: [&mut dyn FnMut() -> Result<T, LearningError>; N],
+) -> Result<[Vec<T>; N], LearningError> {
     const WARM_UP: usize = 2;
     let mut measured: [Vec<T>; N] = std::array::from_fn(|_| Vec::new());
     for round in 0..WARM_UP + repeats {

@@ -14,9 +14,10 @@ use std::path::{Path, PathBuf};
 use indicatif::ProgressBar;
 use serde::{Deserialize, Serialize};
 
+use crate::diffusion::UnetConfig;
 use crate::diffusion::train::Session;
-use crate::diffusion::{DiffusionError, UnetConfig, device};
 use crate::engine::Dataset;
+use crate::learning::{LearningError, device};
 use crate::plot::band_view::{BandSeries, BandView};
 use crate::plot::{self, PlotError};
 use crate::settings::Study;
@@ -127,12 +128,12 @@ pub fn bench_training(
     dataset_path: &Path,
     schedules: &[Schedule],
     bars: &dyn Fn(&Schedule) -> ProgressBar,
-) -> Result<TrainingBench, DiffusionError> {
+) -> Result<TrainingBench, LearningError> {
     if schedules.is_empty() {
-        return Err(DiffusionError::Input("no schedule to run".into()));
+        return Err(LearningError::Input("no schedule to run".into()));
     }
     if study.training.validation_fraction == 0.0 {
-        return Err(DiffusionError::Input(
+        return Err(LearningError::Input(
             "training.validation_fraction = 0: the race needs held-out demos for its target".into(),
         ));
     }

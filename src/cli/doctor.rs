@@ -13,7 +13,7 @@ pub fn run(study: Option<&Path>, json: bool) -> anyhow::Result<ExitCode> {
         None => None,
         Some(path) => {
             let asked = Study::load(path)?.training.device;
-            let resolved = crate::diffusion::device(&asked).map(|device| match device {
+            let resolved = crate::learning::device(&asked).map(|device| match device {
                 tch::Device::Cuda(index) => format!("cuda:{index}"),
                 _ => "cpu".to_string(),
             });

@@ -5,7 +5,6 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use crate::arms::Source;
 use crate::eval::schedule::episode_rngs;
 use crate::eval::write_episodes;
 use crate::policy::{LearnedArm, method_of};
@@ -46,7 +45,9 @@ pub fn run(
     }
     let task = Task::of_study(&study)?;
     let entry = crate::arms::arm(arm).expect("clap checked the arm");
-    let guidable = matches!(entry.source, Source::Diffusion { .. });
+    let method = method_of(entry).expect("clap offers learned arms only");
+    let guided = method.guided(arm);
+    let guidable = guided.is_some();
     let flagged = [flags.w, flags.alpha, flags.gamma]
         .iter()
         .any(Option::is_some)
@@ -57,11 +58,12 @@ pub fn run(
              to the diffusion arms only"
         );
     }
-    if entry.source == (Source::Diffusion { guided: false }) && flags.w.is_some_and(|w| w != 0.0) {
-        let guided = crate::arms::ARMS
+    if guided == Some(false) && flags.w.is_some_and(|w| w != 0.0) {
+        let guided = method
+            .arms()
             .iter()
-            .find(|arm| arm.source == Source::Diffusion { guided: true })
-            .map_or("", |arm| arm.name);
+            .find(|name| method.guided(name) == Some(true))
+            .map_or("", |name| name);
         anyhow::bail!("--arm {arm} samples with w = 0; pass --arm {guided} for w > 0");
     }
     let guidance = &mut study.guidance;
@@ -89,7 +91,6 @@ pub fn run(
         .map_err(|error| anyhow::anyhow!("{error} (pass the training dataset with --dataset)"))?
         .demos;
     let (_, normalization) = task.score_demos(&demos, &dataset_path, &study)?;
-    let method = method_of(entry.source).expect("clap offers learned arms only");
     let trained = method.load(&study, checkpoint, task.observation_dim())?;
     let progress = crate::progress::Output::of(quiet || json)
         .bar("evaluate {prefix} {bar:30} {pos}/{len} control steps {elapsed} (eta {eta})");

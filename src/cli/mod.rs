@@ -133,7 +133,7 @@ pub enum Command {
         out: PathBuf,
         /// The method: the diffusion network of [training] (both diffusion arms), or the
         /// baseline of [ibc] or [c_bet].
-        #[arg(long, default_value = "diffusion", value_parser = ["diffusion", crate::arms::IBC, crate::arms::C_BET])]
+        #[arg(long, default_value = "diffusion", value_parser = clap::builder::PossibleValuesParser::new(crate::policy::method_names()))]
         method: String,
         /// Continue the run in DIR from its last checkpoint (after an interruption).
         #[arg(long)]

@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 
-use crate::diffusion::{TrainOptions, TrainingReport};
+use crate::learning::{TrainOptions, TrainingReport};
 use crate::settings::Study;
 
 pub fn run(
@@ -17,12 +17,8 @@ pub fn run(
     quiet: bool,
     json: bool,
 ) -> anyhow::Result<ExitCode> {
-    use crate::policy::{LearnedMethod, baselines, method::DIFFUSION};
-    let method: &dyn LearnedMethod = match method {
-        crate::arms::IBC => &baselines::IBC,
-        crate::arms::C_BET => &baselines::C_BET,
-        _ => &DIFFUSION,
-    };
+    let method = crate::policy::method_named(method)
+        .map_err(|error| anyhow::anyhow!("--method: {error}"))?;
     let study = Study::load(file)?;
     let task = crate::tasks::Task::of_study(&study)?;
     let demos = task.read_dataset(dataset, &study.dataset)?;

@@ -13,11 +13,11 @@
 use rand_chacha::ChaCha8Rng;
 use tch::{Kind, Tensor};
 
-use super::data::global_condition;
-use super::error::DiffusionError;
 use super::network::Network;
-use super::random::gaussian;
 use super::schedule::{NoiseSchedule, Sampler};
+use crate::learning::data::global_condition;
+use crate::learning::error::LearningError;
+use crate::learning::random::gaussian;
 
 /// Anything that predicts the noise of a noisy chunk: the network, or a test's stub.
 pub trait NoisePredictor {
@@ -102,14 +102,14 @@ impl Conditioning<'_> {
     }
 
     /// The global conditions of [`Guidance::weighted_terms`], stacked, and their coefficients.
-    fn stacked(&self, guidance: Guidance) -> Result<(Tensor, Vec<f64>), DiffusionError> {
+    fn stacked(&self, guidance: Guidance) -> Result<(Tensor, Vec<f64>), LearningError> {
         let mut conditions = Vec::new();
         let mut coefficients = Vec::new();
         for (term, coefficient) in guidance.weighted_terms() {
             let goals = match term {
                 Term::Target => Some(self.target),
                 Term::Opposing => Some(self.opposing.ok_or_else(|| {
-                    DiffusionError::Input(format!(
+                    LearningError::Input(format!(
                         "guidance w = {}, α = {} needs the opposing goals g⁻",
                         guidance.weight, guidance.alpha
                     ))
@@ -131,7 +131,7 @@ pub fn guided_noise(
     k: usize,
     conditioning: &Conditioning<'_>,
     guidance: Guidance,
-) -> Result<Tensor, DiffusionError> {
+) -> Result<Tensor, LearningError> {
     let (conditions, coefficients) = conditioning.stacked(guidance)?;
     Ok(combine(model, sample, k, &conditions, &coefficients))
 }
@@ -198,12 +198,12 @@ pub fn sample_chunk(
     conditioning: &Conditioning<'_>,
     guidance: Guidance,
     mut noise: Noise<'_>,
-) -> Result<Tensor, DiffusionError> {
+) -> Result<Tensor, LearningError> {
     let batch = conditioning.batch();
     if let Noise::PerRow(rngs) = &noise
         && rngs.len() as i64 != batch
     {
-        return Err(DiffusionError::Input(format!(
+        return Err(LearningError::Input(format!(
             "{} noise generators for a batch of {batch}",
             rngs.len()
         )));

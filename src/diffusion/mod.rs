@@ -10,42 +10,33 @@
 //! | τ_s | observations conditioned on [`n_obs_steps`] | `training.observation_steps` (2) |
 //! | τ_a | actions executed per chunk [`n_action_steps`] | `score.action_steps` (8) |
 //! | K | diffusion steps | `training.diffusion_steps` (100) |
-//! | D_o, D_a | observation, action width | 10, 4 ([`data`]) |
+//! | D_o, D_a | observation, action width | 10, 4 (`crate::learning::data`) |
 //! | g*, g⁻, ∅ | target goal, opposing goal, null token | [`guidance::Conditioning`] |
 //! | w, α | guidance weight and its split between g⁻ and ∅ (Eq. 6) | [`Guidance`] |
 //!
 //! Shapes: a chunk is (B, τ_p, D_a), an observation window (B, τ_s, D_o), a goal (B, D_o);
 //! the network's global condition is `[s_1..s_τs, g × τ_s]`, normalized to [−1, 1] per
-//! dimension ([`normalizer`]). Randomness comes only from seeded ChaCha8 generators passed in
-//! ([`random`]).
+//! dimension (`crate::learning::normalizer`). Randomness comes only from seeded ChaCha8 generators passed in
+//! (`crate::learning::random`).
 //!
 //! For rollouts: [`TrainedModel::load`] a checkpoint, then [`TrainedModel::sample`] one chunk
 //! per environment from raw observations and goals; execute [`ActionChunk::executed`] and decay
 //! w between chunks (Eq. 7).
 
 pub mod checkpoint;
-pub mod data;
-pub mod error;
 pub mod guidance;
-pub mod layers;
 pub mod model;
 pub mod network;
-pub mod normalizer;
-pub mod optim;
-pub mod parameters;
-pub mod random;
 pub mod schedule;
 pub mod train;
 pub mod unet;
 
-pub use checkpoint::{CheckpointMeta, TensorFile};
-pub use error::DiffusionError;
+pub use checkpoint::CheckpointMeta;
 pub use guidance::{
     Conditioning, Guidance, Noise, NoisePredictor, Term, guided_noise, sample_chunk,
 };
 pub use model::{ActionChunk, TrainedModel};
 pub use network::Network;
-pub use normalizer::{MinMax, Normalizer};
 pub use schedule::{NoiseSchedule, Sampler};
-pub use train::{TrainOptions, TrainingReport, device, train};
+pub use train::train;
 pub use unet::{ConditionalUnet1D, UnetConfig};

@@ -7,12 +7,13 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use tch::{Device, Kind, Tensor};
 
-use super::checkpoint::{CheckpointMeta, TensorFile};
-use super::error::DiffusionError;
+use super::checkpoint::CheckpointMeta;
 use super::guidance::{Conditioning, Guidance, Noise, sample_chunk};
 use super::network::Network;
-use super::normalizer::Normalizer;
 use super::schedule::{NoiseSchedule, Sampler};
+use crate::learning::TensorFile;
+use crate::learning::error::LearningError;
+use crate::learning::normalizer::Normalizer;
 
 /// The EMA weights of a checkpoint with its normalizer and schedule.
 #[derive(Debug)]
@@ -50,9 +51,9 @@ impl ActionChunk {
 
 impl TrainedModel {
     /// Loads the EMA weights, normalizer and settings of `path` onto `device`.
-    pub fn load(path: &Path, device: Device) -> Result<Self, DiffusionError> {
+    pub fn load(path: &Path, device: Device) -> Result<Self, LearningError> {
         let file = TensorFile::open(path)?;
-        let meta = file.meta()?;
+        let meta = super::checkpoint::read_meta(&file)?;
         let normalizer = file.normalizer(meta.observation_dim, meta.action_dim)?;
         let mut rng = ChaCha8Rng::seed_from_u64(0);
         let mut network = Network::new(&meta.network, device, Kind::Float, &mut rng);
@@ -122,18 +123,18 @@ impl TrainedModel {
         guidance: Guidance,
         sampler: Sampler,
         noise: Noise<'_>,
-    ) -> Result<ActionChunk, DiffusionError> {
+    ) -> Result<ActionChunk, LearningError> {
         let (steps, dim) = (self.observation_steps(), self.observation_dim());
         let batch = observations.len() / (steps * dim).max(1);
         if batch == 0 || observations.len() != batch * steps * dim {
-            return Err(DiffusionError::Input(format!(
+            return Err(LearningError::Input(format!(
                 "observations hold {} values: expected B × τ_s × D_o = B × {steps} × {dim}",
                 observations.len()
             )));
         }
-        let goals = |values: &[f64], name: &str| -> Result<Tensor, DiffusionError> {
+        let goals = |values: &[f64], name: &str| -> Result<Tensor, LearningError> {
             if values.len() != batch * dim {
-                return Err(DiffusionError::Input(format!(
+                return Err(LearningError::Input(format!(
                     "{name} hold {} values: expected B × D_o = {batch} × {dim}",
                     values.len()
                 )));
@@ -176,7 +177,12 @@ impl TrainedModel {
     }
 
     /// Raw values → normalized tensor of the network's kind on its device.
-    fn to_model(&self, range: &super::normalizer::MinMax, values: &[f64], shape: &[i64]) -> Tensor {
+    fn to_model(
+        &self,
+        range: &crate::learning::normalizer::MinMax,
+        values: &[f64],
+        shape: &[i64],
+    ) -> Tensor {
         range
             .normalize(&Tensor::from_slice(values).reshape(shape))
             .to_kind(self.network.kind())

@@ -4,11 +4,11 @@
 use rand_chacha::ChaCha8Rng;
 use tch::{Device, Kind, Tensor};
 
-use super::checkpoint::TensorFile;
-use super::error::DiffusionError;
-use super::parameters::Parameters;
-pub use super::parameters::for_file;
 use super::unet::{ConditionalUnet1D, UnetConfig};
+use crate::learning::TensorFile;
+use crate::learning::error::LearningError;
+use crate::learning::parameters::Parameters;
+pub use crate::learning::parameters::for_file;
 
 /// A network and its named parameters.
 #[derive(Debug)]
@@ -61,7 +61,7 @@ impl Network {
     }
 
     /// Copies every parameter from the tensors `prefix` + name of `file` ([`Parameters::load`]).
-    pub fn load(&self, file: &TensorFile, prefix: &str) -> Result<(), DiffusionError> {
+    pub fn load(&self, file: &TensorFile, prefix: &str) -> Result<(), LearningError> {
         self.parameters.load(file, prefix)
     }
 

@@ -14,7 +14,7 @@
 //! streams), so the same seed gives the same weights on the CPU, and `--resume` from a
 //! checkpoint continues exactly the run that wrote it.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::Instant;
 
 use indicatif::ProgressBar;
@@ -23,67 +23,29 @@ use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
 use tch::{Device, Kind, Reduction, Tensor};
 
-use super::checkpoint::{
-    self, CheckpointMeta, DatasetRecord, FILE_NAME, FORMAT, TensorFile, meta_tensor,
-    normalizer_tensors,
-};
-use super::data::{
-    WindowShape, Windows, fit_normalizer, global_condition, global_condition_dim, observation_dim,
-};
-use super::error::DiffusionError;
-use super::network::{Network, for_file};
-use super::normalizer::Normalizer;
-use super::optim::{AdamW, cosine_with_warmup, ema_decay, ema_update};
-use super::random::{self, Stream, gaussian};
+use super::checkpoint::{CheckpointMeta, FILE_NAME, FORMAT, meta_tensor, read_meta};
+use super::network::Network;
 use super::schedule::NoiseSchedule;
 use super::unet::UnetConfig;
 use crate::engine::ACTION_DIM;
 use crate::engine::{Dataset, Demonstration};
+use crate::learning::checkpoint::{self, DatasetRecord, TensorFile, normalizer_tensors};
+use crate::learning::data::{
+    WindowShape, Windows, fit_normalizer, global_condition, global_condition_dim, observation_dim,
+};
+use crate::learning::optim::{AdamW, cosine_with_warmup, ema_decay, ema_update};
+use crate::learning::random::{self, Stream, gaussian};
+use crate::learning::resume::{
+    Progress, Schedule, existing_checkpoint, file_sha256, first_and_final_loss, run_steps,
+};
+use crate::learning::{LearningError, Normalizer, TrainOptions, TrainingReport, device};
 use crate::settings::{NullTokenPer, Study, TrainingSettings};
-
-/// How to run the stage.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct TrainOptions {
-    /// Continue from `out/checkpoint.safetensors` if it exists (otherwise start).
-    pub resume: bool,
-    /// Stop after this optimizer step (with a checkpoint), as an interruption would; a later
-    /// `resume` continues the same run.
-    pub stop_after: Option<usize>,
-}
-
-/// What a training session did.
-#[derive(Debug, Clone, serde::Serialize)]
-pub struct TrainingReport {
-    pub checkpoint: PathBuf,
-    /// Optimizer steps done, of `steps`.
-    pub step: usize,
-    pub steps: usize,
-    /// The step this session resumed from, if it did.
-    pub resumed_from: Option<usize>,
-    pub parameters: usize,
-    pub training_demos: usize,
-    pub validation_demos: usize,
-    pub training_windows: usize,
-    pub validation_windows: usize,
-    /// Mean loss of the first 10 steps of the run and of its last 100.
-    pub first_loss: f64,
-    pub final_loss: f64,
-    /// The latest validation loss (EMA weights), if any demos are held out.
-    pub validation_loss: Option<f64>,
-    /// Wall time of this session's steps and their rate.
-    pub seconds: f64,
-    pub steps_per_second: f64,
-    pub device: String,
-}
 
 /// Everything that changes from step to step, as a checkpoint stores it.
 struct TrainingState {
     model: Network,
     ema: Network,
-    optimizer: AdamW,
-    rng: ChaCha8Rng,
-    step: usize,
-    losses: Vec<f32>,
+    progress: Progress,
     validation: Vec<(usize, f64)>,
 }
 
@@ -118,7 +80,7 @@ impl<'a> Session<'a> {
         normalizer: &Normalizer,
         settings: &'a TrainingSettings,
         action_steps: usize,
-    ) -> Result<Self, DiffusionError> {
+    ) -> Result<Self, LearningError> {
         let shape = WindowShape {
             horizon: settings.horizon,
             observation_steps: settings.observation_steps,
@@ -132,7 +94,7 @@ impl<'a> Session<'a> {
         let training = windows(&record.training_demos);
         let validation = windows(&record.validation_demos);
         if training.is_empty() {
-            return Err(DiffusionError::Dataset {
+            return Err(LearningError::Dataset {
                 path: dataset_path.to_path_buf(),
                 message: format!(
                     "no training window: every demo is shorter than τ_p − τ_a + 1 = {} steps",
@@ -159,7 +121,7 @@ impl<'a> Session<'a> {
         dataset: &Dataset,
         dataset_path: &Path,
         device: Device,
-    ) -> Result<Self, DiffusionError> {
+    ) -> Result<Self, LearningError> {
         let observation_dim = dataset.demos.first().map_or(0, observation_dim);
         let (normalizer, record) = start(dataset, dataset_path, String::new(), settings)?;
         let state = fresh(&network_config(settings, observation_dim), settings, device);
@@ -180,29 +142,31 @@ impl<'a> Session<'a> {
     pub(crate) fn advance(&mut self) -> [f64; 4] {
         let (settings, state) = (self.settings, &mut self.state);
         let started = Instant::now();
-        let batch = draw_batch(&mut state.rng, &self.training, settings);
+        let batch = draw_batch(&mut state.progress.rng, &self.training, settings);
         let drawn = Instant::now();
         let loss = batch_loss(&state.model, &self.schedule, &batch);
         loss.backward();
+        let progress = &mut state.progress;
         let lr = settings.learning_rate
-            * cosine_with_warmup(state.step, settings.warmup_steps, settings.steps);
-        state.optimizer.step(&self.parameters, lr);
+            * cosine_with_warmup(progress.step, settings.warmup_steps, settings.steps);
+        progress.optimizer.step(&self.parameters, lr);
         for parameter in &self.parameters {
             parameter.shallow_clone().zero_grad();
         }
         let stepped = Instant::now();
-        let decay = ema_decay(state.step, settings.ema_power, settings.ema_max_decay);
+        let decay = ema_decay(progress.step, settings.ema_power, settings.ema_max_decay);
         ema_update(&self.ema_parameters, &self.parameters, decay);
-        state.losses.push(loss.double_value(&[]) as f32);
-        state.step += 1;
+        progress.losses.push(loss.double_value(&[]) as f32);
+        progress.step += 1;
+        let step = progress.step;
         let averaged = Instant::now();
 
         // An early stop checkpoints but does not validate, so that a stopped and resumed run
         // records what the uninterrupted one does.
-        let end = state.step == settings.steps;
-        if !self.validation.is_empty() && (state.step % settings.validation_every == 0 || end) {
+        let end = step == settings.steps;
+        if !self.validation.is_empty() && (step % settings.validation_every == 0 || end) {
             let loss = validation_loss(&state.ema, &self.schedule, &self.validation, settings);
-            state.validation.push((state.step, loss));
+            state.validation.push((step, loss));
         }
         [
             (drawn - started).as_secs_f64(),
@@ -214,7 +178,7 @@ impl<'a> Session<'a> {
 
     /// Optimizer steps done.
     pub(crate) fn step(&self) -> usize {
-        self.state.step
+        self.state.progress.step
     }
 
     /// (step, validation loss) after every validation so far.
@@ -242,7 +206,7 @@ pub fn train(
     out: &Path,
     options: TrainOptions,
     progress: &ProgressBar,
-) -> Result<TrainingReport, DiffusionError> {
+) -> Result<TrainingReport, LearningError> {
     let settings = &study.training;
     let action_steps = study.score.action_steps;
     let device = device(&settings.device)?;
@@ -251,24 +215,20 @@ pub fn train(
     let observation_dim = dataset.demos.first().map_or(0, observation_dim);
     let config = network_config(settings, observation_dim);
 
-    let (state, normalizer, record, resumed_from) = if checkpoint_path.exists() {
-        if !options.resume {
-            return Err(DiffusionError::Input(format!(
-                "{} exists: pass --resume to continue that run, or choose another --out",
-                checkpoint_path.display()
-            )));
-        }
-        let file = TensorFile::open(&checkpoint_path)?;
-        let meta = file.meta()?;
-        check_same_run(&file, &meta, settings, action_steps, &sha256, dataset_path)?;
-        let normalizer = file.normalizer(observation_dim, ACTION_DIM)?;
-        let state = restore(&file, &meta, &config, device)?;
-        let step = state.step;
-        (state, normalizer, meta.dataset, Some(step))
-    } else {
-        let (normalizer, record) = start(dataset, dataset_path, sha256, settings)?;
-        (fresh(&config, settings, device), normalizer, record, None)
-    };
+    let (state, normalizer, record, resumed_from) =
+        match existing_checkpoint(&checkpoint_path, options)? {
+            Some(file) => {
+                let meta = read_meta(&file)?;
+                check_same_run(&file, &meta, settings, action_steps, &sha256, dataset_path)?;
+                let normalizer = file.normalizer(observation_dim, ACTION_DIM)?;
+                let state = restore(&file, &meta, &config, device)?;
+                (state, normalizer, meta.dataset, Some(meta.step))
+            }
+            None => {
+                let (normalizer, record) = start(dataset, dataset_path, sha256, settings)?;
+                (fresh(&config, settings, device), normalizer, record, None)
+            }
+        };
 
     let mut session = Session::new(
         state,
@@ -279,10 +239,7 @@ pub fn train(
         settings,
         action_steps,
     )?;
-    let stop = options
-        .stop_after
-        .map_or(settings.steps, |stop| stop.min(settings.steps));
-    let save = |state: &TrainingState| -> Result<(), DiffusionError> {
+    let save = |session: &Session| -> Result<(), LearningError> {
         let meta = CheckpointMeta {
             format: FORMAT,
             legible_version: env!("CARGO_PKG_VERSION").into(),
@@ -291,46 +248,48 @@ pub fn train(
             network: config.clone(),
             observation_dim,
             action_dim: ACTION_DIM,
-            step: state.step,
+            step: session.state.progress.step,
             dataset: record.clone(),
         };
-        checkpoint::write(&checkpoint_path, &state_tensors(state, &meta, &normalizer))
+        let tensors = state_tensors(&session.state, &meta, &normalizer);
+        checkpoint::write(&checkpoint_path, &tensors)
     };
-
-    progress.set_length(settings.steps as u64);
-    progress.set_position(session.state.step as u64);
-    let started = Instant::now();
-    let first_step = session.state.step;
-    while session.state.step < stop {
-        session.advance();
-        let state = &session.state;
-        if state.step % settings.checkpoint_every == 0 || state.step == stop {
-            save(state)?;
-        }
-        let elapsed = started.elapsed().as_secs_f64();
-        progress.set_position(state.step as u64);
-        progress.set_message(format!(
-            "loss {:.4}{} · {:.2} steps/s",
-            state.losses.last().copied().unwrap_or(f32::NAN),
-            state
-                .validation
-                .last()
-                .map_or(String::new(), |(_, loss)| format!(
-                    " · validation {loss:.4}"
-                )),
-            (state.step - first_step) as f64 / elapsed.max(1e-9),
-        ));
-    }
+    let schedule = Schedule::of(
+        settings.steps,
+        settings.checkpoint_every,
+        options,
+        resumed_from.is_some(),
+    );
+    let (first_step, seconds) = run_steps(
+        &mut session,
+        |session| &session.state.progress,
+        |session| {
+            session.advance();
+        },
+        save,
+        schedule,
+        progress,
+        |session, rate| {
+            let state = &session.state;
+            format!(
+                "loss {:.4}{} · {rate:.2} steps/s",
+                state.progress.last_loss(),
+                state
+                    .validation
+                    .last()
+                    .map_or(String::new(), |(_, loss)| format!(
+                        " · validation {loss:.4}"
+                    )),
+            )
+        },
+    )?;
     let (training, validation) = (session.training.len(), session.validation.len());
     let state = session.state;
-    if state.step == first_step && resumed_from.is_none() {
-        save(&state)?;
-    }
-    let seconds = started.elapsed().as_secs_f64();
-    let (first_loss, final_loss) = first_and_final_loss(&state.losses);
+    let step = state.progress.step;
+    let (first_loss, final_loss) = first_and_final_loss(&state.progress.losses);
     Ok(TrainingReport {
         checkpoint: checkpoint_path,
-        step: state.step,
+        step,
         steps: settings.steps,
         resumed_from,
         parameters: state.model.parameter_count(),
@@ -342,20 +301,9 @@ pub fn train(
         final_loss,
         validation_loss: state.validation.last().map(|&(_, loss)| loss),
         seconds,
-        steps_per_second: (state.step - first_step) as f64 / seconds.max(1e-9),
+        steps_per_second: (step - first_step) as f64 / seconds.max(1e-9),
         device: format!("{device:?}"),
     })
-}
-
-/// [`TrainingReport`]'s `first_loss` and `final_loss` of a run's per-step `losses`: the mean of
-/// its first 10 and of its last 100 (0 for none).
-pub fn first_and_final_loss(losses: &[f32]) -> (f64, f64) {
-    let mean =
-        |values: &[f32]| values.iter().map(|&v| v as f64).sum::<f64>() / values.len().max(1) as f64;
-    (
-        mean(&losses[..losses.len().min(10)]),
-        mean(&losses[losses.len().saturating_sub(100)..]),
-    )
 }
 
 /// The U-Net of `settings` for D_a-wide chunks conditioned on τ_s observations of D_o
@@ -371,21 +319,6 @@ pub fn network_config(settings: &TrainingSettings, observation_dim: usize) -> Un
     }
 }
 
-/// `"auto"`, `"cpu"` or `"cuda"` → a device.
-pub fn device(name: &str) -> Result<Device, DiffusionError> {
-    match name {
-        "cpu" => Ok(Device::Cpu),
-        "auto" => Ok(Device::cuda_if_available()),
-        "cuda" if tch::Cuda::is_available() => Ok(Device::Cuda(0)),
-        "cuda" => Err(DiffusionError::Input(
-            "training.device = \"cuda\", but libtorch sees no CUDA device".into(),
-        )),
-        other => Err(DiffusionError::Input(format!(
-            "training.device = {other:?}: expected \"auto\", \"cpu\" or \"cuda\""
-        ))),
-    }
-}
-
 /// A fresh run's normalizer (fit on every demo) and its record of the dataset: `sha256` and
 /// the training / validation split of [`split`].
 fn start(
@@ -393,9 +326,9 @@ fn start(
     dataset_path: &Path,
     sha256: String,
     settings: &TrainingSettings,
-) -> Result<(Normalizer, DatasetRecord), DiffusionError> {
+) -> Result<(Normalizer, DatasetRecord), LearningError> {
     let all: Vec<&Demonstration> = dataset.demos.iter().collect();
-    let normalizer = fit_normalizer(&all).ok_or_else(|| DiffusionError::Dataset {
+    let normalizer = fit_normalizer(&all).ok_or_else(|| LearningError::Dataset {
         path: dataset_path.to_path_buf(),
         message: "holds no demonstrations".into(),
     })?;
@@ -436,10 +369,7 @@ fn fresh(config: &UnetConfig, settings: &TrainingSettings, device: Device) -> Tr
     TrainingState {
         model,
         ema,
-        optimizer,
-        rng: random::generator(settings.seed, Stream::Batches),
-        step: 0,
-        losses: Vec::new(),
+        progress: Progress::fresh(optimizer, random::generator(settings.seed, Stream::Batches)),
         validation: Vec::new(),
     }
 }
@@ -450,40 +380,12 @@ fn restore(
     meta: &CheckpointMeta,
     config: &UnetConfig,
     device: Device,
-) -> Result<TrainingState, DiffusionError> {
+) -> Result<TrainingState, LearningError> {
     let mut state = fresh(config, &meta.training, device);
     state.model.load(file, "model.")?;
     state.ema.load(file, "ema.")?;
-    let moments = |kind: &str| -> Result<Vec<Tensor>, DiffusionError> {
-        state
-            .model
-            .parameters()
-            .iter()
-            .map(|(name, parameter)| {
-                let key = format!("optimizer.{kind}.{name}");
-                let stored = file.tensor(&key)?;
-                if stored.size() != parameter.size() {
-                    return Err(file.error(format!(
-                        "tensor `{key}` has shape {:?}, its parameter {:?}",
-                        stored.size(),
-                        parameter.size()
-                    )));
-                }
-                Ok(stored.to_kind(parameter.kind()).to_device(device).copy())
-            })
-            .collect()
-    };
-    state.optimizer.exp_avg = moments("exp_avg")?;
-    state.optimizer.exp_avg_sq = moments("exp_avg_sq")?;
-    state.optimizer.steps = meta.step as i64;
-    state.rng = random::from_state_bytes(&file.bytes("state.rng")?)
-        .ok_or_else(|| file.error("tensor `state.rng` is not a ChaCha8 state (56 bytes)".into()))?;
-    state.step = meta.step;
-    state.losses = file
-        .values("history.loss", &[meta.step as i64])?
-        .into_iter()
-        .map(|v| v as f32)
-        .collect();
+    let optimizer = state.progress.optimizer;
+    state.progress = Progress::restore(file, state.model.parameters(), optimizer, meta.step)?;
     let validation = file.tensor("history.validation")?;
     let rows = validation.size().first().copied().unwrap_or(0);
     state.validation = file
@@ -502,7 +404,7 @@ fn check_same_run(
     action_steps: usize,
     sha256: &str,
     dataset_path: &Path,
-) -> Result<(), DiffusionError> {
+) -> Result<(), LearningError> {
     // Keys that change neither the weights nor the sequence of draws.
     let comparable = |s: &TrainingSettings| TrainingSettings {
         device: String::new(),
@@ -533,20 +435,10 @@ fn state_tensors(
     let mut tensors = vec![("meta.json".to_string(), meta_tensor(meta))];
     tensors.extend(state.ema.named_for_file("ema."));
     tensors.extend(state.model.named_for_file("model."));
-    for (kind, moments) in [
-        ("exp_avg", &state.optimizer.exp_avg),
-        ("exp_avg_sq", &state.optimizer.exp_avg_sq),
-    ] {
-        for ((name, _), moment) in state.model.parameters().iter().zip(moments) {
-            tensors.push((format!("optimizer.{kind}.{name}"), for_file(moment)));
-        }
-    }
+    let progress = &state.progress;
+    tensors.extend(progress.optimizer_tensors(state.model.parameters()));
     tensors.extend(normalizer_tensors(normalizer));
-    tensors.push((
-        "state.rng".into(),
-        Tensor::from_slice(&random::state_bytes(&state.rng)),
-    ));
-    tensors.push(("history.loss".into(), Tensor::from_slice(&state.losses)));
+    tensors.extend(progress.state_tensors());
     let validation: Vec<f64> = state
         .validation
         .iter()
@@ -635,14 +527,6 @@ fn validation_loss(
             total += batch_loss(network, schedule, &batch).double_value(&[]) * (end - start) as f64;
         }
         total / count as f64
-    })
-}
-
-/// SHA-256 of a file's bytes, hex; an error names the dataset.
-pub(crate) fn file_sha256(path: &Path) -> Result<String, DiffusionError> {
-    crate::files::file_sha256(path).map_err(|source| DiffusionError::Dataset {
-        path: path.to_path_buf(),
-        message: format!("cannot read: {source}"),
     })
 }
 

@@ -19,7 +19,7 @@
 use rand_chacha::ChaCha8Rng;
 use tch::{Tensor, nn};
 
-use super::layers::{
+use crate::learning::layers::{
     ConditionalResidualBlock1D, Conv1d, Conv1dBlock, Downsample1d, Linear, Upsample1d,
     sinusoidal_embedding,
 };

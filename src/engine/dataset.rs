@@ -45,7 +45,7 @@ pub struct Demonstration {
     pub actions: Vec<[f64; 4]>,
     /// The goal observation the learned methods are conditioned on in training (D_o), where
     /// the task builds it (the kitchen: the authors' masked goal); `None`: the demo's final
-    /// observation (`crate::diffusion::data::goal`). Not stored in the dataset: the task fills
+    /// observation (`crate::learning::data::goal`). Not stored in the dataset: the task fills
     /// it in when it reads one.
     pub goal: Option<Vec<f64>>,
 }

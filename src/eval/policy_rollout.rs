@@ -116,7 +116,7 @@ pub fn rollout_policy(
 }
 
 fn observed(observation: &Observation, env: usize) -> Vec<f64> {
-    crate::diffusion::data::observation(
+    crate::learning::data::observation(
         observation.ee_position[env],
         observation.gripper_opening[env],
         &observation.objects[env],

@@ -1,6 +1,8 @@
 //! IBC and C-BeT as learned methods ([`BaselineMethod`]: trained by `crate::baselines::train`,
 //! loaded into [`Trained`]) and as arms ([`BaselinePolicy`]): raw observations and goals in,
-//! normalized as in training, one action per environment out (one control step per call).
+//! normalized as in training, one action per environment out (one control step per call). Each
+//! method's name, section, stage, checkpoint and quick settings are its `Baseline` impl's
+//! (`crate::baselines::ibc`, `crate::baselines::cbet`); its one arm is its name.
 
 use std::marker::PhantomData;
 use std::path::Path;
@@ -14,8 +16,8 @@ use super::{Goals, Policy, PolicyError};
 use crate::arms::Arm;
 use crate::baselines::train::acting_settings;
 use crate::baselines::{Baseline, BehaviorTransformer, EnergyMlp, Trained};
-use crate::diffusion::{TrainOptions, TrainingReport};
 use crate::engine::{Action, Dataset};
+use crate::learning::{TrainOptions, TrainingReport};
 use crate::settings::Study;
 
 /// Baseline `M` as a learned method.
@@ -28,14 +30,27 @@ pub static C_BET: BaselineMethod<BehaviorTransformer> = BaselineMethod(PhantomDa
 
 impl<M: Baseline + 'static> LearnedMethod for BaselineMethod<M> {
     fn name(&self) -> &'static str {
+        M::NAME
+    }
+
+    fn section(&self) -> &'static str {
         M::SECTION
     }
 
     fn stage(&self) -> &'static str {
-        match M::NAME {
-            crate::arms::IBC => "train-ibc",
-            _ => "train-c-bet",
-        }
+        M::STAGE
+    }
+
+    fn arms(&self) -> &'static [&'static str] {
+        const { &[M::NAME] }
+    }
+
+    fn guided(&self, _arm: &str) -> Option<bool> {
+        None
+    }
+
+    fn quick(&self, study: &mut Study) {
+        M::quick(M::settings_mut(study));
     }
 
     fn checkpoint_file(&self) -> &'static str {
@@ -71,7 +86,7 @@ impl<M: Baseline + 'static> LearnedMethod for BaselineMethod<M> {
         checkpoint: &Path,
         observation_dim: usize,
     ) -> Result<Box<dyn TrainedMethod>, MethodError> {
-        let device = crate::diffusion::device(&study.training.device)?;
+        let device = crate::learning::device(&study.training.device)?;
         let trained = Trained::<M>::load(checkpoint, device)?;
         super::method::check_observation_dim(
             checkpoint,
@@ -138,7 +153,7 @@ impl<M: Baseline> Policy for BaselinePolicy<'_, M> {
         let tensor = |values: Vec<f64>, shape: &[i64]| Tensor::from_slice(&values).reshape(shape);
         let flat: Vec<f64> = observations.iter().flatten().flatten().copied().collect();
         let steps = flat.len() as i64 / (batch * dim).max(1);
-        let normalized = |values: Tensor, range: &crate::diffusion::MinMax| {
+        let normalized = |values: Tensor, range: &crate::learning::MinMax| {
             range
                 .normalize(&values)
                 .to_kind(Kind::Float)

@@ -1,15 +1,24 @@
 //! Legibility Diffuser and Diffusion Policy: one trained network, guided sampling (the paper's
 //! Eq. 6, typo corrected: ε̄ = (1 + w_t) ε(g*) − α w_t ε(g⁻) − (1 − α) w_t ε(∅)) with the weight
 //! decayed once per executed chunk (Eq. 7: w_t = γ w_{t−τ_a}, w_0 = w). w = 0 is Diffusion
-//! Policy: one conditioning, no wasted passes.
+//! Policy: one conditioning, no wasted passes. The network as a learned method ([`DIFFUSION`]):
+//! section `[training]`, stage `train`, `checkpoint.safetensors`, its two arms.
+
+use std::path::Path;
+
+use indicatif::ProgressBar;
 
 use rand_chacha::ChaCha8Rng;
 
+use super::method::{
+    LearnedMethod, MethodError, TrainedMethod, check_observation_dim, differences,
+};
 use super::{Goals, Policy, PolicyError};
-use crate::arms::{Arm, Source};
+use crate::arms::{Arm, DIFFUSION_POLICY, LEGIBILITY_DIFFUSER};
 use crate::diffusion::guidance::Noise;
 use crate::diffusion::{Guidance, Sampler, TrainedModel};
-use crate::engine::Action;
+use crate::engine::{Action, Dataset};
+use crate::learning::{TrainOptions, TrainingReport};
 use crate::settings::Study;
 
 /// w, α, γ of the paper (Eq. 6, 7).
@@ -124,7 +133,7 @@ impl<'a> LearnedArm<'a> {
     /// decay), guided the study's `[guidance]`.
     pub fn of_study(study: &Study, arm: &'a Arm) -> Self {
         let guidance = &study.guidance;
-        let guided = matches!(arm.source, Source::Diffusion { guided: true });
+        let guided = DIFFUSION.guided(arm.name) == Some(true);
         let schedule = if guided {
             GuidanceSchedule {
                 w: guidance.w,
@@ -151,5 +160,117 @@ pub fn sampler_of(ddim_steps: usize) -> Sampler {
     match ddim_steps {
         0 => Sampler::Ddpm,
         steps => Sampler::Ddim { steps },
+    }
+}
+
+/// The goal-conditioned diffusion network of Legibility Diffuser and Diffusion Policy.
+pub struct Diffusion;
+
+/// The diffusion method.
+pub static DIFFUSION: Diffusion = Diffusion;
+
+impl LearnedMethod for Diffusion {
+    fn name(&self) -> &'static str {
+        "diffusion"
+    }
+
+    fn section(&self) -> &'static str {
+        "training"
+    }
+
+    fn stage(&self) -> &'static str {
+        "train"
+    }
+
+    fn arms(&self) -> &'static [&'static str] {
+        &[DIFFUSION_POLICY, LEGIBILITY_DIFFUSER]
+    }
+
+    fn guided(&self, arm: &str) -> Option<bool> {
+        Some(arm == LEGIBILITY_DIFFUSER)
+    }
+
+    /// A tiny network trained for 20 steps, sampled with 10 DDIM steps.
+    fn quick(&self, study: &mut Study) {
+        let training = &mut study.training;
+        training.steps = 20;
+        training.batch_size = 16;
+        training.down_dims = vec![16, 32, 64];
+        training.diffusion_step_embed_dim = 16;
+        training.warmup_steps = 2;
+        training.validation_every = 10;
+        training.checkpoint_every = 10;
+        study.guidance.ddim_steps = 10;
+    }
+
+    fn checkpoint_file(&self) -> &'static str {
+        crate::diffusion::checkpoint::FILE_NAME
+    }
+
+    fn training_settings(&self, study: &Study) -> serde_json::Value {
+        serde_json::json!([study.training, study.score.action_steps])
+    }
+
+    fn train(
+        &self,
+        study: &Study,
+        dataset: &Dataset,
+        dataset_path: &Path,
+        out: &Path,
+        options: TrainOptions,
+        progress: &ProgressBar,
+    ) -> Result<TrainingReport, MethodError> {
+        Ok(crate::diffusion::train(
+            study,
+            dataset,
+            dataset_path,
+            out,
+            options,
+            progress,
+        )?)
+    }
+
+    fn load(
+        &self,
+        study: &Study,
+        checkpoint: &Path,
+        observation_dim: usize,
+    ) -> Result<Box<dyn TrainedMethod>, MethodError> {
+        let device = crate::learning::resume::device(&study.training.device)?;
+        let model = TrainedModel::load(checkpoint, device)?;
+        check_observation_dim(checkpoint, model.observation_dim(), observation_dim)?;
+        Ok(Box::new(model))
+    }
+}
+
+impl TrainedMethod for TrainedModel {
+    fn observation_dim(&self) -> usize {
+        TrainedModel::observation_dim(self)
+    }
+
+    fn differences(&self, study: &Study) -> Vec<String> {
+        let json = |settings| serde_json::to_value(settings).expect("settings serialize");
+        differences(
+            "training",
+            &json(&self.meta().training),
+            &json(&study.training),
+            &["device"],
+        )
+    }
+
+    fn policy<'a>(
+        &'a self,
+        arm: &Arm,
+        study: &Study,
+        rngs: Vec<ChaCha8Rng>,
+    ) -> Box<dyn Policy + 'a> {
+        let learned = LearnedArm::of_study(study, arm);
+        Box::new(GuidedDiffusion::new(
+            learned.name,
+            self,
+            learned.schedule,
+            learned.sampler,
+            rngs,
+        ))
     }
 }

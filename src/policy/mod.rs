@@ -5,6 +5,7 @@
 pub mod baselines;
 pub mod diffusion;
 pub mod method;
+pub mod methods;
 
 use crate::engine::Action;
 
@@ -12,11 +13,12 @@ use crate::engine::Action;
 #[derive(Debug, thiserror::Error)]
 pub enum PolicyError {
     #[error(transparent)]
-    Diffusion(#[from] crate::diffusion::DiffusionError),
+    Diffusion(#[from] crate::learning::LearningError),
 }
 
 pub use diffusion::{GuidanceSchedule, GuidedDiffusion, LearnedArm, sampler_of};
-pub use method::{LearnedMethod, MethodError, TrainedMethod, method_of};
+pub use method::{LearnedMethod, MethodError, TrainedMethod};
+pub use methods::{METHODS, method_named, method_names, method_of};
 
 /// The goals of a batch: g* and g⁻ per environment, each a final observation (D_o, the task's
 /// `crate::tasks::Task::observation_dim`).

@@ -19,7 +19,7 @@ pub struct EvaluationSettings {
 
 /// Where g* and g⁻ come from (`goals = "synthesized" | "nearest-demo" | "first-demo"`).
 /// In training a sample's goal is its own demo's final observation
-/// (`crate::diffusion::data::goal`).
+/// (`crate::learning::data::goal`).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum GoalSource {

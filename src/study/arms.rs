@@ -10,7 +10,7 @@ pub fn stage_count(groups: usize) -> usize {
     let mut methods: Vec<&str> = ARMS
         .iter()
         .filter(|arm| arm.has_rollouts())
-        .filter_map(|arm| method_of(arm.source).map(|method| method.name()))
+        .filter_map(|arm| method_of(arm).map(|method| method.name()))
         .collect();
     methods.dedup();
     2 + methods.len() + groups * ARMS.iter().filter(|arm| arm.has_rollouts()).count()

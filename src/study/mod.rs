@@ -90,36 +90,18 @@ pub struct StudyRun {
     pub output: crate::progress::Output,
 }
 
-/// The `--quick` smoke profile: the same pipeline on 8 demos, 4 seeds, a shorter optimizer, a
-/// tiny network trained for 20 steps and sampled with 10 DDIM steps, and tiny baselines trained
-/// for 20 steps. It checks the plumbing, not the learned arms' skill.
+/// The `--quick` smoke profile: the same pipeline on 8 demos, 4 seeds, a shorter optimizer,
+/// and every learned method's own quick settings (`LearnedMethod::quick`: tiny models trained
+/// for 20 steps, the diffusion network sampled with 10 DDIM steps). It checks the plumbing,
+/// not the learned arms' skill.
 pub fn quick_profile(study: &mut Study) {
     study.demos.count = 8;
     study.evaluation.seeds = 4;
     study.evaluation.bootstrap_resamples = 1000;
     study.oracle.max_iterations = 60;
-    study.training.steps = 20;
-    study.training.batch_size = 16;
-    study.training.down_dims = vec![16, 32, 64];
-    study.training.diffusion_step_embed_dim = 16;
-    study.training.warmup_steps = 2;
-    study.training.validation_every = 10;
-    study.training.checkpoint_every = 10;
-    study.guidance.ddim_steps = 10;
-    let ibc = &mut study.ibc;
-    ibc.width = 32;
-    ibc.negatives = 16;
-    ibc.batch_size = 16;
-    ibc.steps = 20;
-    ibc.warmup_steps = 2;
-    ibc.samples = 32;
-    ibc.checkpoint_every = 10;
-    let c_bet = &mut study.c_bet;
-    c_bet.layers = 1;
-    c_bet.width = 16;
-    c_bet.batch_size = 16;
-    c_bet.steps = 20;
-    c_bet.checkpoint_every = 10;
+    for method in crate::policy::METHODS {
+        method.quick(study);
+    }
 }
 
 /// The study at `path` as it runs: with the `--quick` profile if asked, the scene by absolute
@@ -220,10 +202,7 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
     // C-BeT: `train-ibc`, `train-c-bet`). An interrupted run resumes from its last checkpoint;
     // a checkpoint left by other settings of its method is removed and training starts over.
     let mut trainings: BTreeMap<&str, (String, PathBuf)> = BTreeMap::new();
-    for method in crate::arms::run_order()
-        .into_iter()
-        .filter_map(|arm| method_of(arm.source))
-    {
+    for method in crate::arms::run_order().into_iter().filter_map(method_of) {
         if trainings.contains_key(method.name()) {
             continue;
         }
@@ -247,7 +226,7 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
                     source,
                 })?;
             }
-            let resume = crate::diffusion::TrainOptions {
+            let resume = crate::learning::TrainOptions {
                 resume: true,
                 stop_after: None,
             };
@@ -290,7 +269,7 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
                     arm_stage.replacen("rollouts-", &format!("rollouts-{name}-"), 1),
                 ),
             };
-            let method = method_of(arm.source);
+            let method = method_of(arm);
             let key = match (arm.source, method) {
                 (Source::Optimizer, _) => keys.rollouts(group_study, &oracle_key, None),
                 (Source::DemoReplay, _) => keys.rollouts(group_study, &demos_key, None),

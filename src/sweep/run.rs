@@ -25,7 +25,7 @@ use super::grid::{GridPoint, Shard, grid};
 use crate::eval::schedule::episode_rngs;
 use crate::eval::write_episodes;
 use crate::files::write_atomic;
-use crate::policy::method::DIFFUSION;
+use crate::policy::diffusion::DIFFUSION;
 use crate::policy::{GuidedDiffusion, LearnedMethod};
 use crate::run_dir::{DirLock, RunDir};
 use crate::settings::Study;
@@ -37,10 +37,10 @@ fn load_model(
     study: &Study,
     checkpoint: &Path,
 ) -> Result<crate::diffusion::TrainedModel, SweepError> {
-    let failed = |source: crate::diffusion::DiffusionError| {
+    let failed = |source: crate::learning::LearningError| {
         crate::study::StudyError::from(crate::policy::MethodError::from(source))
     };
-    let device = crate::diffusion::train::device(&study.training.device).map_err(failed)?;
+    let device = crate::learning::resume::device(&study.training.device).map_err(failed)?;
     Ok(crate::diffusion::TrainedModel::load(checkpoint, device).map_err(failed)?)
 }
 

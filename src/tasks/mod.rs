@@ -1,4 +1,4 @@
-//! The study's task: what makes a study block reach (or, later, the kitchen), kept apart from
+//! The study's task: what makes a study block reach or the kitchen, kept apart from
 //! the machinery every task shares (recording in MuJoCo, the controller, the optimizer, the
 //! learned methods). The study file names its task in `[scene] task`; [`Task::of_study`]
 //! builds it from the scene. To add a task: a folder beside [`block_reach`], a variant of

@@ -43,7 +43,7 @@ pub fn policy_rollouts(
     // g* and g⁻ from where each episode's blocks lie after the reset.
     let goal = |start: &[Vec3], target: Target| match study.evaluation.goals {
         GoalSource::Synthesized => goal_observation(start, target, study, closed),
-        source => crate::diffusion::data::goal(demo_goal(demos, blocks, start, target, source)),
+        source => crate::learning::data::goal(demo_goal(demos, blocks, start, target, source)),
     };
     let goals = |observation: &crate::engine::Observation, env: usize, target: Target| {
         let start = positions(&observation.objects[env]);

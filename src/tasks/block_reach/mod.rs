@@ -153,7 +153,7 @@ pub fn opposing(target: Target, start: &[Vec3]) -> Target {
 /// The goal observation for `target` with blocks at `start`: the final observation of a demo
 /// that lifted it — the end effector at the lift pose, the gripper closed on the block
 /// (`closed_opening_m`, the demos' mean), that block lifted, the others at rest. In the
-/// dataset's layout (`crate::diffusion::data::observation`).
+/// dataset's layout (`crate::learning::data::observation`).
 pub fn goal_observation(
     start: &[Vec3],
     target: Target,
@@ -165,7 +165,7 @@ pub fn goal_observation(
     moved[target.0][2] += study.demos.lift_height_m;
     let block = start[target.0];
     let objects: Vec<f64> = moved.into_iter().flatten().collect();
-    crate::diffusion::data::observation(
+    crate::learning::data::observation(
         [block[0], block[1], block[2] + lifted],
         closed_opening_m,
         &objects,

@@ -5,7 +5,7 @@
 use tch::{Device, Kind, Tensor, nn};
 
 use super::checkpoint::TensorFile;
-use super::error::DiffusionError;
+use super::error::LearningError;
 
 /// A `VarStore` and its named parameters.
 #[derive(Debug)]
@@ -59,7 +59,7 @@ impl Parameters {
     /// Copies every parameter from the tensors `prefix` + name of `file`. Fails naming the
     /// tensor when one is missing, has another shape, or is left over under `prefix` (a file
     /// of another network).
-    pub fn load(&self, file: &TensorFile, prefix: &str) -> Result<(), DiffusionError> {
+    pub fn load(&self, file: &TensorFile, prefix: &str) -> Result<(), LearningError> {
         for (name, parameter) in &self.named {
             let key = format!("{prefix}{name}");
             let stored = file.tensor(&key)?;

@@ -8,7 +8,7 @@ use crate::files::WriteError;
 /// Training, loading or sampling could not go on. Every message names the file, the tensor or
 /// the argument at fault.
 #[derive(Debug, thiserror::Error)]
-pub enum DiffusionError {
+pub enum LearningError {
     /// A checkpoint or weights file that cannot be used.
     #[error("{}: {message}", path.display())]
     Checkpoint { path: PathBuf, message: String },

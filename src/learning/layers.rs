@@ -47,7 +47,8 @@ impl Linear {
         bias: bool,
         rng: &mut ChaCha8Rng,
     ) -> Self {
-        let weight = super::random::gaussian(rng, &[outputs, inputs], path.kind(), path.device());
+        let weight =
+            crate::learning::random::gaussian(rng, &[outputs, inputs], path.kind(), path.device());
         Self {
             weight: path.var_copy("weight", &(weight * std)),
             bias: bias.then(|| path.zeros("bias", &[outputs])),
