@@ -66,9 +66,19 @@ impl RunDir {
         self.rollouts_dir().join(format!("{arm}.jsonl"))
     }
 
+    /// The folder of a rollout group's files: `rollouts/`, or `rollouts/<group>/` for a named
+    /// group (`tasks::RolloutGroup::name`).
+    pub fn group_dir(&self, group: Option<&str>) -> PathBuf {
+        match group {
+            None => self.rollouts_dir(),
+            Some(group) => self.rollouts_dir().join(group),
+        }
+    }
+
+    /// `arm`'s rollouts file in a rollout group: [`Self::rollouts`], or
     /// `rollouts/<group>/<arm>.jsonl` (the kitchen's groups are its difficulties).
-    pub fn group_rollouts(&self, group: &str, arm: &str) -> PathBuf {
-        self.rollouts_dir().join(group).join(format!("{arm}.jsonl"))
+    pub fn rollouts_in(&self, group: Option<&str>, arm: &str) -> PathBuf {
+        self.group_dir(group).join(format!("{arm}.jsonl"))
     }
 
     /// `results.json`.

@@ -516,7 +516,147 @@ fn a_quick_kitchen_study_scores_every_arm_by_eq9_on_every_difficulty() {
         .unwrap();
     assert!(String::from_utf8_lossy(&twice.stderr).contains("two kitchen runs given"));
 
+    commands_on_the_kitchen_run(dir.path(), &out, &study_path, &study);
     sweep_on_kitchen_medium(dir.path(), &out, &goals, t_max);
+}
+
+/// `legible evaluate`, `replay` and `export` on the quick kitchen run `out`: each difficulty
+/// its own files and guidance, Eq. 9 named, the difficulty chosen with `--group`.
+fn commands_on_the_kitchen_run(dir: &Path, out: &Path, study_path: &Path, study: &Study) {
+    let kitchen = study.kitchen.as_ref().unwrap();
+    let evaluated = dir.join("evaluated");
+    let evaluate = |arm: &str, json: bool| {
+        let mut command = legible();
+        command
+            .args([
+                "evaluate",
+                "--quiet",
+                "--seeds",
+                "2",
+                "--ddim-steps",
+                "10",
+                "--arm",
+                arm,
+            ])
+            .arg("--checkpoint")
+            .arg(out.join("checkpoint.safetensors"))
+            .arg("--out")
+            .arg(&evaluated)
+            .arg(study_path);
+        if json {
+            command.arg("--json");
+        }
+        command.output().unwrap()
+    };
+    let printed = json_of(evaluate("legibility-diffuser", true));
+    let groups = printed["groups"].as_array().unwrap();
+    let names: Vec<&str> = groups
+        .iter()
+        .map(|g| g["group"].as_str().unwrap())
+        .collect();
+    // The task's groups in its order (the study's difficulties, by name).
+    let difficulties: Vec<&str> = kitchen.difficulties.keys().map(String::as_str).collect();
+    assert_eq!(names, difficulties);
+    let listed = difficulties.join(", ");
+    for group in groups {
+        let name = group["group"].as_str().unwrap();
+        let settings = &kitchen.difficulties[name];
+        // Each difficulty samples with its own Table III setting, not the top-level [guidance].
+        assert_eq!(group["schedule"]["w"], settings.w, "{name}");
+        assert_eq!(group["schedule"]["gamma"], settings.gamma, "{name}");
+        assert_eq!(group["n"], 2);
+        let file = evaluated
+            .join("rollouts")
+            .join(name)
+            .join("legibility-diffuser.jsonl");
+        assert_eq!(group["file"], file.display().to_string());
+        for line in std::fs::read_to_string(&file).unwrap().lines() {
+            let line: serde_json::Value = serde_json::from_str(line).unwrap();
+            assert_eq!(line["difficulty"], name);
+            assert_eq!(line["settings"]["w"], settings.w);
+        }
+    }
+    let text = evaluate("diffusion-policy", false);
+    common::assert_success(&text);
+    let text = String::from_utf8_lossy(&text.stdout);
+    assert_eq!(text.matches("legibility (Eq. 9)").count(), 3, "{text}");
+    assert!(
+        text.contains("hard diffusion-policy (w 0, α 0.9, γ 1)"),
+        "{text}"
+    );
+
+    // A replay names the difficulties when none is chosen, and marks o* and o⁻ of the one
+    // that is.
+    let page = dir.join("medium.html");
+    let replay = |group: Option<&str>| {
+        let mut command = legible();
+        command
+            .args([
+                "replay", "--json", "--arm", "oracle", "--seeds", "1", "--out",
+            ])
+            .arg(&page)
+            .arg(out);
+        if let Some(group) = group {
+            command.args(["--group", group]);
+        }
+        command.output().unwrap()
+    };
+    let refused = replay(None);
+    assert!(!refused.status.success());
+    let message = String::from_utf8_lossy(&refused.stderr);
+    assert!(
+        message.contains(&format!(
+            "a group of rollouts per difficulty ({listed}): choose one with --group"
+        )),
+        "{message}"
+    );
+    let unknown = replay(Some("nightmare"));
+    assert!(
+        String::from_utf8_lossy(&unknown.stderr).contains("--group nightmare: ")
+            && String::from_utf8_lossy(&unknown.stderr).contains(&format!("the groups {listed}")),
+        "{}",
+        String::from_utf8_lossy(&unknown.stderr)
+    );
+    let written = json_of(replay(Some("medium")));
+    assert_eq!(written["rollouts"][0], "medium oracle seed 1");
+    let html = std::fs::read_to_string(&page).unwrap();
+    assert!(html.contains("target bottom_burner"), "o* of Medium");
+    assert!(html.contains("other top_burner"), "o⁻ of Medium");
+
+    // Export: a rollout of one difficulty, and the oracle's plan of another.
+    let csv = dir.join("hard.csv");
+    let exported = json_of(
+        legible()
+            .args([
+                "export", "--json", "--arm", "c-bet", "--seed", "0", "--group", "hard",
+            ])
+            .arg("--out")
+            .arg(&csv)
+            .arg(out)
+            .output()
+            .unwrap(),
+    );
+    let rollout: serde_json::Value = serde_json::from_str(
+        std::fs::read_to_string(out.join("rollouts/hard/c-bet.jsonl"))
+            .unwrap()
+            .lines()
+            .next()
+            .unwrap(),
+    )
+    .unwrap();
+    assert_eq!(
+        exported["rows"].as_u64().unwrap() as usize,
+        rollout["joint_path"].as_array().unwrap().len()
+    );
+    let plan = json_of(
+        legible()
+            .args(["export", "--json", "--plan", "easy", "--out"])
+            .arg(dir.join("plan.csv"))
+            .arg(out)
+            .output()
+            .unwrap(),
+    );
+    assert!(plan["rows"].as_u64().unwrap() > 2);
 }
 
 /// `legible sweep` of the quick kitchen run `out` (a small grid): it sweeps Medium's episodes

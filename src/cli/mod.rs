@@ -64,15 +64,16 @@ pub enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
-    /// Evaluate a learned arm from a checkpoint over the study's episodes:
-    /// DIR/rollouts/<arm>.jsonl, one episode a line.
+    /// Evaluate a learned arm from a checkpoint over the study's episodes, each rollout group
+    /// (the kitchen: each difficulty, with its own guidance) into DIR/rollouts/[<group>/]<arm>.jsonl,
+    /// one episode a line.
     Evaluate {
         study: PathBuf,
         #[arg(long)]
         checkpoint: PathBuf,
         #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(crate::arms::learned_arms()))]
         arm: String,
-        /// w_0 (default: the study's guidance.w).
+        /// w_0 (default: the study's guidance.w; the kitchen: each difficulty's).
         #[arg(long)]
         w: Option<f64>,
         /// α (default: the study's guidance.alpha).
@@ -151,6 +152,9 @@ pub enum Command {
         /// Seeds, comma-separated (default: each arm's first).
         #[arg(long, value_delimiter = ',')]
         seeds: Vec<u64>,
+        /// The rollout group, where the run's task has several (the kitchen: a difficulty).
+        #[arg(long)]
+        group: Option<String>,
         /// The page to write.
         #[arg(long)]
         out: PathBuf,
@@ -166,7 +170,11 @@ pub enum Command {
         /// The seed of the rollout (with --arm).
         #[arg(long, requires = "arm")]
         seed: Option<u64>,
-        /// The oracle's plan to this target: its body name, or that name without `block_`.
+        /// The rollout's group, where the run's task has several (the kitchen: a difficulty).
+        #[arg(long, requires = "arm")]
+        group: Option<String>,
+        /// The oracle's plan to this target: block reach, a block's body name or that name
+        /// without `block_`; the kitchen, a difficulty (its reach to o*).
         #[arg(long, required_unless_present = "arm")]
         plan: Option<String>,
         /// The CSV to write.
@@ -327,18 +335,20 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             dataset,
             out,
         } => evaluate::run(
-            &study,
-            &checkpoint,
-            dataset,
-            &arm,
-            evaluate::GuidanceFlags {
-                w,
-                alpha,
-                gamma,
-                ddim_steps,
+            &crate::study::evaluate::EvaluateRequest {
+                study: &study,
+                checkpoint: &checkpoint,
+                dataset,
+                arm: &arm,
+                flags: evaluate::GuidanceFlags {
+                    w,
+                    alpha,
+                    gamma,
+                    ddim_steps,
+                },
+                seeds,
+                out: &out,
             },
-            seeds,
-            &out,
             cli.quiet,
             cli.json,
         ),
@@ -353,17 +363,30 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             run,
             arm,
             seeds,
+            group,
             out,
-        } => replay::replay(&run, arm.as_deref(), &seeds, &out, cli.json),
+        } => replay::replay(
+            &run,
+            arm.as_deref(),
+            &seeds,
+            group.as_deref(),
+            &out,
+            cli.json,
+        ),
         Command::Export {
             run,
             arm,
             seed,
+            group,
             plan,
             out,
         } => {
             let what = match (&arm, seed, &plan) {
-                (Some(arm), Some(seed), _) => replay::Exported::Rollout { arm, seed },
+                (Some(arm), Some(seed), _) => replay::Exported::Rollout {
+                    arm,
+                    seed,
+                    group: group.as_deref(),
+                },
                 (_, _, Some(target)) => replay::Exported::Plan { target },
                 _ => unreachable!("clap requires --arm with --seed, or --plan"),
             };

@@ -9,15 +9,19 @@ pub fn replay(
     run_dir: &Path,
     arm: Option<&str>,
     seeds: &[u64],
+    group: Option<&str>,
     out: &Path,
     json: bool,
 ) -> anyhow::Result<ExitCode> {
-    let motion = RunMotion::read(run_dir)?;
+    let motion = RunMotion::read(run_dir, group)?;
     let episodes = motion.select(arm, seeds)?;
     let written = page::write(&motion, &episodes, out)?;
     let labels: Vec<String> = episodes
         .iter()
-        .map(|episode| format!("{} seed {}", episode.arm, episode.seed))
+        .map(|episode| match &motion.group {
+            None => format!("{} seed {}", episode.arm, episode.seed),
+            Some(group) => format!("{group} {} seed {}", episode.arm, episode.seed),
+        })
         .collect();
     if json {
         println!(
@@ -41,8 +45,14 @@ pub fn replay(
 
 /// What `legible export` writes.
 pub enum Exported<'a> {
-    Rollout { arm: &'a str, seed: u64 },
-    Plan { target: &'a str },
+    Rollout {
+        arm: &'a str,
+        seed: u64,
+        group: Option<&'a str>,
+    },
+    Plan {
+        target: &'a str,
+    },
 }
 
 pub fn export(
@@ -51,18 +61,19 @@ pub fn export(
     out: &Path,
     json: bool,
 ) -> anyhow::Result<ExitCode> {
-    let motion = RunMotion::read(run_dir)?;
     let (text, source) = match what {
-        Exported::Rollout { arm, seed } => {
+        Exported::Rollout { arm, seed, group } => {
+            let motion = RunMotion::read(run_dir, group)?;
             let episode = motion.select(Some(arm), &[seed])?[0];
             (
                 export::rollout_csv(episode),
-                motion.run.rollouts(arm).display().to_string(),
+                motion.file(arm).display().to_string(),
             )
         }
         Exported::Plan { target } => {
-            let task = crate::tasks::Task::of_study(&motion.study)?;
-            let text = export::plan_csv(&motion.study, &task, run_dir, target)
+            let study = crate::replay::run_study(run_dir)?;
+            let task = crate::tasks::Task::of_study(&study)?;
+            let text = export::plan_csv(&study, &task, run_dir, target)
                 .map_err(|error| anyhow::anyhow!("--plan {error}"))?;
             (text, format!("the oracle's plan to {target}"))
         }

@@ -11,14 +11,32 @@ use std::path::{Path, PathBuf};
 use crate::eval::{Episode, read_episodes};
 use crate::run_dir::RunDir;
 use crate::settings::Study;
+use crate::tasks::Task;
 
 /// A run's rollouts cannot be had as asked.
 #[derive(Debug, thiserror::Error)]
 pub enum ReplayError {
     #[error("{run} is not a run directory: {message}")]
     NotARun { run: PathBuf, message: String },
-    #[error("{run} has no rollouts (no rollouts/*.jsonl): run `legible study` for it first")]
-    NoRollouts { run: PathBuf },
+    #[error("{run} has no rollouts (no {folder}/*.jsonl): run `legible study` for it first")]
+    NoRollouts { run: PathBuf, folder: String },
+    #[error("{run} has a group of rollouts per {task} ({groups}): choose one with --group")]
+    GroupNeeded {
+        run: PathBuf,
+        task: String,
+        groups: String,
+    },
+    #[error("--group {group}: {run}'s task has {}", match groups.as_str() {
+        "" => "one group of rollouts: leave --group out".to_string(),
+        groups => format!("the groups {groups}"),
+    })]
+    UnknownGroup {
+        group: String,
+        run: PathBuf,
+        groups: String,
+    },
+    #[error(transparent)]
+    Task(#[from] Box<crate::tasks::TaskError>),
     #[error("--arm {arm}: {run} has no rollouts of that arm; it has {arms}")]
     UnknownArm {
         arm: String,
@@ -41,26 +59,36 @@ pub enum ReplayError {
     Episodes(#[from] crate::eval::EpisodeFileError),
 }
 
-/// A run directory's settings and every arm's rollouts, by arm name.
+/// A run directory's settings, its task, and every arm's rollouts in one rollout group
+/// (`tasks::RolloutGroup`: block reach's one, a kitchen difficulty), by arm name.
 pub struct RunMotion {
     pub run: RunDir,
     pub study: Study,
+    pub task: Task,
+    /// The group read (`None`: the task's one unnamed group).
+    pub group: Option<String>,
     pub arms: BTreeMap<String, Vec<Episode>>,
 }
 
 impl RunMotion {
-    /// Reads `run_dir`'s `config.toml` and every `rollouts/<arm>.jsonl`.
-    pub fn read(run_dir: &Path) -> Result<Self, ReplayError> {
+    /// Reads `run_dir`'s `config.toml` and every `<arm>.jsonl` of the rollout group `group`
+    /// (which may be left out where the task has one group).
+    pub fn read(run_dir: &Path, group: Option<&str>) -> Result<Self, ReplayError> {
         let run = RunDir::new(run_dir);
-        let study = Study::load(&run.config()).map_err(|error| ReplayError::NotARun {
-            run: run_dir.to_path_buf(),
-            message: error.to_string(),
-        })?;
+        let study = run_study(run_dir)?;
+        let task = Task::of_study(&study).map_err(Box::new)?;
+        let group = chosen_group(run_dir, &study, &task, group)?;
+        let folder = run.group_dir(group.as_deref());
         let no_rollouts = || ReplayError::NoRollouts {
             run: run_dir.to_path_buf(),
+            folder: folder
+                .strip_prefix(run_dir)
+                .unwrap_or(&folder)
+                .display()
+                .to_string(),
         };
         let mut arms = BTreeMap::new();
-        for entry in std::fs::read_dir(run.rollouts_dir()).map_err(|_| no_rollouts())? {
+        for entry in std::fs::read_dir(&folder).map_err(|_| no_rollouts())? {
             let path = entry.map_err(|_| no_rollouts())?.path();
             let arm = path.file_stem().map(|s| s.to_string_lossy().into_owned());
             if let (Some(arm), Some("jsonl")) = (arm, path.extension().and_then(|e| e.to_str())) {
@@ -70,7 +98,18 @@ impl RunMotion {
         if arms.is_empty() {
             return Err(no_rollouts());
         }
-        Ok(Self { run, study, arms })
+        Ok(Self {
+            run,
+            study,
+            task,
+            group,
+            arms,
+        })
+    }
+
+    /// The rollouts file of `arm` in the group read.
+    pub fn file(&self, arm: &str) -> PathBuf {
+        self.run.rollouts_in(self.group.as_deref(), arm)
     }
 
     /// The episodes of `arm` (every arm of the run if `None`, in the report's order) at
@@ -109,13 +148,50 @@ impl RunMotion {
                     })?;
                 if episode.joint_path.is_empty() {
                     return Err(ReplayError::NoJointPath {
-                        file: self.run.rollouts(arm),
+                        file: self.file(arm),
                     });
                 }
                 chosen.push(episode);
             }
         }
         Ok(chosen)
+    }
+}
+
+/// The settings a run directory was run with (its `config.toml`).
+pub fn run_study(run_dir: &Path) -> Result<Study, ReplayError> {
+    Study::load(&RunDir::new(run_dir).config()).map_err(|error| ReplayError::NotARun {
+        run: run_dir.to_path_buf(),
+        message: error.to_string(),
+    })
+}
+
+/// The rollout group `asked` of `study`'s task, checked against the task's groups; left out,
+/// the task's only group.
+fn chosen_group(
+    run_dir: &Path,
+    study: &Study,
+    task: &Task,
+    asked: Option<&str>,
+) -> Result<Option<String>, ReplayError> {
+    let names: Vec<String> = task
+        .rollout_groups(study)
+        .into_iter()
+        .filter_map(|group| group.name)
+        .collect();
+    match asked {
+        None if names.is_empty() => Ok(None),
+        None => Err(ReplayError::GroupNeeded {
+            run: run_dir.to_path_buf(),
+            task: task.group_kind().to_string(),
+            groups: names.join(", "),
+        }),
+        Some(asked) if names.iter().any(|name| name == asked) => Ok(Some(asked.to_string())),
+        Some(asked) => Err(ReplayError::UnknownGroup {
+            group: asked.to_string(),
+            run: run_dir.to_path_buf(),
+            groups: names.join(", "),
+        }),
     }
 }
 

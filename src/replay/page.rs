@@ -21,26 +21,20 @@ pub enum PageError {
     Task(#[from] crate::tasks::TaskError),
     #[error(transparent)]
     Write(#[from] crate::files::WriteError),
-    #[error("{arm} seed {seed}: no object starts at the opposing goal {goal:?}")]
-    NoOpposingObject {
-        arm: String,
-        seed: u64,
-        goal: [f64; 3],
-    },
 }
 
 /// Writes the page of `episodes` of `motion`'s run to `out`, atomically.
 pub fn write(motion: &RunMotion, episodes: &[&Episode], out: &Path) -> Result<Page, PageError> {
-    let task = crate::tasks::Task::of_study(&motion.study)?;
+    let task = &motion.task;
     let objects = task.objects();
-    let others: Vec<&str> = episodes
+    let marked: Vec<(&str, &str)> = episodes
         .iter()
-        .map(|episode| opposing_object(episode, objects))
+        .map(|episode| task.marked_objects(episode))
         .collect::<Result<_, _>>()?;
     let rollouts: Vec<Animated<'_>> = episodes
         .iter()
-        .zip(others)
-        .map(|(episode, other)| Animated {
+        .zip(marked)
+        .map(|(episode, (target, other))| Animated {
             label: format!("{} · seed {}", episode.arm, episode.seed),
             arm: &episode.arm,
             seed: episode.seed,
@@ -48,7 +42,7 @@ pub fn write(motion: &RunMotion, episodes: &[&Episode], out: &Path) -> Result<Pa
             joint_path: &episode.joint_path,
             object_states: &episode.object_states,
             ee_path: &episode.ee_path,
-            target: &episode.target,
+            target,
             other,
         })
         .collect();
@@ -68,25 +62,6 @@ pub fn write(motion: &RunMotion, episodes: &[&Episode], out: &Path) -> Result<Pa
     )?;
     crate::files::commit(&temporary, out)?;
     Ok(page)
-}
-
-/// The object whose first recorded position is the episode's opposing goal (g⁻).
-fn opposing_object<'a>(episode: &Episode, objects: &'a [String]) -> Result<&'a str, PageError> {
-    let first = episode
-        .object_states
-        .first()
-        .map(Vec::as_slice)
-        .unwrap_or_default();
-    objects
-        .iter()
-        .zip(first)
-        .find(|(_, state)| state.len() >= 3 && state[..3] == episode.opposing_goal)
-        .map(|(name, _)| name.as_str())
-        .ok_or_else(|| PageError::NoOpposingObject {
-            arm: episode.arm.clone(),
-            seed: episode.seed,
-            goal: episode.opposing_goal,
-        })
 }
 
 /// Time into the animation of the frame [`screenshot`] draws: the reach under way, before the

@@ -43,8 +43,8 @@ pub fn publish(
         &run_dir.join("tables"),
         &repository.join("paper").join("tables"),
     )?);
-    let motion =
-        crate::replay::RunMotion::read(run_dir).map_err(crate::replay::page::PageError::from)?;
+    let motion = crate::replay::RunMotion::read(run_dir, None)
+        .map_err(crate::replay::page::PageError::from)?;
     let first_seeds = motion
         .select(None, &[])
         .map_err(crate::replay::page::PageError::from)?;

@@ -5,6 +5,7 @@
 //! where it stopped and a changed setting recomputes only what depends on it.
 
 pub mod arms;
+pub mod evaluate;
 pub mod stage;
 
 use std::collections::BTreeMap;
@@ -55,6 +56,9 @@ pub enum StudyError {
     Lock(#[from] LockError),
     #[error("{path}: {message}")]
     Corrupt { path: PathBuf, message: String },
+    /// A command-line request that cannot run as asked (the message names the flag).
+    #[error("{0}")]
+    Input(String),
 }
 
 impl From<TaskError> for StudyError {
@@ -259,15 +263,10 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
         let group_study = &group.study;
         for arm in crate::arms::run_order() {
             let arm_stage = arm.stage.expect("the arms the study runs have a stage");
-            let (file, stage_name) = match &group.name {
-                None => (
-                    RunDir::new(&run_dir).rollouts(arm.name),
-                    arm_stage.to_string(),
-                ),
-                Some(name) => (
-                    RunDir::new(&run_dir).group_rollouts(name, arm.name),
-                    arm_stage.replacen("rollouts-", &format!("rollouts-{name}-"), 1),
-                ),
+            let file = RunDir::new(&run_dir).rollouts_in(group.name.as_deref(), arm.name);
+            let stage_name = match &group.name {
+                None => arm_stage.to_string(),
+                Some(name) => arm_stage.replacen("rollouts-", &format!("rollouts-{name}-"), 1),
             };
             let method = method_of(arm);
             let key = match (arm.source, method) {

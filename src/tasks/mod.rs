@@ -105,6 +105,18 @@ pub enum TaskError {
         what: &'static str,
         instead: &'static str,
     },
+    #[error("{arm} seed {seed}: the rollout line has no {field}")]
+    MissingField {
+        arm: String,
+        seed: u64,
+        field: &'static str,
+    },
+    #[error("{arm} seed {seed}: no object starts at the opposing goal {goal:?}")]
+    NoOpposingObject {
+        arm: String,
+        seed: u64,
+        goal: [f64; 3],
+    },
     #[error("arm {arm} ({kind}) is not an open-loop arm")]
     NotOpenLoop { arm: String, kind: String },
     #[error(
@@ -422,6 +434,47 @@ impl Task {
                 what: "block-reach figures",
                 instead: "its report draws each difficulty's timeline (report::kitchen)",
             }),
+        }
+    }
+
+    /// What one of its rollout groups stands for, in messages (the kitchen: a `difficulty`).
+    pub fn group_kind(&self) -> &'static str {
+        match self {
+            Self::BlockReach(_) => "group",
+            Self::Kitchen(_) => "difficulty",
+        }
+    }
+
+    /// The equation its episodes' `legibility` is (block reach: `Eq. 8`; the kitchen: `Eq. 9`).
+    pub fn score_name(&self) -> &'static str {
+        match self {
+            Self::BlockReach(_) => "Eq. 8",
+            Self::Kitchen(_) => "Eq. 9",
+        }
+    }
+
+    /// The objects a replay marks in `episode`: its target and the other goal (block reach:
+    /// the target block and the block that starts at g⁻; the kitchen: o* and o⁻).
+    pub fn marked_objects<'a>(
+        &'a self,
+        episode: &'a Episode,
+    ) -> Result<(&'a str, &'a str), TaskError> {
+        match self {
+            Self::BlockReach(blocks) => Ok((
+                &episode.target,
+                block_reach::opposing_object(episode, blocks.names())?,
+            )),
+            Self::Kitchen(_) => {
+                let outcome = episode
+                    .kitchen
+                    .as_ref()
+                    .ok_or_else(|| TaskError::MissingField {
+                        arm: episode.arm.clone(),
+                        seed: episode.seed,
+                        field: "o_star and o_minus",
+                    })?;
+                Ok((&outcome.o_star, &outcome.o_minus))
+            }
         }
     }
 

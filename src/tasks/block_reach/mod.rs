@@ -172,6 +172,28 @@ pub fn goal_observation(
     )
 }
 
+/// The object whose first recorded position is the episode's opposing goal (g⁻).
+pub fn opposing_object<'a>(
+    episode: &crate::eval::Episode,
+    objects: &'a [String],
+) -> Result<&'a str, super::TaskError> {
+    let first = episode
+        .object_states
+        .first()
+        .map(Vec::as_slice)
+        .unwrap_or_default();
+    objects
+        .iter()
+        .zip(first)
+        .find(|(_, state)| state.len() >= 3 && state[..3] == episode.opposing_goal)
+        .map(|(name, _)| name.as_str())
+        .ok_or_else(|| super::TaskError::NoOpposingObject {
+            arm: episode.arm.clone(),
+            seed: episode.seed,
+            goal: episode.opposing_goal,
+        })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
