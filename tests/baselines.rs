@@ -142,8 +142,12 @@ fn kmeans_matches_scipys_lloyd_iterations() {
 /// Two goals; under goal A the demos move x to +0.5 or −0.5 (y at 0), under goal B y to
 /// +0.5 or −0.5 (x at 0), with uniform noise of ±0.03. Observations carry the goal's objects.
 fn toy_demo(index: usize, rng: &mut ChaCha8Rng) -> Demonstration {
-    let goal_a = index % 2 == 0;
-    let sign = if (index / 2) % 2 == 0 { 1.0 } else { -1.0 };
+    let goal_a = index.is_multiple_of(2);
+    let sign = if (index / 2).is_multiple_of(2) {
+        1.0
+    } else {
+        -1.0
+    };
     let steps = 16;
     let objects = if goal_a {
         vec![0.6, 0.15, 0.02, 0.6, -0.15, 0.02]

@@ -49,7 +49,7 @@ fn golden_network(file: &TensorFile) -> Network {
         &mut ChaCha8Rng::seed_from_u64(9),
     );
     // Every parameter is named as in diffusion_policy's state_dict and found in the file.
-    network.load(&file, "param.").unwrap();
+    network.load(file, "param.").unwrap();
     network
 }
 

@@ -192,7 +192,7 @@ pub fn run_steps<S>(
     while progress_of(session).step < schedule.stop {
         advance(session);
         let step = progress_of(session).step;
-        if step % schedule.checkpoint_every == 0 || step == schedule.stop {
+        if step.is_multiple_of(schedule.checkpoint_every) || step == schedule.stop {
             save(session)?;
         }
         bar.set_position(step as u64);

@@ -33,7 +33,7 @@ pub fn values(tensor: &Tensor) -> Vec<f64> {
 pub fn family_scale<'a>(family: impl IntoIterator<Item = &'a Tensor>) -> f64 {
     family
         .into_iter()
-        .flat_map(|tensor| values(tensor))
+        .flat_map(values)
         .fold(0.0, |m, v| m.max(v.abs()))
 }
 
