@@ -19,7 +19,7 @@ use crate::progress::style;
 use self::stage::{Stage, StageKeys};
 use crate::arms::Source;
 use crate::demos::DemosError;
-use crate::engine::EngineError;
+use crate::engine::{Dataset, EngineError};
 use crate::eval::schedule::episode_rngs;
 use crate::eval::{Episode, EpisodeFileError, read_episodes, write_episodes};
 use crate::files::{WriteError, write_atomic};
@@ -149,7 +149,8 @@ pub fn stage_keys(study: &Study) -> Result<StageKeys, StudyError> {
     Ok(StageKeys::of(study, &scene_text))
 }
 
-/// Runs the study at `path`.
+/// Runs the study at `path`: its stages in order ([`demos_stage`], [`training_stages`],
+/// [`oracle_stage`], [`rollout_stages`]), then the report.
 pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyError> {
     let (study, name) = load_study(path, options.quick)?;
     let run_dir = options
@@ -181,162 +182,28 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
         reused: Vec::new(),
         output,
     };
-
     let keys = stage_keys(&study)?;
+    let context = StudyContext {
+        study: &study,
+        task: &task,
+        run_dir: &run_dir,
+        keys: &keys,
+        bars: &bars,
+        overall: &overall,
+    };
 
-    // Demonstrations.
-    let demos_key = keys.demos.clone();
+    let dataset = demos_stage(&context, &mut run)?;
     let dataset_path = RunDir::new(&run_dir).dataset();
-    let demos_stage = Stage::new(
-        &run_dir,
-        "demos",
-        demos_key.clone(),
-        vec![dataset_path.clone()],
-    );
-    timed(&mut run, &overall, &demos_stage, || {
-        let bar = bars.add(ProgressBar::new(0).with_style(style(
-            "  demos {bar:30} {pos}/{len} {elapsed} (eta {eta}) {msg}",
-        )));
-        task.record_demos(&study, &run_dir, &bar)?;
-        Ok(())
-    })?;
-    let dataset = task.read_dataset(&dataset_path, &study.dataset)?;
-
-    // One training per learned method the arms sample (the diffusion network: `train`; IBC and
-    // C-BeT: `train-ibc`, `train-c-bet`). An interrupted run resumes from its last checkpoint;
-    // a checkpoint left by other settings of its method is removed and training starts over.
-    let mut trainings: BTreeMap<&str, (String, PathBuf)> = BTreeMap::new();
-    for method in crate::arms::run_order().into_iter().filter_map(method_of) {
-        if trainings.contains_key(method.name()) {
-            continue;
-        }
-        let train_key = keys.train(&method.training_settings(&study));
-        let checkpoint = RunDir::new(&run_dir).checkpoint(method.checkpoint_file());
-        let train_stage = Stage::new(
-            &run_dir,
-            method.stage(),
-            train_key.clone(),
-            vec![checkpoint.clone()],
-        );
-        timed(&mut run, &overall, &train_stage, || {
-            // `train` for the diffusion network, `train-ibc` and `train-c-bet` for the baselines.
-            let bar = bars.add(ProgressBar::new(0).with_style(style(&format!(
-                "  {} {{bar:30}} {{pos}}/{{len}} {{elapsed}} (eta {{eta}}) {{msg}}",
-                method.stage()
-            ))));
-            if !train_stage.begin()? && checkpoint.exists() {
-                std::fs::remove_file(&checkpoint).map_err(|source| WriteError {
-                    path: checkpoint.clone(),
-                    source,
-                })?;
-            }
-            let resume = crate::learning::TrainOptions {
-                resume: true,
-                stop_after: None,
-            };
-            method.train(&study, &dataset, &dataset_path, &run_dir, resume, &bar)?;
-            bar.finish_and_clear();
-            Ok(())
-        })?;
-        trainings.insert(method.name(), (train_key, checkpoint));
-    }
-
+    let trainings = training_stages(&context, &mut run, &dataset)?;
     let (dataset_episodes, normalization) =
         task.score_demos(&dataset.demos, &dataset_path, &study)?;
-
-    // Oracle plans, one per target.
-    let oracle_key = keys.oracle.clone();
-    let plan_paths = task.plan_paths(&run_dir);
-    let oracle_stage = Stage::new(&run_dir, "oracle", oracle_key.clone(), plan_paths.clone());
-    timed(&mut run, &overall, &oracle_stage, || {
-        let bar = bars.add(
-            ProgressBar::new(plan_paths.len() as u64)
-                .with_style(style("  oracle plans {bar:30} {pos}/{len} {elapsed} {msg}")),
-        );
-        Ok(task.plan_all(&study, &run_dir, &bar)?)
-    })?;
-
-    // Rollouts of every arm over the same episodes, group after group (block reach: one; the
-    // kitchen: one per difficulty, with its guidance).
-    let mut loaded: BTreeMap<&str, Box<dyn TrainedMethod>> = BTreeMap::new();
-    for group in task.rollout_groups(&study) {
-        let group_study = &group.study;
-        for arm in crate::arms::run_order() {
-            let arm_stage = arm.stage.expect("the arms the study runs have a stage");
-            let file = RunDir::new(&run_dir).rollouts_in(group.name.as_deref(), arm.name);
-            let stage_name = match &group.name {
-                None => arm_stage.to_string(),
-                Some(name) => arm_stage.replacen("rollouts-", &format!("rollouts-{name}-"), 1),
-            };
-            let method = method_of(arm);
-            let key = match (arm.source, method) {
-                (Source::Optimizer, _) => keys.rollouts(group_study, &oracle_key, None),
-                (Source::DemoReplay, _) => keys.rollouts(group_study, &demos_key, None),
-                (_, Some(method)) => {
-                    keys.rollouts(group_study, &trainings[method.name()].0, Some(arm.name))
-                }
-                (source, None) => unreachable!("{source:?} has no rollouts"),
-            };
-            let key = match &group.key {
-                serde_json::Value::Null => key,
-                extra => stage::key_of(&(key, extra)),
-            };
-            let stage = Stage::new(&run_dir, stage_name, key, vec![file.clone()]);
-            if let Some(method) = method
-                && !loaded.contains_key(method.name())
-            {
-                let checkpoint = &trainings[method.name()].1;
-                let trained = method.load(&study, checkpoint, task.observation_dim())?;
-                loaded.insert(method.name(), trained);
-            }
-            timed(&mut run, &overall, &stage, || {
-                let template = match method {
-                    Some(_) => {
-                        "  rollouts {prefix} {bar:30} {pos}/{len} control steps {elapsed} (eta {eta})"
-                    }
-                    None => "  rollouts {prefix} {bar:30} {pos}/{len} {elapsed} {msg}",
-                };
-                let bar = bars.add(ProgressBar::new(0).with_style(style(template)));
-                bar.set_prefix(match &group.name {
-                    None => arm.name.to_string(),
-                    Some(name) => format!("{name} {}", arm.name),
-                });
-                let episodes = match method {
-                    Some(method) => {
-                        let trained = &loaded[method.name()];
-                        let mut policy =
-                            trained.policy(arm, group_study, episode_rngs(&group.specs));
-                        task.policy_rollouts(
-                            group_study,
-                            policy.as_mut(),
-                            &group.specs,
-                            &dataset.demos,
-                            &normalization,
-                            &bar,
-                        )?
-                    }
-                    None => {
-                        bar.set_length(group.specs.len() as u64);
-                        task.open_loop_rollouts(
-                            arm,
-                            group_study,
-                            &group.specs,
-                            &run_dir,
-                            &dataset.demos,
-                            &dataset_episodes,
-                            &normalization,
-                        )?
-                    }
-                };
-                bar.finish_and_clear();
-                Ok(write_episodes(&file, &episodes)?)
-            })?;
-            run.episodes
-                .entry(arm.name.to_string())
-                .or_default()
-                .extend(read_episodes(&file)?);
-        }
-    }
+    oracle_stage(&context, &mut run)?;
+    let scored = Scored {
+        demos: &dataset.demos,
+        episodes: &dataset_episodes,
+        normalization: &normalization,
+    };
+    rollout_stages(&context, &mut run, &trainings, &scored)?;
     run.episodes
         .insert(crate::arms::DATASET.into(), dataset_episodes);
 
@@ -356,6 +223,214 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
         .insert("report".into(), started.elapsed().as_secs_f64());
     overall.finish_and_clear();
     Ok(run)
+}
+
+/// What every stage of one study run shares.
+struct StudyContext<'a> {
+    study: &'a Study,
+    task: &'a Task,
+    run_dir: &'a Path,
+    keys: &'a StageKeys,
+    bars: &'a MultiProgress,
+    overall: &'a ProgressBar,
+}
+
+impl StudyContext<'_> {
+    /// A stage's bar (of length 0 until the stage sets it), under the study's.
+    fn bar(&self, template: &str) -> ProgressBar {
+        self.bars
+            .add(ProgressBar::new(0).with_style(style(template)))
+    }
+}
+
+/// A learned method's training: its stage key and checkpoint.
+struct Training {
+    key: String,
+    checkpoint: PathBuf,
+}
+
+/// The demos as the rollouts need them: the dataset's, scored as the `dataset` arm's episodes,
+/// and the scores' normalization fitted on them.
+struct Scored<'a> {
+    demos: &'a [crate::engine::Demonstration],
+    episodes: &'a [Episode],
+    normalization: &'a Normalization,
+}
+
+/// The `demos` stage: the task's scripted demos recorded into `dataset.hdf5`, then read back
+/// (checked against the task).
+fn demos_stage(context: &StudyContext<'_>, run: &mut StudyRun) -> Result<Dataset, StudyError> {
+    let (study, task, run_dir) = (context.study, context.task, context.run_dir);
+    let dataset_path = RunDir::new(run_dir).dataset();
+    let stage = Stage::new(
+        run_dir,
+        "demos",
+        context.keys.demos.clone(),
+        vec![dataset_path.clone()],
+    );
+    timed(run, context.overall, &stage, || {
+        let bar = context.bar("  demos {bar:30} {pos}/{len} {elapsed} (eta {eta}) {msg}");
+        task.record_demos(study, run_dir, &bar)?;
+        Ok(())
+    })?;
+    Ok(task.read_dataset(&dataset_path, &study.dataset)?)
+}
+
+/// One training per learned method the arms sample (the diffusion network: `train`; IBC and
+/// C-BeT: `train-ibc`, `train-c-bet`), by method name. An interrupted run resumes from its last
+/// checkpoint; a checkpoint left by other settings of its method is removed and training
+/// starts over.
+fn training_stages(
+    context: &StudyContext<'_>,
+    run: &mut StudyRun,
+    dataset: &Dataset,
+) -> Result<BTreeMap<&'static str, Training>, StudyError> {
+    let (study, run_dir) = (context.study, context.run_dir);
+    let dataset_path = RunDir::new(run_dir).dataset();
+    let mut trainings = BTreeMap::new();
+    for method in crate::arms::run_order().into_iter().filter_map(method_of) {
+        if trainings.contains_key(method.name()) {
+            continue;
+        }
+        let key = context.keys.train(&method.training_settings(study));
+        let checkpoint = RunDir::new(run_dir).checkpoint(method.checkpoint_file());
+        let stage = Stage::new(
+            run_dir,
+            method.stage(),
+            key.clone(),
+            vec![checkpoint.clone()],
+        );
+        timed(run, context.overall, &stage, || {
+            let bar = context.bar(&format!(
+                "  {} {{bar:30}} {{pos}}/{{len}} {{elapsed}} (eta {{eta}}) {{msg}}",
+                method.stage()
+            ));
+            if !stage.begin()? && checkpoint.exists() {
+                std::fs::remove_file(&checkpoint).map_err(|source| WriteError {
+                    path: checkpoint.clone(),
+                    source,
+                })?;
+            }
+            let resume = crate::learning::TrainOptions {
+                resume: true,
+                stop_after: None,
+            };
+            method.train(study, dataset, &dataset_path, run_dir, resume, &bar)?;
+            bar.finish_and_clear();
+            Ok(())
+        })?;
+        trainings.insert(method.name(), Training { key, checkpoint });
+    }
+    Ok(trainings)
+}
+
+/// The `oracle` stage: the task's plans, one per target.
+fn oracle_stage(context: &StudyContext<'_>, run: &mut StudyRun) -> Result<(), StudyError> {
+    let (study, task, run_dir) = (context.study, context.task, context.run_dir);
+    let plan_paths = task.plan_paths(run_dir);
+    let stage = Stage::new(
+        run_dir,
+        "oracle",
+        context.keys.oracle.clone(),
+        plan_paths.clone(),
+    );
+    timed(run, context.overall, &stage, || {
+        let bar = context.bar("  oracle plans {bar:30} {pos}/{len} {elapsed} {msg}");
+        bar.set_length(plan_paths.len() as u64);
+        Ok(task.plan_all(study, run_dir, &bar)?)
+    })
+}
+
+/// Rollouts of every arm over the same episodes, group after group (block reach: one; the
+/// kitchen: one per difficulty, with its guidance), each arm's checkpoint loaded once; every
+/// group's episodes read back into `run.episodes`.
+fn rollout_stages(
+    context: &StudyContext<'_>,
+    run: &mut StudyRun,
+    trainings: &BTreeMap<&'static str, Training>,
+    scored: &Scored<'_>,
+) -> Result<(), StudyError> {
+    let (study, task, run_dir, keys) = (context.study, context.task, context.run_dir, context.keys);
+    let mut loaded: BTreeMap<&str, Box<dyn TrainedMethod>> = BTreeMap::new();
+    for group in task.rollout_groups(study) {
+        let group_study = &group.study;
+        for arm in crate::arms::run_order() {
+            let arm_stage = arm.stage.expect("the arms the study runs have a stage");
+            let file = RunDir::new(run_dir).rollouts_in(group.name.as_deref(), arm.name);
+            let stage_name = match &group.name {
+                None => arm_stage.to_string(),
+                Some(name) => arm_stage.replacen("rollouts-", &format!("rollouts-{name}-"), 1),
+            };
+            let method = method_of(arm);
+            let key = match (arm.source, method) {
+                (Source::Optimizer, _) => keys.rollouts(group_study, &keys.oracle, None),
+                (Source::DemoReplay, _) => keys.rollouts(group_study, &keys.demos, None),
+                (_, Some(method)) => {
+                    keys.rollouts(group_study, &trainings[method.name()].key, Some(arm.name))
+                }
+                (source, None) => unreachable!("{source:?} has no rollouts"),
+            };
+            let key = match &group.key {
+                serde_json::Value::Null => key,
+                extra => stage::key_of(&(key, extra)),
+            };
+            let stage = Stage::new(run_dir, stage_name, key, vec![file.clone()]);
+            if let Some(method) = method
+                && !loaded.contains_key(method.name())
+            {
+                let checkpoint = &trainings[method.name()].checkpoint;
+                let trained = method.load(study, checkpoint, task.observation_dim())?;
+                loaded.insert(method.name(), trained);
+            }
+            timed(run, context.overall, &stage, || {
+                let template = match method {
+                    Some(_) => {
+                        "  rollouts {prefix} {bar:30} {pos}/{len} control steps {elapsed} (eta {eta})"
+                    }
+                    None => "  rollouts {prefix} {bar:30} {pos}/{len} {elapsed} {msg}",
+                };
+                let bar = context.bar(template);
+                bar.set_prefix(match &group.name {
+                    None => arm.name.to_string(),
+                    Some(name) => format!("{name} {}", arm.name),
+                });
+                let episodes = match method {
+                    Some(method) => {
+                        let trained = &loaded[method.name()];
+                        let mut policy =
+                            trained.policy(arm, group_study, episode_rngs(&group.specs));
+                        task.policy_rollouts(
+                            group_study,
+                            policy.as_mut(),
+                            &group.specs,
+                            scored.demos,
+                            scored.normalization,
+                            &bar,
+                        )?
+                    }
+                    None => {
+                        bar.set_length(group.specs.len() as u64);
+                        task.open_loop_rollouts(
+                            arm,
+                            group_study,
+                            &group.specs,
+                            run_dir,
+                            scored.demos,
+                            scored.episodes,
+                            scored.normalization,
+                        )?
+                    }
+                };
+                bar.finish_and_clear();
+                Ok(write_episodes(&file, &episodes)?)
+            })?;
+            run.episodes
+                .entry(arm.name.to_string())
+                .or_default()
+                .extend(read_episodes(&file)?);
+        }
+    }
+    Ok(())
 }
 
 /// What a run's report found: block reach's results, or the kitchen's by difficulty.
