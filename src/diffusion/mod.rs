@@ -23,6 +23,7 @@
 //! per environment from raw observations and goals; execute [`ActionChunk::executed`] and decay
 //! w between chunks (Eq. 7).
 
+pub mod blocks;
 pub mod checkpoint;
 pub mod guidance;
 pub mod model;

@@ -19,10 +19,10 @@
 use rand_chacha::ChaCha8Rng;
 use tch::{Tensor, nn};
 
-use crate::learning::layers::{
-    ConditionalResidualBlock1D, Conv1d, Conv1dBlock, Downsample1d, Linear, Upsample1d,
-    sinusoidal_embedding,
+use super::blocks::{
+    ConditionalResidualBlock1D, Conv1d, Conv1dBlock, Downsample1d, Upsample1d, sinusoidal_embedding,
 };
+use crate::learning::layers::Linear;
 
 /// The network's shape.
 #[derive(Debug, Clone, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
