@@ -2,7 +2,8 @@
 //! the machinery every task shares (recording in MuJoCo, the controller, the optimizer, the
 //! learned methods). The study file names its task in `[scene] task`; [`Task::of_study`]
 //! builds it from the scene. To add a task: a folder beside [`block_reach`], a variant of
-//! [`Task`] and its name in [`TASKS`].
+//! [`Task`], its name in [`TASKS`], and its report and sweep naming (the README's "Adding a
+//! task" lists every place).
 
 pub mod block_reach;
 pub mod kitchen;
