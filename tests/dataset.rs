@@ -7,7 +7,6 @@ use legible::engine::dataset::{self, Dataset, Demonstration};
 use legible::engine::interpreter::with_python;
 use legible::settings::{DatasetKeys, Study};
 use legible::tasks::Task;
-use legible::tasks::block_reach::Blocks;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rand::{Rng, SeedableRng};
@@ -187,7 +186,7 @@ fn missing_keys_and_shape_mismatches_name_the_demo_and_the_key() {
         ..DatasetKeys::default()
     };
     let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/scenes/block_reach.xml");
-    let task = Task::BlockReach(Blocks::from_scene(&scene).unwrap());
+    let task = Task::of_scene("block_reach", &scene).unwrap();
     let error = task.read_dataset(&path, &keys).unwrap_err().to_string();
     assert!(
         error.contains(

@@ -3,7 +3,6 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use crate::report::publish::{publish, publish_kitchen};
 use crate::settings::Study;
 use crate::study::{RunResults, StudyOptions, report_run, run_study};
 
@@ -39,34 +38,20 @@ pub fn report(run_dir: &Path, publish_it: bool, json: bool) -> anyhow::Result<Ex
     if publish_it {
         written.extend(publish_run(run_dir, &results)?);
     }
-    let summary = match &results {
-        RunResults::BlockReach(results) => serde_json::to_string_pretty(&results.arms)?,
-        RunResults::Kitchen(results) => {
-            let arms: std::collections::BTreeMap<&String, _> = results
-                .difficulties
-                .iter()
-                .map(|(difficulty, results)| (difficulty, &results.arms))
-                .collect();
-            serde_json::to_string_pretty(&arms)?
-        }
-    };
-    print_report(&results, &summary, &written, json);
+    print_report(&results.json(), &results.summary(), &written, json);
     Ok(ExitCode::SUCCESS)
 }
 
-/// `--publish`: a block-reach run into `figures/` and `paper/README.md`, a kitchen run into
-/// `figures/kitchen/` and `paper/kitchen.md`, both tables into `paper/tables/`.
+/// `--publish`: the run's figures, tables and page into the repository, as its task
+/// publishes them.
 fn publish_run(run_dir: &Path, results: &RunResults) -> anyhow::Result<Vec<PathBuf>> {
     let study = Study::load(&crate::run_dir::RunDir::new(run_dir).config())?;
     let repository = Path::new(env!("CARGO_MANIFEST_DIR"));
-    Ok(match results {
-        RunResults::BlockReach(results) => publish(run_dir, repository, &study, results)?,
-        RunResults::Kitchen(results) => publish_kitchen(run_dir, repository, &study, results)?,
-    })
+    Ok(results.publish(run_dir, repository, &study)?)
 }
 
-/// `legible report BLOCK_RUN KITCHEN_RUN`: each run's report redone (and published with
-/// `publish`), then the combined tables of both tasks under `out`/tables (default
+/// `legible report RUN RUN…`: each run's report redone (and published with `publish`), then
+/// the combined tables of their tasks, one run of each, under `out`/tables (default
 /// `runs/combined`; with `publish`, the repository's `paper/tables`).
 pub fn report_runs(
     runs: &[PathBuf],
@@ -74,7 +59,7 @@ pub fn report_runs(
     publish_it: bool,
     json: bool,
 ) -> anyhow::Result<ExitCode> {
-    let (mut block_reach, mut kitchen) = (None, None);
+    let mut reports: Vec<RunResults> = Vec::new();
     let mut written = Vec::new();
     for run in runs {
         let results = report_run(run)?;
@@ -82,30 +67,24 @@ pub fn report_runs(
         if publish_it {
             written.extend(publish_run(run, &results)?);
         }
-        let slot = match results {
-            RunResults::BlockReach(results) => block_reach.replace(results).map(|_| "block-reach"),
-            RunResults::Kitchen(results) => kitchen.replace(results).map(|_| "kitchen"),
-        };
-        if let Some(task) = slot {
-            anyhow::bail!("two {task} runs given: the combined tables take one run of each task");
+        if reports.iter().any(|other| other.task() == results.task()) {
+            anyhow::bail!(
+                "two {} runs given: the combined tables take one run of each task",
+                results.task()
+            );
         }
+        reports.push(results);
     }
-    let (Some(block_reach), Some(kitchen)) = (block_reach, kitchen) else {
-        anyhow::bail!(
-            "the combined tables need one block-reach run and one kitchen run; given: {}",
-            runs.iter()
-                .map(|r| r.display().to_string())
-                .collect::<Vec<_>>()
-                .join(", ")
-        );
-    };
     let repository = Path::new(env!("CARGO_MANIFEST_DIR"));
     let out = out.unwrap_or_else(|| match publish_it {
         true => repository.join("paper"),
         false => PathBuf::from("runs/combined"),
     });
-    let tables = crate::report::combined::write_combined_tables(&out, &block_reach, &kitchen)?;
-    let results = serde_json::json!({ "block_reach": block_reach, "kitchen": kitchen });
+    let tables = crate::report::combined::write_combined_tables(&out, &reports)?;
+    let results: serde_json::Map<String, serde_json::Value> = reports
+        .iter()
+        .map(|report| (report.task().to_string(), report.json()))
+        .collect();
     let summary = tables
         .iter()
         .filter(|path| path.extension().is_some_and(|e| e == "md"))

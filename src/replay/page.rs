@@ -17,10 +17,17 @@ pub enum PageError {
     Replay(#[from] ReplayError),
     #[error(transparent)]
     Engine(#[from] EngineError),
+    /// Boxed: the task's errors are large.
     #[error(transparent)]
-    Task(#[from] crate::tasks::TaskError),
+    Task(Box<crate::tasks::TaskError>),
     #[error(transparent)]
     Write(#[from] crate::files::WriteError),
+}
+
+impl From<crate::tasks::TaskError> for PageError {
+    fn from(error: crate::tasks::TaskError) -> Self {
+        Self::Task(Box::new(error))
+    }
 }
 
 /// Writes the page of `episodes` of `motion`'s run to `out`, atomically.

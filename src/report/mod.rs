@@ -10,9 +10,9 @@
 //! - [`paper`]: the paper's published block-reach numbers and which of our arms each row
 //!   corresponds to.
 //! - [`tables`]: `tables/table1_legibility.{md,tex}` and `tables/table2_success.{md,tex}`.
-//! - [`combined`]: Tables I and II over both tasks, from a block-reach and a kitchen run.
-//! - [`kitchen`]: the kitchen's `results.json` by difficulty, its Tables I and II columns and
-//!   its timeline figures.
+//! - [`combined`]: Tables I and II over several tasks, one run of each, from each task's
+//!   [`RunReport`] columns.
+//! - [`RunReport`]: what a task's report stage found, as the generic layers use it.
 //!
 //! Arms are keyed by name (the `arm` of `rollouts/<arm>.jsonl`), as the registry
 //! (`crate::arms`) names them. The dataset's own scores enter as the arm [`DATASET`]: one episode per
@@ -21,7 +21,6 @@
 pub mod combined;
 pub mod distance;
 pub mod figures;
-pub mod kitchen;
 pub mod paper;
 pub mod publish;
 pub mod results;
@@ -40,4 +39,25 @@ pub use crate::arms::{
 /// with the oracle): as the registry says, and any arm it does not know (a sweep's, say).
 pub fn is_learned(arm: &str) -> bool {
     crate::arms::arm(arm).is_none_or(|known| known.is_learned())
+}
+
+/// What a task's report stage found (`tasks::TaskKind::report`), as the generic layers use
+/// it: `legible report` prints it, publishes it and puts its columns in the combined tables.
+pub trait RunReport: std::fmt::Debug {
+    /// The task's registry name.
+    fn task(&self) -> &'static str;
+    /// Its `results.json`, as JSON.
+    fn json(&self) -> serde_json::Value;
+    /// What `legible report` prints: every arm's results, pretty JSON.
+    fn summary(&self) -> String;
+    /// `--publish`: the run's figures, tables and page copied into `repository`; returns the
+    /// paths written.
+    fn publish(
+        &self,
+        run_dir: &std::path::Path,
+        repository: &std::path::Path,
+        study: &crate::settings::Study,
+    ) -> Result<Vec<std::path::PathBuf>, publish::PublishError>;
+    /// Its part of the combined table of `measure`.
+    fn combined(&self, measure: combined::Measure) -> combined::Part<'_>;
 }

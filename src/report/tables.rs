@@ -22,7 +22,7 @@ pub fn write_tables(out_dir: &Path, results: &Results) -> Result<Vec<PathBuf>, W
 }
 
 /// Writes each named table as `out_dir/tables/<name>.md` and `.tex`; returns the paths.
-pub(super) fn write_table_files<const N: usize>(
+pub fn write_table_files<const N: usize>(
     out_dir: &Path,
     tables: [(&str, Table); N],
 ) -> Result<Vec<PathBuf>, WriteError> {
@@ -141,7 +141,7 @@ fn rows(results: &Results) -> impl Iterator<Item = (&str, &ArmResult, Option<Pap
 }
 
 /// One table cell, rendered per format.
-pub(super) enum Cell {
+pub enum Cell {
     Text(String),
     /// mean ± std (just the mean without a std), two decimals.
     MeanStd(f64, Option<f64>),
@@ -204,7 +204,7 @@ fn escape_latex(text: &str) -> String {
 }
 
 /// A captioned table: a header and rows of cells.
-pub(super) struct Table {
+pub struct Table {
     pub caption: String,
     pub label: &'static str,
     pub header: Vec<String>,

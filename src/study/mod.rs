@@ -23,9 +23,7 @@ use crate::engine::{Dataset, EngineError};
 use crate::eval::schedule::episode_rngs;
 use crate::eval::{Episode, EpisodeFileError, read_episodes, write_episodes};
 use crate::files::{WriteError, write_atomic};
-use crate::legibility::ObserverModel;
 use crate::policy::{TrainedMethod, method_of};
-use crate::report::{FigureInputs, compute_results, write_figures, write_results, write_tables};
 use crate::run_dir::{DirLock, LockError, RunDir};
 use crate::settings::{SettingsError, Study};
 use crate::tasks::{Normalization, Task, TaskError};
@@ -92,6 +90,7 @@ pub struct StudyRun {
     pub reused: Vec<String>,
     /// Where the stages' progress went.
     pub output: crate::progress::Output,
+    pub task: Task,
 }
 
 /// The `--quick` smoke profile: the same pipeline on 8 demos, 4 seeds, a shorter optimizer,
@@ -181,6 +180,7 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
         seconds_per_stage: BTreeMap::new(),
         reused: Vec::new(),
         output,
+        task: task.clone(),
     };
     let keys = stage_keys(&study)?;
     let context = StudyContext {
@@ -433,17 +433,12 @@ fn rollout_stages(
     Ok(())
 }
 
-/// What a run's report found: block reach's results, or the kitchen's by difficulty.
-#[derive(Debug, Clone, serde::Serialize)]
-#[serde(untagged)]
-pub enum RunResults {
-    BlockReach(crate::report::Results),
-    Kitchen(crate::report::kitchen::KitchenResults),
-}
+/// What a run's report found: its task's [`RunReport`].
+pub type RunResults = Box<dyn crate::report::RunReport>;
 
-/// `results.json`, `figures/` and `tables/` of a run from its episodes (DESIGN.md; the
-/// kitchen's: `report::kitchen`). The bootstrap's generator is seeded with
-/// `evaluation.first_seed`, so the same run gives the same `results.json` byte for byte.
+/// `results.json`, `figures/` and `tables/` of a run from its episodes, as its task reports
+/// them (DESIGN.md). The bootstrap's generator is seeded with `evaluation.first_seed`, so the
+/// same run gives the same `results.json` byte for byte.
 pub fn report(
     run_dir: &Path,
     study: &Study,
@@ -453,52 +448,17 @@ pub fn report(
     demos: &[crate::engine::Demonstration],
     seconds_per_stage: BTreeMap<String, f64>,
 ) -> Result<RunResults, StudyError> {
-    use crate::report::kitchen::{
-        compute_kitchen_results, write_kitchen_results, write_kitchen_tables, write_timelines,
-    };
     use rand::SeedableRng;
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(study.evaluation.first_seed);
-    if let Task::Kitchen(kitchen) = task {
-        let results = compute_kitchen_results(
-            episodes,
-            seconds_per_stage,
-            study.evaluation.bootstrap_resamples,
-            &mut rng,
-        );
-        write_kitchen_results(&RunDir::new(run_dir).results(), &results)?;
-        write_timelines(run_dir, episodes, kitchen.names())?;
-        write_kitchen_tables(run_dir, &results)?;
-        return Ok(RunResults::Kitchen(results));
-    }
-    let results = compute_results(
+    Ok(task.report(
+        run_dir,
+        study,
         episodes,
         normalization,
-        seconds_per_stage,
-        study.evaluation.bootstrap_resamples,
-        crate::report::results::EQ8,
-        &mut rng,
-    );
-    write_results(&RunDir::new(run_dir).results(), &results)?;
-    let (oracle_paths, positions) = task.figure_scene(study, run_dir)?;
-    // The figures' observer weighs two goals, g* and g⁻.
-    let observer = ObserverModel {
-        rationality: study.oracle.observer_rationality,
-        priors: vec![1.0; 2],
-    };
-    let inputs = FigureInputs {
-        episodes,
-        results: &results,
         demos,
-        oracle_paths: &oracle_paths,
-        objects: task.objects(),
-        blocks: &positions,
-        control_dt: study.scene.control_dt(),
-        observer: &observer,
-        pregrasp_height_m: study.demos.pregrasp_height_m,
-    };
-    write_figures(run_dir, &inputs)?;
-    write_tables(run_dir, &results)?;
-    Ok(RunResults::BlockReach(results))
+        seconds_per_stage,
+        &mut rng,
+    )?)
 }
 
 /// Runs `body` unless `stage` is done and marks it done; records its wall time (for a reused
@@ -553,60 +513,59 @@ fn resolved_config(study: &Study) -> String {
     )
 }
 
-/// The summary printed at the end: per arm, episodes, success rate and Eq. 8 (normalized)
-/// mean ± std; for the kitchen per difficulty and arm, Eq. 9 and the objects done; then the
-/// time of each stage that ran.
+/// The summary printed at the end: per arm (and rollout group, where the task has several),
+/// episodes, success rate and the task's score (mean ± std), and its success count where it
+/// has one; then the time of each stage that ran.
 pub fn summary_table(run: &StudyRun) -> String {
     use crate::stats::{mean, sample_std, success_rate};
-    let kitchen = run
-        .episodes
-        .values()
-        .flatten()
-        .any(|episode| episode.kitchen.is_some());
-    let groups: Vec<(String, Vec<Episode>)> = if kitchen {
-        crate::report::kitchen::by_difficulty(&run.episodes)
-            .into_iter()
-            .flat_map(|(difficulty, arms)| {
-                arms.into_iter()
-                    .map(move |(arm, episodes)| (format!("{difficulty} {arm}"), episodes))
-            })
-            .collect()
-    } else {
-        run.episodes
-            .iter()
-            .map(|(arm, episodes)| (arm.clone(), episodes.clone()))
-            .collect()
-    };
-    let measure = if kitchen {
-        "legibility (Eq. 9)"
-    } else {
-        "legibility (Eq. 8)"
-    };
-    let width = if kitchen { 29 } else { 22 };
+    let task = &run.task;
+    let mut by_group: BTreeMap<Option<String>, BTreeMap<&str, Vec<&Episode>>> = BTreeMap::new();
+    for (arm, episodes) in &run.episodes {
+        for episode in episodes {
+            by_group
+                .entry(task.group_of(episode))
+                .or_default()
+                .entry(arm)
+                .or_default()
+                .push(episode);
+        }
+    }
+    let grouped = by_group.keys().any(Option::is_some);
+    let measure = format!("legibility ({})", task.score_name());
+    let count = task.success_count();
+    let width = if grouped { 29 } else { 22 };
     let mut text = format!(
         "{:<width$} {:>4} {:>9} {:>20}{}\n",
         "arm",
         "n",
         "success",
         measure,
-        if kitchen { "   objects done" } else { "" }
+        count.map_or(String::new(), |count| format!("   {}", count.name))
     );
-    for (arm, episodes) in &groups {
-        let scores: Vec<f64> = episodes.iter().filter_map(|e| e.legibility).collect();
-        let successes: Vec<bool> = episodes.iter().map(|e| e.success).collect();
-        let done = crate::report::results::objects_done(episodes);
-        text += &format!(
-            "{:<width$} {:>4} {:>8.0}% {:>11.3} ± {:<6.3}{}\n",
-            arm,
-            episodes.len(),
-            100.0 * success_rate(&successes).unwrap_or(f64::NAN),
-            mean(&scores).unwrap_or(f64::NAN),
-            sample_std(&scores).unwrap_or(f64::NAN),
-            match mean(&done) {
-                Some(m) => format!(" {m:>6.2} ± {:<5.2}", sample_std(&done).unwrap_or(f64::NAN)),
-                None => String::new(),
-            }
-        );
+    for (group, arms) in &by_group {
+        for (arm, episodes) in arms {
+            let label = match group {
+                Some(group) => format!("{group} {arm}"),
+                None => arm.to_string(),
+            };
+            let scores: Vec<f64> = episodes.iter().filter_map(|e| e.legibility).collect();
+            let successes: Vec<bool> = episodes.iter().map(|e| e.success).collect();
+            let done: Vec<f64> = count
+                .map(|count| episodes.iter().filter_map(|e| (count.of)(e)).collect())
+                .unwrap_or_default();
+            text += &format!(
+                "{:<width$} {:>4} {:>8.0}% {:>11.3} ± {:<6.3}{}\n",
+                label,
+                episodes.len(),
+                100.0 * success_rate(&successes).unwrap_or(f64::NAN),
+                mean(&scores).unwrap_or(f64::NAN),
+                sample_std(&scores).unwrap_or(f64::NAN),
+                match mean(&done) {
+                    Some(m) => format!(" {m:>6.2} ± {:<5.2}", sample_std(&done).unwrap_or(f64::NAN)),
+                    None => String::new(),
+                }
+            );
+        }
     }
     for (stage, seconds) in &run.seconds_per_stage {
         let reused = if run.reused.contains(stage) {

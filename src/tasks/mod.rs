@@ -1,19 +1,21 @@
-//! The study's task: what makes a study block reach or the kitchen, kept apart from
-//! the machinery every task shares (recording in MuJoCo, the controller, the optimizer, the
-//! learned methods). The study file names its task in `[scene] task`; [`Task::of_study`]
-//! builds it from the scene. To add a task: a folder beside [`block_reach`], a variant of
-//! [`Task`], its name in [`TASKS`], and its report and sweep naming (the README's "Adding a
-//! task" lists every place).
+//! The study's task, kept apart from the machinery every task shares (recording in MuJoCo,
+//! the controller, the optimizer, the learned methods): a [`TaskKind`] that a task's folder
+//! implements, found by the name the study file gives in `[scene] task` in the [`registry`].
+//! The generic layers (study, eval, sweep, report, cli) reach a task only through
+//! [`TaskKind`]; to add one, implement it in a folder of its own and add one line to
+//! [`registry::BUILT_IN`] (or, from outside the crate, call [`registry::register`]).
 
 pub mod block_reach;
 pub mod kitchen;
+pub mod registry;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use indicatif::ProgressBar;
 
-use crate::arms::{Arm, Source};
+use crate::arms::Arm;
 use crate::demos::DemosError;
 use crate::engine::{Dataset, Demonstration, EngineError, Vec3, dataset};
 use crate::eval::Episode;
@@ -21,6 +23,7 @@ use crate::eval::schedule::EpisodeSpec;
 pub use crate::eval::schedule::Target;
 use crate::legibility::ScoreNormalization;
 use crate::policy::Policy;
+use crate::report::RunReport;
 use crate::settings::{DatasetKeys, EvaluationSettings, Study};
 
 /// Target name → the normalization of its Eq. 8 scores (block reach's; fitted on the demos).
@@ -29,8 +32,8 @@ pub type Normalization = BTreeMap<String, ScoreNormalization>;
 /// Target name → the oracle's planned end-effector path; and the objects' nominal positions.
 pub type FigureScene = (BTreeMap<String, Vec<Vec3>>, Vec<Vec3>);
 
-/// What a task's `legible demos` stage reports: its text and its JSON (`--json`).
-pub struct DemosSummary {
+/// What a task's `legible demos` or `legible plan` reports: its text and its JSON (`--json`).
+pub struct Summary {
     pub text: String,
     pub json: serde_json::Value,
 }
@@ -47,39 +50,188 @@ pub struct RolloutGroup {
     pub key: serde_json::Value,
 }
 
-/// The tasks a study file may name in `[scene] task`.
-pub use crate::settings::TASKS;
-
 /// The observation and action layout every task shares: the end effector (3, m) and the
 /// gripper opening (1, m), then the task's objects' states; the action is the controller's
 /// end-effector position target (3, m) and gripper command.
 pub const ROBOT_STATE_DIM: usize = 4;
 pub use crate::engine::ACTION_DIM;
 
-/// A study's task, built from its scene.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Task {
-    BlockReach(block_reach::Blocks),
-    /// Boxed: it holds its settings.
-    Kitchen(Box<kitchen::Kitchen>),
+/// A study's task, built from its scene by its registry entry; it derefs to its
+/// [`TaskKind`].
+#[derive(Debug, Clone)]
+pub struct Task(Arc<dyn TaskKind>);
+
+impl std::ops::Deref for Task {
+    type Target = dyn TaskKind;
+    fn deref(&self) -> &Self::Target {
+        &*self.0
+    }
 }
 
-/// A task that cannot be built from the study.
+/// What a task is to the generic layers. A task's folder implements it; every method that a
+/// task may lack has a default that refuses or does nothing.
+pub trait TaskKind: std::fmt::Debug + Send + Sync {
+    /// Its registry name (`[scene] task`).
+    fn name(&self) -> &'static str;
+
+    /// The scene objects the simulator observes, in observation order.
+    fn objects(&self) -> &[String];
+
+    /// The width of the observation's object part (D_o − [`ROBOT_STATE_DIM`]).
+    fn objects_dim(&self) -> usize;
+
+    /// The target `name` names, or an error listing the targets.
+    fn target_named(&self, name: &str) -> Result<Target, TaskError>;
+
+    /// The name of `target`.
+    fn target_name(&self, target: Target) -> &str;
+
+    /// `legible plan`: the oracle's plan to `target` into `out`, run once in MuJoCo.
+    fn plan(&self, _study: &Study, _target: Target, _out: &Path) -> Result<Summary, TaskError> {
+        Err(TaskError::Lacks {
+            task: self.name(),
+            what: "single plan",
+            instead: "`legible study` plans every target",
+        })
+    }
+
+    /// Records the study's demos into `out/dataset.hdf5`, draws and summarizes them.
+    fn record_demos(
+        &self,
+        study: &Study,
+        out: &Path,
+        progress: &ProgressBar,
+    ) -> Result<Summary, DemosError>;
+
+    /// The study's episodes, in seed order: each one's seed and target.
+    fn episode_specs(&self, evaluation: &EvaluationSettings) -> Vec<EpisodeSpec>;
+
+    /// The groups of rollouts a study runs, each its own files and stages, every arm over the
+    /// group's episodes. One group named `None` (`rollouts/<arm>.jsonl`) unless the task
+    /// splits its episodes.
+    fn rollout_groups(&self, study: &Study) -> Vec<RolloutGroup> {
+        vec![RolloutGroup {
+            name: None,
+            study: study.clone(),
+            specs: self.episode_specs(&study.evaluation),
+            key: serde_json::Value::Null,
+        }]
+    }
+
+    /// The index in [`TaskKind::rollout_groups`] of the group `legible sweep` evaluates.
+    fn sweep_group_index(&self) -> Result<usize, TaskError> {
+        Ok(0)
+    }
+
+    /// What one of its rollout groups stands for, in messages.
+    fn group_kind(&self) -> &'static str {
+        "group"
+    }
+
+    /// The equation its episodes' `legibility` is (`Eq. 8`, `Eq. 9`).
+    fn score_name(&self) -> &'static str;
+
+    /// Completes a dataset read through the task's keys (the goal of each demo, where the
+    /// task builds it).
+    fn complete_dataset(&self, _dataset: &mut Dataset) {}
+
+    /// The demos (read from `dataset_path`, named in errors) scored as the `dataset` arm's
+    /// episodes, and the scores' normalization fitted on them.
+    fn score_demos(
+        &self,
+        demos: &[Demonstration],
+        dataset_path: &Path,
+        study: &Study,
+    ) -> Result<(Vec<Episode>, Normalization), TaskError>;
+
+    /// The oracle's plan files in a run directory, one per target.
+    fn plan_paths(&self, run_dir: &Path) -> Vec<PathBuf>;
+
+    /// Plans every target into [`TaskKind::plan_paths`] (and their figures).
+    fn plan_all(&self, study: &Study, run_dir: &Path, bar: &ProgressBar) -> Result<(), TaskError>;
+
+    /// The rollouts of an arm that needs no training ([`Source::Optimizer`] from the plans in
+    /// `run_dir`, [`Source::DemoReplay`] from the demos and their scores) over the episodes
+    /// `specs` of one [`RolloutGroup`].
+    #[allow(clippy::too_many_arguments)]
+    fn open_loop_rollouts(
+        &self,
+        arm: &Arm,
+        study: &Study,
+        specs: &[EpisodeSpec],
+        run_dir: &Path,
+        demos: &[Demonstration],
+        scored: &[Episode],
+        normalization: &Normalization,
+    ) -> Result<Vec<Episode>, TaskError>;
+
+    /// `policy` (a learned arm's) over the episodes `specs`, all in one batch of
+    /// environments; `demos` are the training demos.
+    fn policy_rollouts(
+        &self,
+        study: &Study,
+        policy: &mut dyn Policy,
+        specs: &[EpisodeSpec],
+        demos: &[Demonstration],
+        normalization: &Normalization,
+        progress: &ProgressBar,
+    ) -> Result<Vec<Episode>, TaskError>;
+
+    /// The objects a replay marks in `episode`: its target and the other goal.
+    fn marked_objects<'a>(&'a self, episode: &'a Episode)
+    -> Result<(&'a str, &'a str), TaskError>;
+
+    /// The rollout group `episode` belongs to, in a report (`None`: the task's one group).
+    fn group_of(&self, _episode: &Episode) -> Option<String> {
+        None
+    }
+
+    /// Its success as a count, where it has one beside the rate (its name in the summary,
+    /// and the episode's count).
+    fn success_count(&self) -> Option<SuccessCount> {
+        None
+    }
+
+    /// The report stage: `results.json`, figures and tables of a run from its episodes (arm
+    /// → its episodes of every group); the bootstrap draws from `rng`.
+    #[allow(clippy::too_many_arguments)]
+    fn report(
+        &self,
+        run_dir: &Path,
+        study: &Study,
+        episodes: &BTreeMap<String, Vec<Episode>>,
+        normalization: &Normalization,
+        demos: &[Demonstration],
+        seconds_per_stage: BTreeMap<String, f64>,
+        rng: &mut rand_chacha::ChaCha8Rng,
+    ) -> Result<Box<dyn RunReport>, TaskError>;
+}
+
+/// A task's success counted per episode (the kitchen: g*'s objects done).
+#[derive(Debug, Clone, Copy)]
+pub struct SuccessCount {
+    /// Its column in the summary (`objects done`).
+    pub name: &'static str,
+    pub of: fn(&Episode) -> Option<f64>,
+}
+
+/// A task that cannot be built from the study, or a task's part of a stage that failed.
 #[derive(Debug, thiserror::Error)]
 pub enum TaskError {
-    #[error("[scene] task = {name:?} is not a task; the tasks are {}", TASKS.join(", "))]
-    Unknown { name: String },
+    #[error("[scene] task = {name:?} is not a task; the tasks are {}", known.join(", "))]
+    Unknown { name: String, known: Vec<String> },
+    /// A task's own error (its scene, settings or oracle), as its folder words it.
     #[error(transparent)]
-    BlockReach(#[from] block_reach::BlocksError),
-    /// Boxed: its errors list the scene's bodies and geoms.
-    #[error(transparent)]
-    Kitchen(Box<kitchen::KitchenError>),
+    Task(Box<dyn std::error::Error + Send + Sync>),
     #[error(transparent)]
     Engine(#[from] EngineError),
     #[error(transparent)]
     Rollout(#[from] crate::eval::policy_rollout::RolloutError),
     #[error(transparent)]
-    Plan(#[from] block_reach::plan::PlanError),
+    Write(#[from] crate::files::WriteError),
+    /// Boxed: a figure's error names its file and the backend's message.
+    #[error(transparent)]
+    Plot(Box<crate::plot::PlotError>),
     #[error("{path}: {message}")]
     Corrupt { path: PathBuf, message: String },
     #[error(transparent)]
@@ -96,13 +248,9 @@ pub enum TaskError {
     },
     #[error("{name:?} is not a target of the scene; the targets are {}", targets.join(", "))]
     UnknownTarget { name: String, targets: Vec<String> },
-    #[error(
-        "an open-loop kitchen arm runs one difficulty's episodes at a time; these ask for {}",
-        difficulties.join(", ")
-    )]
-    MixedDifficulties { difficulties: Vec<String> },
-    #[error("the kitchen task has no {what}: {instead}")]
-    KitchenHasNo {
+    #[error("the {task} task has no {what}: {instead}")]
+    Lacks {
+        task: &'static str,
         what: &'static str,
         instead: &'static str,
     },
@@ -134,15 +282,26 @@ pub enum TaskError {
     },
 }
 
-impl From<kitchen::KitchenError> for TaskError {
-    fn from(error: kitchen::KitchenError) -> Self {
-        Self::Kitchen(Box::new(error))
+impl From<crate::plot::PlotError> for TaskError {
+    fn from(error: crate::plot::PlotError) -> Self {
+        Self::Plot(Box::new(error))
+    }
+}
+
+impl TaskError {
+    /// `arm` refused as an open-loop arm.
+    pub fn not_open_loop(arm: &Arm) -> Self {
+        Self::NotOpenLoop {
+            arm: arm.name.to_string(),
+            kind: format!("{:?}", arm.source),
+        }
     }
 }
 
 impl Task {
-    /// The task `study.scene.task` names, with its objects from the study's scene; refused
-    /// when `scene.control_hz` does not divide the scene's physics rate.
+    /// The task `study.scene.task` names (its [`registry`] entry), with its objects from the
+    /// study's scene; refused when `scene.control_hz` does not divide the scene's physics
+    /// rate.
     pub fn of_study(study: &Study) -> Result<Self, TaskError> {
         let mjcf = &study.scene.mjcf;
         crate::engine::mjcf::validate(mjcf)?;
@@ -155,346 +314,29 @@ impl Task {
                 physics_hz: 1.0 / timestep,
             });
         }
-        match study.scene.task.as_str() {
-            "kitchen" => Ok(Self::Kitchen(Box::new(kitchen::Kitchen::of_study(study)?))),
-            name => Self::of_scene(name, mjcf),
-        }
+        Self::build(study)
     }
 
-    /// The task named `name` (one of [`TASKS`] whose objects the scene alone defines: block
-    /// reach) in the scene `mjcf`.
+    /// The task named `name` in the scene `mjcf`, every other setting its default (a task
+    /// whose objects the scene alone defines: block reach).
     pub fn of_scene(name: &str, mjcf: &Path) -> Result<Self, TaskError> {
-        match name {
-            "block_reach" => Ok(Self::BlockReach(block_reach::Blocks::from_scene(mjcf)?)),
-            name => Err(TaskError::Unknown {
-                name: name.to_string(),
-            }),
-        }
+        let mut study = Study::default();
+        study.scene.task = name.to_string();
+        study.scene.mjcf = mjcf.to_path_buf();
+        Self::build(&study)
     }
 
-    /// The target `name` names (block reach: a block's body name or short name), or an error
-    /// listing the targets.
-    pub fn target_named(&self, name: &str) -> Result<Target, TaskError> {
-        match self {
-            Self::BlockReach(blocks) => {
-                blocks
-                    .target_named(name)
-                    .ok_or_else(|| TaskError::UnknownTarget {
-                        name: name.to_string(),
-                        targets: blocks
-                            .targets()
-                            .map(|t| blocks.short_name(t).into())
-                            .collect(),
-                    })
-            }
-            // The kitchen's targets are its difficulties.
-            Self::Kitchen(kitchen) => Ok(Target(kitchen.difficulty_index("difficulty", name)?)),
-        }
-    }
-
-    /// The name of `target` (block reach: the block's body name).
-    pub fn target_name(&self, target: Target) -> &str {
-        match self {
-            Self::BlockReach(blocks) => blocks.name(target),
-            Self::Kitchen(kitchen) => &kitchen.difficulties()[target.0].name,
-        }
-    }
-
-    /// `legible plan`: the oracle's plan to `target` into `out` (`plan.json`, its figure), run
-    /// once in MuJoCo; with the goals' names in the plan file's order.
-    pub fn plan(
-        &self,
-        study: &Study,
-        target: Target,
-        out: &Path,
-    ) -> Result<(block_reach::plan::PlanReport, Vec<String>), TaskError> {
-        match self {
-            Self::BlockReach(blocks) => Ok((
-                block_reach::plan::plan_study(study, blocks, target, out)?,
-                block_reach::plan::goal_names(blocks),
-            )),
-            Self::Kitchen(_) => Err(TaskError::KitchenHasNo {
-                what: "single plan",
-                instead: "`legible study` plans every difficulty's reach into oracle/plan_<difficulty>.json",
-            }),
-        }
-    }
-
-    /// Records the study's demos into `out/dataset.hdf5`, draws and summarizes them.
-    pub fn record_demos(
-        &self,
-        study: &Study,
-        out: &Path,
-        progress: &ProgressBar,
-    ) -> Result<DemosSummary, DemosError> {
-        match self {
-            Self::BlockReach(blocks) => {
-                let report = block_reach::demos::run(study, blocks, out, progress)?;
-                Ok(DemosSummary {
-                    text: report.to_string(),
-                    json: serde_json::to_value(&report).unwrap_or_default(),
-                })
-            }
-            Self::Kitchen(kitchen) => {
-                let report = kitchen::demos::run(study, kitchen, out, progress)?;
-                Ok(DemosSummary {
-                    text: report.to_string(),
-                    json: serde_json::to_value(&report).unwrap_or_default(),
-                })
-            }
-        }
-    }
-
-    /// The groups of rollouts a study runs, each its own files and stages, every arm over the
-    /// group's episodes: block reach one (every episode, `rollouts/<arm>.jsonl`); the kitchen
-    /// one per difficulty (`rollouts/<difficulty>/<arm>.jsonl`), its study with the
-    /// difficulty's `[guidance]` (Table III).
-    pub fn rollout_groups(&self, study: &Study) -> Vec<RolloutGroup> {
-        let specs = self.episode_specs(&study.evaluation);
-        match self {
-            Self::BlockReach(_) => vec![RolloutGroup {
-                name: None,
-                study: study.clone(),
-                specs,
-                key: serde_json::Value::Null,
-            }],
-            Self::Kitchen(kitchen) => kitchen
-                .difficulties()
-                .iter()
-                .enumerate()
-                .map(|(index, difficulty)| RolloutGroup {
-                    name: Some(difficulty.name.clone()),
-                    study: Study {
-                        guidance: difficulty.guidance.clone(),
-                        ..study.clone()
-                    },
-                    specs: specs
-                        .iter()
-                        .copied()
-                        .filter(|spec| spec.target == Target(index))
-                        .collect(),
-                    key: serde_json::to_value(&kitchen.settings().difficulties[&difficulty.name])
-                        .unwrap_or_default(),
-                })
-                .collect(),
-        }
-    }
-
-    /// The rollouts `legible sweep` evaluates: block reach's one group; the kitchen's group of
-    /// `kitchen.sweep_difficulty`.
-    pub fn sweep_group(&self, study: &Study) -> Result<RolloutGroup, TaskError> {
-        let mut groups = self.rollout_groups(study);
-        let index = match self {
-            Self::BlockReach(_) => 0,
-            Self::Kitchen(kitchen) => kitchen.difficulty_index(
-                "kitchen.sweep_difficulty",
-                &kitchen.settings().sweep_difficulty,
-            )?,
-        };
-        Ok(groups.swap_remove(index))
-    }
-
-    /// The study's episodes, in seed order: each one's seed and target.
-    pub fn episode_specs(&self, evaluation: &EvaluationSettings) -> Vec<EpisodeSpec> {
-        match self {
-            Self::BlockReach(blocks) => {
-                crate::eval::schedule::episode_specs(evaluation, |seed| blocks.episode_target(seed))
-            }
-            // Every difficulty's episodes over the same seeds, difficulty after difficulty.
-            Self::Kitchen(kitchen) => (0..kitchen.difficulties().len())
-                .flat_map(|d| crate::eval::schedule::episode_specs(evaluation, move |_| Target(d)))
-                .collect(),
-        }
-    }
-
-    /// The demos (read from `dataset_path`, named in errors) scored as the `dataset` arm's
-    /// episodes, and the scores' normalization fitted on them.
-    pub fn score_demos(
-        &self,
-        demos: &[Demonstration],
-        dataset_path: &Path,
-        study: &Study,
-    ) -> Result<(Vec<Episode>, Normalization), TaskError> {
-        match self {
-            Self::BlockReach(blocks) => {
-                block_reach::arms::dataset_episodes(demos, dataset_path, blocks, study)
-            }
-            Self::Kitchen(kitchen) => Ok((
-                kitchen::arms::dataset_episodes(study, kitchen, demos)?,
-                Normalization::new(),
-            )),
-        }
-    }
-
-    /// The oracle's plan files in a run directory, one per target.
-    pub fn plan_paths(&self, run_dir: &Path) -> Vec<PathBuf> {
-        match self {
-            Self::BlockReach(blocks) => block_reach::arms::plan_paths(run_dir, blocks),
-            Self::Kitchen(kitchen) => kitchen::arms::plan_paths(run_dir, kitchen),
-        }
-    }
-
-    /// Plans every target into [`Task::plan_paths`] (and their figures).
-    pub fn plan_all(
-        &self,
-        study: &Study,
-        run_dir: &Path,
-        bar: &ProgressBar,
-    ) -> Result<(), TaskError> {
-        match self {
-            Self::BlockReach(blocks) => block_reach::arms::plan_all(study, blocks, run_dir, bar),
-            Self::Kitchen(kitchen) => kitchen::arms::plan_all(study, kitchen, run_dir, bar),
-        }
-    }
-
-    /// The rollouts of an arm that needs no training ([`Source::Optimizer`] from the plans in
-    /// `run_dir`, [`Source::DemoReplay`] from the demos and their scores) over the episodes
-    /// `specs` of one [`RolloutGroup`] (block reach's: all of them).
-    #[allow(clippy::too_many_arguments)]
-    pub fn open_loop_rollouts(
-        &self,
-        arm: &Arm,
-        study: &Study,
-        specs: &[EpisodeSpec],
-        run_dir: &Path,
-        demos: &[Demonstration],
-        scored: &[Episode],
-        normalization: &Normalization,
-    ) -> Result<Vec<Episode>, TaskError> {
-        let blocks = match self {
-            Self::BlockReach(blocks) => blocks,
-            Self::Kitchen(kitchen) => {
-                return match arm.source {
-                    Source::Optimizer => {
-                        kitchen::arms::oracle_rollouts(study, kitchen, specs, run_dir, demos)
-                    }
-                    Source::DemoReplay => {
-                        kitchen::arms::dataset_best_rollouts(study, kitchen, specs, demos, scored)
-                    }
-                    kind => Err(TaskError::NotOpenLoop {
-                        arm: arm.name.to_string(),
-                        kind: format!("{kind:?}"),
-                    }),
-                };
-            }
-        };
-        match arm.source {
-            Source::Optimizer => block_reach::arms::oracle_rollouts(
-                study,
-                blocks,
-                &self.plan_paths(run_dir),
-                normalization,
-            ),
-            Source::DemoReplay => block_reach::arms::dataset_best_rollouts(
-                study,
-                blocks,
-                demos,
-                scored,
-                normalization,
-            ),
-            kind => Err(TaskError::NotOpenLoop {
-                arm: arm.name.to_string(),
-                kind: format!("{kind:?}"),
-            }),
-        }
-    }
-
-    /// `policy` (a learned arm's) over the episodes `specs`, all in one batch of
-    /// environments; `demos` are the training demos.
-    pub fn policy_rollouts(
-        &self,
-        study: &Study,
-        policy: &mut dyn Policy,
-        specs: &[EpisodeSpec],
-        demos: &[Demonstration],
-        normalization: &Normalization,
-        progress: &ProgressBar,
-    ) -> Result<Vec<Episode>, TaskError> {
-        match self {
-            Self::BlockReach(blocks) => block_reach::arms::policy_rollouts(
-                study,
-                blocks,
-                policy,
-                specs,
-                demos,
-                normalization,
-                progress,
-            ),
-            Self::Kitchen(kitchen) => {
-                kitchen::arms::policy_rollouts(study, kitchen, policy, specs, demos, progress)
-            }
-        }
-    }
-
-    /// What the figures draw of the scene: target name → the oracle's planned end-effector
-    /// path (from `run_dir`'s plans), and the objects' nominal positions.
-    pub fn figure_scene(&self, study: &Study, run_dir: &Path) -> Result<FigureScene, TaskError> {
-        match self {
-            Self::BlockReach(blocks) => block_reach::arms::figure_scene(study, blocks, run_dir),
-            Self::Kitchen(_) => Err(TaskError::KitchenHasNo {
-                what: "block-reach figures",
-                instead: "its report draws each difficulty's timeline (report::kitchen)",
-            }),
-        }
-    }
-
-    /// What one of its rollout groups stands for, in messages (the kitchen: a `difficulty`).
-    pub fn group_kind(&self) -> &'static str {
-        match self {
-            Self::BlockReach(_) => "group",
-            Self::Kitchen(_) => "difficulty",
-        }
-    }
-
-    /// The equation its episodes' `legibility` is (block reach: `Eq. 8`; the kitchen: `Eq. 9`).
-    pub fn score_name(&self) -> &'static str {
-        match self {
-            Self::BlockReach(_) => "Eq. 8",
-            Self::Kitchen(_) => "Eq. 9",
-        }
-    }
-
-    /// The objects a replay marks in `episode`: its target and the other goal (block reach:
-    /// the target block and the block that starts at g⁻; the kitchen: o* and o⁻).
-    pub fn marked_objects<'a>(
-        &'a self,
-        episode: &'a Episode,
-    ) -> Result<(&'a str, &'a str), TaskError> {
-        match self {
-            Self::BlockReach(blocks) => Ok((
-                &episode.target,
-                block_reach::opposing_object(episode, blocks.names())?,
-            )),
-            Self::Kitchen(_) => {
-                let outcome = episode
-                    .kitchen
-                    .as_ref()
-                    .ok_or_else(|| TaskError::MissingField {
-                        arm: episode.arm.clone(),
-                        seed: episode.seed,
-                        field: "o_star and o_minus",
-                    })?;
-                Ok((&outcome.o_star, &outcome.o_minus))
-            }
-        }
-    }
-
-    /// The scene objects the simulator observes, in observation order.
-    pub fn objects(&self) -> &[String] {
-        match self {
-            Self::BlockReach(blocks) => blocks.names(),
-            Self::Kitchen(kitchen) => kitchen.names(),
-        }
+    fn build(study: &Study) -> Result<Self, TaskError> {
+        let entry = registry::entry(&study.scene.task).ok_or_else(|| TaskError::Unknown {
+            name: study.scene.task.clone(),
+            known: registry::names(),
+        })?;
+        Ok(Self(Arc::from((entry.build)(study)?)))
     }
 
     /// D_o: the robot's state and every object's.
     pub fn observation_dim(&self) -> usize {
-        match self {
-            Self::BlockReach(blocks) => {
-                ROBOT_STATE_DIM + block_reach::BLOCK_STATE_DIM * blocks.len()
-            }
-            Self::Kitchen(kitchen) => ROBOT_STATE_DIM + kitchen.objects_dim(),
-        }
+        ROBOT_STATE_DIM + self.objects_dim()
     }
 
     /// D_a.
@@ -502,11 +344,19 @@ impl Task {
         ACTION_DIM
     }
 
+    /// The rollouts `legible sweep` evaluates ([`TaskKind::sweep_group_index`]).
+    pub fn sweep_group(&self, study: &Study) -> Result<RolloutGroup, TaskError> {
+        let mut groups = self.rollout_groups(study);
+        let index = self.sweep_group_index()?;
+        Ok(groups.swap_remove(index))
+    }
+
     /// Reads the dataset at `path` through `keys` (the target masks defaulting to the task's
-    /// objects) and checks that every demo's object part fits the task's objects.
+    /// objects), checks that every demo's object part fits the task's objects, and lets the
+    /// task complete it ([`TaskKind::complete_dataset`]).
     pub fn read_dataset(&self, path: &Path, keys: &DatasetKeys) -> Result<Dataset, TaskError> {
         let mut dataset = dataset::read(path, &keys.with_masks_of(self.objects()))?;
-        let expected = self.observation_dim() - ROBOT_STATE_DIM;
+        let expected = self.objects_dim();
         for (index, demo) in dataset.demos.iter().enumerate() {
             let found = demo.objects.first().map_or(0, Vec::len);
             if found != expected {
@@ -520,11 +370,7 @@ impl Task {
                 });
             }
         }
-        if let Self::Kitchen(kitchen) = self {
-            for demo in &mut dataset.demos {
-                demo.goal = demo.objects.last().map(|last| kitchen.demo_goal(last));
-            }
-        }
+        self.complete_dataset(&mut dataset);
         Ok(dataset)
     }
 }

@@ -19,8 +19,10 @@ pub mod open_loop;
 pub mod outcome;
 pub mod plan;
 pub mod record;
+pub mod report;
 pub mod script;
 pub mod summary;
+pub mod task;
 
 use std::path::{Path, PathBuf};
 

@@ -141,3 +141,37 @@ pub fn plan_study(
         written,
     })
 }
+
+impl PlanReport {
+    /// What `legible plan` prints: the plan (its goals named `names`) and its episode as
+    /// JSON, or a few lines on the plan to `target` and the files written.
+    pub fn summary(&self, names: &[String], target: &str) -> crate::tasks::Summary {
+        let (plan, episode) = (&self.plan, &self.episode);
+        let outcome = &plan.outcome;
+        let mut text = format!(
+            "plan to {target}: {:?} after {} iterations in {:.2} s\n  legibility {:.4} (straight line {:.4})\n  \
+             predictability cost {:.5} of budget {:.5} m²/s; worst violation {:.1e}\n  \
+             executed in MuJoCo: {}, Eq. 8 raw {:.3}",
+            outcome.status,
+            outcome.iterations.len(),
+            outcome.seconds,
+            outcome.legibility,
+            plan.predictable_legibility,
+            outcome.predictability_cost,
+            outcome.budget,
+            outcome.violations.worst(),
+            match episode.success_step {
+                Some(step) => format!("lifted at control step {step}"),
+                None => "not lifted".to_string(),
+            },
+            episode.legibility_raw,
+        );
+        for path in &self.written {
+            text += &format!("\nwrote {}", path.display());
+        }
+        crate::tasks::Summary {
+            text,
+            json: serde_json::json!({ "plan": plan.file(names), "episode": episode, "written": self.written }),
+        }
+    }
+}

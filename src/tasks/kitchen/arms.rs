@@ -140,7 +140,7 @@ fn difficulty_of<'a>(
             .map(|spec| kitchen.difficulties()[spec.target.index()].name.clone())
             .collect();
         difficulties.dedup();
-        return Err(TaskError::MixedDifficulties { difficulties });
+        return Err(super::KitchenError::MixedDifficulties { difficulties }.into());
     }
     Ok((first, &kitchen.difficulties()[first]))
 }

@@ -18,7 +18,10 @@
 pub mod arms;
 pub mod demos;
 pub mod episode;
+pub mod paper;
+pub mod report;
 pub mod script;
+pub mod task;
 
 use crate::engine::mjcf::{self, JointKind};
 use crate::settings::{GuidanceSettings, KitchenSettings, Study};
@@ -117,6 +120,11 @@ pub enum KitchenError {
     },
     #[error("the study has no [kitchen] section")]
     Missing,
+    #[error(
+        "an open-loop kitchen arm runs one difficulty's episodes at a time; these ask for {}",
+        difficulties.join(", ")
+    )]
+    MixedDifficulties { difficulties: Vec<String> },
     #[error("{key}: {name:?} is not a difficulty; the difficulties are {}", known.join(", "))]
     UnknownDifficulty {
         key: String,

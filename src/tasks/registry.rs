@@ -1,0 +1,47 @@
+//! The tasks a study file may name in `[scene] task`: the built-in ones, one line each in
+//! [`BUILT_IN`], and any a program using the library adds with [`register`] before it loads a
+//! study (a task defined outside the crate, as `tests/` does with one of its own).
+
+use std::sync::{LazyLock, RwLock};
+
+use super::{TaskError, TaskKind};
+use crate::settings::Study;
+
+/// A task's registry entry: its name (`[scene] task`) and how it is built from a study.
+#[derive(Debug, Clone, Copy)]
+pub struct TaskEntry {
+    pub name: &'static str,
+    /// The task of `study` (its scene, and its own settings section where it has one).
+    pub build: fn(&Study) -> Result<Box<dyn TaskKind>, TaskError>,
+}
+
+/// The tasks of this crate, in the order their names are listed.
+pub const BUILT_IN: [TaskEntry; 2] = [super::block_reach::task::ENTRY, super::kitchen::task::ENTRY];
+
+static REGISTRY: LazyLock<RwLock<Vec<TaskEntry>>> =
+    LazyLock::new(|| RwLock::new(BUILT_IN.to_vec()));
+
+/// Adds `entry` (or replaces the entry of its name): every study loaded after names it.
+pub fn register(entry: TaskEntry) {
+    let mut tasks = REGISTRY.write().unwrap_or_else(|poisoned| poisoned.into_inner());
+    tasks.retain(|task| task.name != entry.name);
+    tasks.push(entry);
+}
+
+/// The entry named `name`.
+pub fn entry(name: &str) -> Option<TaskEntry> {
+    entries().into_iter().find(|entry| entry.name == name)
+}
+
+/// Every entry, built-in first.
+pub fn entries() -> Vec<TaskEntry> {
+    REGISTRY
+        .read()
+        .unwrap_or_else(|poisoned| poisoned.into_inner())
+        .clone()
+}
+
+/// Every task's name.
+pub fn names() -> Vec<String> {
+    entries().iter().map(|entry| entry.name.to_string()).collect()
+}
