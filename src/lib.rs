@@ -27,10 +27,11 @@
 //!   C-BeT), [`policy`] (the arms behind one `Policy` trait, the learned methods behind one
 //!   `LearnedMethod` trait and their `METHODS` registry), [`eval`] (any policy in any scene; the
 //!   rollout line);
-//! - [`tasks`]: each task on the machinery, with its objects, targets, goals, success rule,
-//!   scores, demonstrator and oracle problem (block reach in `tasks::block_reach`);
+//! - [`tasks`]: each task on the machinery, a `TaskKind` in a folder of its own found by name
+//!   in `tasks::registry`: its objects, targets, goals, success rule, scores, demonstrator,
+//!   oracle problem, settings section, report and sweep naming;
 //! - [`study`] (the stages in order, keyed), [`sweep`] (the ablation grid), [`report`]
-//!   (results, figures, tables), [`plot`], [`replay`] (a run's motion as a 3-D page and as
+//!   (the statistics, tables and pages every task's report is made of), [`plot`], [`replay`] (a run's motion as a 3-D page and as
 //!   joint trajectories), [`bench`];
 //! - [`cli`] on top.
 

@@ -54,7 +54,7 @@ fn the_kitchen_study_loads_with_goals_of_five() {
     assert_eq!(task.objects().len(), 7);
     // The end effector, the gripper, six joints and the kettle's centre.
     assert_eq!(task.observation_dim(), 4 + 6 + 3);
-    let kitchen = study.kitchen.as_ref().unwrap();
+    let kitchen = kitchen_settings(&study);
     for (name, difficulty) in &kitchen.difficulties {
         assert_eq!(difficulty.g_star.len(), 5, "{name}");
         assert_eq!(difficulty.g_minus.len(), 5, "{name}");
@@ -165,7 +165,7 @@ fn a_difficulty_that_does_not_exist_is_named() {
 
 /// The objects' goals and tolerances, read from the study text here (not from the task).
 fn goals(study: &Study) -> Vec<(String, Vec<f64>, f64)> {
-    let kitchen = study.kitchen.as_ref().unwrap();
+    let kitchen = kitchen_settings(&study);
     kitchen
         .sequence
         .iter()
@@ -368,7 +368,7 @@ fn a_quick_kitchen_study_scores_every_arm_by_eq9_on_every_difficulty() {
     let t_max = dataset.demos.iter().map(|d| d.actions.len()).max().unwrap();
     let results: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
-    let kitchen = study.kitchen.as_ref().unwrap();
+    let kitchen = kitchen_settings(&study);
     let arms = [
         "oracle",
         "dataset-best",
@@ -523,7 +523,7 @@ fn a_quick_kitchen_study_scores_every_arm_by_eq9_on_every_difficulty() {
 /// `legible evaluate`, `replay` and `export` on the quick kitchen run `out`: each difficulty
 /// its own files and guidance, Eq. 9 named, the difficulty chosen with `--group`.
 fn commands_on_the_kitchen_run(dir: &Path, out: &Path, study_path: &Path, study: &Study) {
-    let kitchen = study.kitchen.as_ref().unwrap();
+    let kitchen = kitchen_settings(&study);
     let evaluated = dir.join("evaluated");
     let evaluate = |arm: &str, json: bool| {
         let mut command = legible();
@@ -681,7 +681,7 @@ fn sweep_on_kitchen_medium(
         )
     });
     let study = Study::load(&study_path).unwrap();
-    let medium = &study.kitchen.as_ref().unwrap().difficulties["medium"];
+    let medium = &kitchen_settings(&study).difficulties["medium"].clone();
     let (o_star, o_minus) = ("bottom_burner", "top_burner");
     common::assert_success(
         &legible()
@@ -793,4 +793,12 @@ fn sweep_on_kitchen_medium(
     );
     assert!(table.contains(" 0.95 |\n"), "{table}");
     assert!(table.contains("of g*'s objects done"), "{table}");
+}
+
+/// The study's `[kitchen]` section, as the task reads it.
+fn kitchen_settings(study: &Study) -> legible::tasks::kitchen::KitchenSettings {
+    legible::tasks::kitchen::settings::SECTION
+        .of(study)
+        .expect("a kitchen study has a [kitchen] section")
+        .expect("it parsed when the study loaded")
 }

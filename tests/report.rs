@@ -8,12 +8,12 @@ use std::path::Path;
 use legible::engine::{Demonstration, Vec3};
 use legible::eval::Episode;
 use legible::legibility::{ObserverModel, ScoreNormalization};
-use legible::report::figures::{distance_to_plan, reach_segment, target_belief};
-use legible::report::{
-    FigureInputs, Results, compute_results, discrete_frechet, write_figures, write_results,
-    write_tables,
-};
+use legible::report::{Results, compute_results, discrete_frechet, write_results};
 use legible::stats::welch_t_test;
+use legible::tasks::block_reach::figures::{
+    FigureInputs, distance_to_plan, reach_segment, target_belief, write_figures,
+};
+use legible::tasks::block_reach::tables::write_tables;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
@@ -137,7 +137,7 @@ fn episode(arm: &str, index: usize, legibility: Option<f64>, success: bool) -> E
         legibility_raw: legibility.unwrap_or(0.0) * 3.0 + 1.0,
         legibility,
         settings: serde_json::json!({}),
-        kitchen: None,
+        task_fields: Default::default(),
     }
 }
 

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use common::{episodes, legible};
 use legible::engine::DrakeArm;
-use legible::legibility::{ObserverModel, block_reach_score, failure_cut, legibility};
+use legible::legibility::{ObserverModel, eq8_score, failure_cut, legibility};
 
 fn study_file() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/block_reach.toml")
@@ -145,7 +145,7 @@ fn a_quick_study_writes_its_files_and_reuses_them() {
                 }
             };
             let recomputed =
-                block_reach_score(&episode.ee_path, blocks[1 - approached], Some(last_step), 8);
+                eq8_score(&episode.ee_path, blocks[1 - approached], Some(last_step), 8);
             assert!((recomputed - episode.legibility_raw).abs() < 1e-12);
             let scored = episode.scored.as_ref().unwrap();
             assert_eq!(scored.last_step, last_step);

@@ -64,26 +64,85 @@ pub struct Episode {
     pub legibility: Option<f64>,
     /// The arm's settings (w, α, γ, scheduler steps, or the oracle's), as given.
     pub settings: serde_json::Value,
-    /// The kitchen's selective interaction (`None` for block reach, and not written).
-    #[serde(default, flatten, skip_serializing_if = "Option::is_none")]
-    pub kitchen: Option<KitchenOutcome>,
+    /// What the task adds to the line, after the fields above, in the task's order (none for
+    /// a task that adds nothing, and then not written).
+    #[serde(flatten)]
+    pub task_fields: TaskFields,
 }
 
-/// What a kitchen episode adds to its line: its difficulty, each object's first completion,
-/// and the parts of Eq. 9 (the line's `legibility` and `legibility_raw` are Eq. 9's score).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct KitchenOutcome {
-    /// The difficulty whose g*, g⁻ the episode was asked for (`easy`, `medium`, `hard`).
-    pub difficulty: String,
-    /// Object name → the first control step it was within its tolerance of its goal (`null`:
-    /// never).
-    pub completions: std::collections::BTreeMap<String, Option<usize>>,
-    /// Eq. 9's t_max: the longest training demo (control steps).
-    pub t_max: usize,
-    pub o_star: String,
-    pub o_minus: String,
-    /// How many of g*'s objects are at their goal at the end (0 ..= n).
-    pub objects_done: usize,
+/// The rollout line's field of a task whose success is also a count
+/// (`tasks::SuccessCount`): that count at the end of the episode.
+pub const SUCCESS_COUNT: &str = "objects_done";
+
+impl Episode {
+    /// The task's count of what it achieved ([`SUCCESS_COUNT`]), where the line has one.
+    pub fn success_count(&self) -> Option<f64> {
+        self.task_fields.get(SUCCESS_COUNT)?.as_f64()
+    }
+}
+
+/// A task's fields of a rollout line, in the order it wrote them (read back in the file's
+/// order), so that a line is written again byte for byte.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct TaskFields(Vec<(String, serde_json::Value)>);
+
+impl TaskFields {
+    /// The fields of `part` (a struct of the task's), in its declaration order.
+    pub fn of(part: &impl Serialize) -> Self {
+        let text = serde_json::to_string(part).expect("a task's fields serialize to JSON");
+        serde_json::from_str(&text).expect("a struct serializes to a JSON object")
+    }
+
+    /// The fields read as the task's struct `T`; `None` where the line has none.
+    pub fn read<T: serde::de::DeserializeOwned>(&self) -> Option<Result<T, serde_json::Error>> {
+        if self.0.is_empty() {
+            return None;
+        }
+        let object: serde_json::Map<String, serde_json::Value> = self.0.iter().cloned().collect();
+        Some(serde_json::from_value(serde_json::Value::Object(object)))
+    }
+
+    /// The field `key`.
+    pub fn get(&self, key: &str) -> Option<&serde_json::Value> {
+        self.0
+            .iter()
+            .find(|(name, _)| name == key)
+            .map(|(_, value)| value)
+    }
+}
+
+impl Serialize for TaskFields {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = serializer.serialize_map(Some(self.0.len()))?;
+        for (key, value) in &self.0 {
+            map.serialize_entry(key, value)?;
+        }
+        map.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for TaskFields {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Fields;
+        impl<'de> serde::de::Visitor<'de> for Fields {
+            type Value = TaskFields;
+            fn expecting(&self, formatter: &mut std::fmt::Formatter) -> std::fmt::Result {
+                formatter.write_str("a task's fields")
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                mut map: A,
+            ) -> Result<TaskFields, A::Error> {
+                let mut fields = Vec::new();
+                while let Some((key, value)) = map.next_entry::<String, serde_json::Value>()? {
+                    fields.push((key, value));
+                }
+                Ok(TaskFields(fields))
+            }
+        }
+        deserializer.deserialize_map(Fields)
+    }
 }
 
 /// The observer's goals of an episode's Dragan legibility (xyz, m).

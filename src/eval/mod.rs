@@ -10,7 +10,6 @@ pub mod recording;
 pub mod schedule;
 
 pub use episode::{
-    DraganGoals, Episode, EpisodeFileError, KitchenOutcome, ScoredPath, read_episodes,
-    write_episodes,
+    DraganGoals, Episode, EpisodeFileError, ScoredPath, TaskFields, read_episodes, write_episodes,
 };
 pub use recording::{JointState, Recording, Trajectory};

@@ -19,7 +19,7 @@
 ///
 /// # Panics
 /// If `action_steps` is 0.
-pub fn block_reach_score(
+pub fn eq8_score(
     ee_path: &[[f64; 3]],
     opposing_goal: [f64; 3],
     lift_step: Option<usize>,
@@ -52,7 +52,7 @@ pub struct FailureCut {
 }
 
 /// The authors' cut of a failed rollout. With Eq. 8's samples at control steps k·τ_a,
-/// k = 1 … K (as [`block_reach_score`] takes them, to the last recorded step), the xy distance
+/// k = 1 … K (as [`eq8_score`] takes them, to the last recorded step), the xy distance
 /// from each sample of the second half (k > ⌊K/2⌋) to each block of `blocks`; the block with
 /// the smallest such distance (ties: the first) is the one approached, and the path is cut
 /// before that sample, as the authors' `trajectory[:index]` leaves the closest point out:
@@ -163,17 +163,17 @@ mod tests {
         let opposing = [0.0, 0.0, 3.0];
         // τ_a = 2, lift at step 5: samples at steps 2, 4 (6 > 5).
         // L = ‖(0.3, 0.4)‖/1 + ‖(0.6, 0.8)‖/2 = 0.5 + 1.0/2 = 1.0
-        assert!((block_reach_score(&reach_path(), opposing, Some(5), 2) - 1.0).abs() < 1e-12);
+        assert!((eq8_score(&reach_path(), opposing, Some(5), 2) - 1.0).abs() < 1e-12);
         // Lift exactly at step 6 includes it: + ‖(0.9, 1.2)‖/3 = 1.5/3 → 1.5.
-        assert!((block_reach_score(&reach_path(), opposing, Some(6), 2) - 1.5).abs() < 1e-12);
+        assert!((eq8_score(&reach_path(), opposing, Some(6), 2) - 1.5).abs() < 1e-12);
         // No lift: up to the last recorded step, 7: samples 2, 4, 6 → 1.5.
-        assert!((block_reach_score(&reach_path(), opposing, None, 2) - 1.5).abs() < 1e-12);
+        assert!((eq8_score(&reach_path(), opposing, None, 2) - 1.5).abs() < 1e-12);
         // τ_a = 3, no lift: samples at steps 3, 6: ‖(9, 9)‖/1 + ‖(0.9, 1.2)‖/2 = 9√2 + 0.75.
         let expected = 9.0 * 2f64.sqrt() + 0.75;
-        assert!((block_reach_score(&reach_path(), opposing, None, 3) - expected).abs() < 1e-12);
+        assert!((eq8_score(&reach_path(), opposing, None, 3) - expected).abs() < 1e-12);
         // Lift before the first sample, or an empty path: nothing to score.
-        assert_eq!(block_reach_score(&reach_path(), opposing, Some(1), 2), 0.0);
-        assert_eq!(block_reach_score(&[], opposing, None, 2), 0.0);
+        assert_eq!(eq8_score(&reach_path(), opposing, Some(1), 2), 0.0);
+        assert_eq!(eq8_score(&[], opposing, None, 2), 0.0);
     }
 
     #[test]
@@ -224,7 +224,7 @@ mod tests {
                 last_step: 0
             })
         );
-        assert_eq!(block_reach_score(&path[..3], blocks[0], Some(0), 2), 0.0);
+        assert_eq!(eq8_score(&path[..3], blocks[0], Some(0), 2), 0.0);
         assert_eq!(failure_cut(&path[..2], &blocks, 2), None);
         assert_eq!(failure_cut(&[], &blocks, 2), None);
     }

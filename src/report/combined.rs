@@ -68,7 +68,12 @@ fn table(runs: &[Box<dyn RunReport>], measure: Measure) -> Table {
         .into_iter()
         .map(|arm| {
             std::iter::once(Cell::Text(arm.to_string()))
-                .chain(parts.iter().flat_map(|part| part.columns.iter()).map(|c| (c.cell)(arm)))
+                .chain(
+                    parts
+                        .iter()
+                        .flat_map(|part| part.columns.iter())
+                        .map(|c| (c.cell)(arm)),
+                )
                 .collect()
         })
         .collect();

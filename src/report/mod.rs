@@ -20,16 +20,12 @@
 
 pub mod combined;
 pub mod distance;
-pub mod figures;
-pub mod paper;
 pub mod publish;
 pub mod results;
 pub mod tables;
 
 pub use distance::{densify, discrete_frechet};
-pub use figures::{FigureInputs, write_figures};
 pub use results::{ArmResult, Results, TTestRow, compute_results, write_results};
-pub use tables::write_tables;
 
 pub use crate::arms::{
     C_BET, DATASET, DATASET_BEST, DIFFUSION_POLICY, IBC, LEGIBILITY_DIFFUSER, ORACLE, display_order,

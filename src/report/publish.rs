@@ -90,4 +90,3 @@ pub fn copy_folder(source: &Path, target: &Path) -> Result<Vec<PathBuf>, WriteEr
     }
     Ok(written)
 }
-

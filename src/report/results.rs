@@ -66,8 +66,9 @@ pub struct ArmResult {
     /// Mean and sample standard deviation of Dragan's legibility of the executed reaches.
     pub dragan_legibility_mean: Option<f64>,
     pub dragan_legibility_std: Option<f64>,
-    /// The kitchen's success (Table II): mean and sample std of the count of g*'s objects
-    /// done at the end (`Episode::kitchen`); absent, and not written, for block reach.
+    /// Success as a count, where the task has one (the kitchen's Table II: g*'s objects done
+    /// at the end, `Episode::success_count`): mean and sample std; absent, and not written,
+    /// otherwise.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub objects_done_mean: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -190,12 +191,10 @@ pub fn dragan_scores(episodes: &[Episode]) -> Vec<f64> {
         .collect()
 }
 
-/// The kitchen episodes' counts of g*'s objects done, in episode order.
+/// The episodes' success counts (`Episode::success_count`: the kitchen's g*'s objects done),
+/// in episode order; none for a task without one.
 pub fn objects_done(episodes: &[Episode]) -> Vec<f64> {
-    episodes
-        .iter()
-        .filter_map(|episode| episode.kitchen.as_ref().map(|k| k.objects_done as f64))
-        .collect()
+    episodes.iter().filter_map(Episode::success_count).collect()
 }
 
 /// The `measure` of a t-test on the normalized Eq. 8 scores.

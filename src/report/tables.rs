@@ -1,25 +1,10 @@
-//! The paper's Tables I and II, block-reach column, beside ours, as Markdown and LaTeX:
-//! `tables/table1_legibility.{md,tex}` (normalized Eq. 8 legibility, mean ± sample std) and
-//! `tables/table2_success.{md,tex}` (success rate). One row per arm present in the results,
-//! in [`super::display_order`]; the paper's value comes from [`super::paper`], "—" where the
-//! paper has no such row.
+//! Captioned tables of cells, written as Markdown and LaTeX under a run's `tables/`
+//! ([`write_table_files`]); each task builds its own (block reach's Tables I and II in
+//! `tasks::block_reach::tables`).
 
 use std::path::{Path, PathBuf};
 
-use super::paper::{PaperRow, paper_row};
-use super::results::{ArmResult, Results};
 use crate::files::{self, WriteError};
-
-/// Writes both tables, Markdown and LaTeX, under `out_dir/tables/`; returns the four paths.
-pub fn write_tables(out_dir: &Path, results: &Results) -> Result<Vec<PathBuf>, WriteError> {
-    write_table_files(
-        out_dir,
-        [
-            ("table1_legibility", legibility_table(results)),
-            ("table2_success", success_table(results)),
-        ],
-    )
-}
 
 /// Writes each named table as `out_dir/tables/<name>.md` and `.tex`; returns the paths.
 pub fn write_table_files<const N: usize>(
@@ -36,108 +21,6 @@ pub fn write_table_files<const N: usize>(
         }
     }
     Ok(written)
-}
-
-/// Table I: legibility per arm, the paper's beside ours, with our interval, n and Welch's p
-/// against the reference arm.
-fn legibility_table(results: &Results) -> Table {
-    let reference = results.ttests.first().map(|test| test.a.as_str());
-    let test_of = |arm: &str, measure: &str| {
-        results
-            .ttests
-            .iter()
-            .find(|test| test.b == arm && test.measure == measure)
-    };
-    let p_header = reference.map_or("Welch p".to_string(), |arm| format!("Welch p vs {arm}"));
-    let rows = rows(results)
-        .map(|(arm, ours, paper)| {
-            let p = |measure: &str| match test_of(arm, measure) {
-                Some(test) => Cell::PValue(test.p),
-                None if Some(arm) == reference => Cell::Text("(reference)".into()),
-                None => Cell::Missing,
-            };
-            vec![
-                Cell::Text(arm.to_string()),
-                paper.map_or(Cell::Missing, |row| Cell::Text(row.method.into())),
-                match paper.and_then(|row| row.legibility) {
-                    Some((mean, std)) => Cell::MeanStd(mean, Some(std)),
-                    None => Cell::Missing,
-                },
-                ours.legibility_mean.map_or(Cell::Missing, |mean| {
-                    Cell::MeanStd(mean, ours.legibility_std)
-                }),
-                ours.legibility_ci95.map_or(Cell::Missing, Cell::Interval),
-                ours.legibility_success_mean
-                    .map_or(Cell::Missing, |mean| Cell::MeanStd(mean, None)),
-                Cell::Text(ours.n.to_string()),
-                p(super::results::EQ8),
-                ours.dragan_legibility_mean.map_or(Cell::Missing, |mean| {
-                    Cell::MeanStd(mean, ours.dragan_legibility_std)
-                }),
-                p(super::results::DRAGAN),
-            ]
-        })
-        .collect();
-    Table {
-        caption: "Table I, block reach (sim): legibility, the normalized Eq. 8 score, mean ± \
-                  sample std over seeds; a failed rollout is scored up to its closest approach \
-                  to a block, as the authors' evaluation scores it, and the successful \
-                  rollouts' mean stands beside. Dragan: the oracle's functional (Dragan & \
-                  Srinivasa 2013, with the oracle's observer) of each executed reach, up to \
-                  its arrival above the target. Paper: Bronars, Cheng, Xu, Legibility \
-                  Diffuser, Table I."
-            .into(),
-        label: "tab:legibility",
-        header: [
-            "arm",
-            "paper row",
-            "paper",
-            "ours",
-            "ours, 95% bootstrap CI",
-            "ours, successes only",
-            "n",
-            &p_header,
-            "Dragan legibility, ours",
-            &format!("{p_header} (Dragan)"),
-        ]
-        .map(String::from)
-        .to_vec(),
-        rows,
-    }
-}
-
-/// Table II: success rate per arm, the paper's beside ours.
-fn success_table(results: &Results) -> Table {
-    let rows = rows(results)
-        .map(|(arm, ours, paper)| {
-            vec![
-                Cell::Text(arm.to_string()),
-                paper.map_or(Cell::Missing, |row| Cell::Text(row.method.into())),
-                paper
-                    .and_then(|row| row.success_rate)
-                    .map_or(Cell::Missing, Cell::Percent),
-                ours.success_rate.map_or(Cell::Missing, Cell::Percent),
-                Cell::Text(ours.n.to_string()),
-            ]
-        })
-        .collect();
-    Table {
-        caption: "Table II, block reach (sim): success rate over seeds (target lifted in \
-                  time). Paper: Bronars, Cheng, Xu, Legibility Diffuser, Table II."
-            .into(),
-        label: "tab:success",
-        header: ["arm", "paper row", "paper", "ours", "n"]
-            .map(String::from)
-            .to_vec(),
-        rows,
-    }
-}
-
-/// Every arm of `results` in display order, with its paper row if any.
-fn rows(results: &Results) -> impl Iterator<Item = (&str, &ArmResult, Option<PaperRow>)> {
-    super::display_order(results.arms.keys().map(String::as_str))
-        .into_iter()
-        .map(|arm| (arm, &results.arms[arm], paper_row(arm)))
 }
 
 /// One table cell, rendered per format.

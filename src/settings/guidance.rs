@@ -57,19 +57,19 @@ pub(super) fn check_ddim_steps(
 }
 
 /// w ≥ 0 (Eq. 6).
-pub(super) fn check_weight(problems: &mut Problems, key: &str, w: f64) {
+pub fn check_weight(problems: &mut Problems, key: &str, w: f64) {
     problems.non_negative(key, w);
 }
 
 /// α ∈ [0, 1] (Eq. 6).
-pub(super) fn check_alpha(problems: &mut Problems, key: &str, alpha: f64) {
+pub fn check_alpha(problems: &mut Problems, key: &str, alpha: f64) {
     if !(0.0..=1.0).contains(&alpha) {
         problems.invalid(key, format!("must lie in [0, 1], got {alpha}"));
     }
 }
 
 /// γ ∈ (0, 1] (Eq. 7).
-pub(super) fn check_gamma(problems: &mut Problems, key: &str, gamma: f64) {
+pub fn check_gamma(problems: &mut Problems, key: &str, gamma: f64) {
     if !(gamma > 0.0 && gamma <= 1.0) {
         problems.invalid(key, format!("must lie in (0, 1], got {gamma}"));
     }

@@ -6,19 +6,22 @@
 //! error names the file, the line and the dotted key (`studies/x.toml:12: demos.count: ...`).
 //!
 //! Adding a section is one field on [`Study`] (a type with `Default`, `Deserialize` and a
-//! `validate(&self, &mut Problems)` that reports keys relative to its table), plus its line in [`Study::validate`].
+//! `validate(&self, &mut Problems)` that reports keys relative to its table), its line in
+//! [`Study::validate`] and in [`FIELDS`]. A task's own section (`[kitchen]`) is the task's: its
+//! registry entry names a [`TaskSection`] that parses and validates it, and [`Study::sections`]
+//! keeps it as parsed.
 
 mod baselines;
 mod dataset;
 mod demos;
 mod evaluation;
-mod guidance;
-mod kitchen;
+pub mod guidance;
 mod locate;
 mod oracle;
 mod problems;
 mod scene;
 mod score;
+mod section;
 mod sweep;
 mod training;
 
@@ -29,17 +32,16 @@ pub use dataset::DatasetKeys;
 pub use demos::{DemoModes, DemoSettings, ModeSettings};
 pub use evaluation::{EvaluationSettings, GoalSource};
 pub use guidance::GuidanceSettings;
-pub use kitchen::{DemoOrder, Difficulty, KitchenSettings, ObjectSettings};
 pub use oracle::{FiniteDifference, OracleSettings, QpBackend};
 pub use problems::{Problem, Problems};
-pub use scene::{SceneSettings, TASKS};
+pub use scene::SceneSettings;
 pub use score::ScoreSettings;
+pub use section::{Section, TaskSection};
 pub use sweep::{FAMILIES, SweepSettings};
 pub use training::{NullTokenPer, TrainingSettings};
 
 /// A whole study file.
-#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(default, deny_unknown_fields)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct Study {
     /// `[scene]`: the MJCF file and the simulation around it.
     pub scene: SceneSettings,
@@ -63,10 +65,88 @@ pub struct Study {
     pub c_bet: CBetSettings,
     /// `[sweep]`: the ablation grid of `legible sweep`.
     pub sweep: SweepSettings,
-    /// `[kitchen]`: the selective-interaction task's objects, demonstrator and difficulties;
-    /// only in a study whose task is `kitchen`.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub kitchen: Option<KitchenSettings>,
+    /// The task's own section, by table name, as its [`TaskSection`] parsed it (every default
+    /// filled in); written after the others.
+    pub sections: std::collections::BTreeMap<String, toml::Value>,
+}
+
+/// The tables of [`Study`] (but the task's own), in the order a study file is written.
+pub const FIELDS: [&str; 11] = [
+    "scene",
+    "demos",
+    "dataset",
+    "score",
+    "oracle",
+    "evaluation",
+    "guidance",
+    "training",
+    "ibc",
+    "c_bet",
+    "sweep",
+];
+
+impl serde::Serialize for Study {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = serializer.serialize_map(None)?;
+        map.serialize_entry("scene", &self.scene)?;
+        map.serialize_entry("demos", &self.demos)?;
+        map.serialize_entry("dataset", &self.dataset)?;
+        map.serialize_entry("score", &self.score)?;
+        map.serialize_entry("oracle", &self.oracle)?;
+        map.serialize_entry("evaluation", &self.evaluation)?;
+        map.serialize_entry("guidance", &self.guidance)?;
+        map.serialize_entry("training", &self.training)?;
+        map.serialize_entry("ibc", &self.ibc)?;
+        map.serialize_entry("c_bet", &self.c_bet)?;
+        map.serialize_entry("sweep", &self.sweep)?;
+        for (name, section) in &self.sections {
+            map.serialize_entry(name, section)?;
+        }
+        map.end()
+    }
+}
+
+/// Every table of [`FIELDS`] by its type (missing ones their default); any other table is
+/// kept whole in [`Study::sections`], for the task's [`TaskSection`] to parse or refuse
+/// ([`Study::validate`]).
+impl<'de> serde::Deserialize<'de> for Study {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct StudyVisitor;
+        impl<'de> serde::de::Visitor<'de> for StudyVisitor {
+            type Value = Study;
+            fn expecting(&self, formatter: &mut std::fmt::Formatter) -> std::fmt::Result {
+                formatter.write_str("a study file")
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                mut map: A,
+            ) -> Result<Study, A::Error> {
+                let mut study = Study::default();
+                while let Some(key) = map.next_key::<String>()? {
+                    match key.as_str() {
+                        "scene" => study.scene = map.next_value()?,
+                        "demos" => study.demos = map.next_value()?,
+                        "dataset" => study.dataset = map.next_value()?,
+                        "score" => study.score = map.next_value()?,
+                        "oracle" => study.oracle = map.next_value()?,
+                        "evaluation" => study.evaluation = map.next_value()?,
+                        "guidance" => study.guidance = map.next_value()?,
+                        "training" => study.training = map.next_value()?,
+                        "ibc" => study.ibc = map.next_value()?,
+                        "c_bet" => study.c_bet = map.next_value()?,
+                        "sweep" => study.sweep = map.next_value()?,
+                        section => {
+                            let value = map.next_value::<toml::Value>()?;
+                            study.sections.insert(section.to_string(), value);
+                        }
+                    }
+                }
+                Ok(study)
+            }
+        }
+        deserializer.deserialize_map(StudyVisitor)
+    }
 }
 
 /// A study file that could not be used.
@@ -140,7 +220,29 @@ impl Study {
         })?;
         let folder = path.parent().unwrap_or(Path::new(""));
         study.scene.mjcf = folder.join(&study.scene.mjcf);
-        let problems = study.validate();
+        let mut problems = study.validate();
+        if let Some(section) =
+            crate::tasks::registry::entry(&study.scene.task).and_then(|e| e.section)
+        {
+            let parsed = section
+                .parse(text, &mut Problems::new(&mut problems))
+                .map_err(|error| {
+                    SettingsError::Invalid(vec![locate::locate_parse_error(text, path, &error)])
+                })?;
+            match parsed {
+                Some(value) => {
+                    study.sections.insert(section.name().to_string(), value);
+                }
+                None => problems.push(Problem {
+                    key: "scene.task".into(),
+                    message: format!(
+                        "the {} task needs a [{}] section",
+                        study.scene.task,
+                        section.name()
+                    ),
+                }),
+            }
+        }
         if problems.is_empty() {
             Ok(study)
         } else {
@@ -172,20 +274,32 @@ impl Study {
             self.training.diffusion_steps,
             &mut problems.section("sweep"),
         );
-        match (&self.kitchen, self.scene.task == "kitchen") {
-            (Some(kitchen), true) => kitchen.validate(&mut problems.section("kitchen")),
-            (None, true) => problems.section("scene").invalid(
-                "task",
-                "the kitchen task needs a [kitchen] section (its objects and difficulties)",
-            ),
-            (Some(_), false) => problems.section("kitchen").invalid(
-                "sequence",
-                format!(
-                    "[kitchen] is for the kitchen task, not {:?}",
-                    self.scene.task
-                ),
-            ),
-            (None, false) => {}
+        // A table of no section of the study's task: another task's, or a typo.
+        let own = crate::tasks::registry::entry(&self.scene.task)
+            .and_then(|entry| entry.section)
+            .map(|section| section.name());
+        for name in self
+            .sections
+            .keys()
+            .filter(|name| Some(name.as_str()) != own)
+        {
+            let owner = crate::tasks::registry::entries()
+                .into_iter()
+                .find(|entry| entry.section.is_some_and(|s| s.name() == name));
+            problems.invalid(
+                name,
+                match owner {
+                    Some(owner) => format!(
+                        "[{name}] is for the {} task, not {:?}",
+                        owner.name, self.scene.task
+                    ),
+                    None => format!(
+                        "unknown field `{name}`: the sections are {}{}",
+                        FIELDS.join(", "),
+                        own.map_or(String::new(), |own| format!(" and the task's {own}"))
+                    ),
+                },
+            );
         }
         found
     }

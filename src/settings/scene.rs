@@ -4,14 +4,14 @@ use std::path::PathBuf;
 
 use super::Problems;
 
-/// The tasks a study file may name in `[scene] task` (`crate::tasks` builds each).
-pub const TASKS: [&str; 2] = ["block_reach", "kitchen"];
+/// The task of a study that names none, and its scene `scenes/<task>.xml`.
+const DEFAULT_TASK: &str = crate::tasks::registry::BUILT_IN[0].name;
 
 /// The scene and its episode settings.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SceneSettings {
-    /// The task (one of [`TASKS`]): `block_reach` when left out.
+    /// The task (a name of `crate::tasks::registry`): the first built-in task when left out.
     pub task: String,
     /// The MJCF file, relative to the study file (resolved to a full path on load).
     pub mjcf: PathBuf,
@@ -30,8 +30,8 @@ pub struct SceneSettings {
 impl Default for SceneSettings {
     fn default() -> Self {
         Self {
-            task: "block_reach".into(),
-            mjcf: PathBuf::from("scenes/block_reach.xml"),
+            task: DEFAULT_TASK.into(),
+            mjcf: PathBuf::from(format!("scenes/{DEFAULT_TASK}.xml")),
             control_hz: 20.0,
             jitter_m: 0.02,
             t_max_s: 10.0,
@@ -66,13 +66,13 @@ impl SceneSettings {
                 format!("must be below {MAX_JITTER_M} m, or the blocks can overlap"),
             );
         }
-        if !TASKS.contains(&self.task.as_str()) {
+        if crate::tasks::registry::entry(&self.task).is_none() {
             problems.invalid(
                 "task",
                 format!(
                     "{:?} is not a task; the tasks are {}",
                     self.task,
-                    TASKS.join(", ")
+                    crate::tasks::registry::names().join(", ")
                 ),
             );
         }

@@ -139,13 +139,13 @@ pub fn default_run_dir(name: &str, quick: bool) -> PathBuf {
 /// The keys of the study's stages ([`StageKeys`]): the scene by its settings and the MJCF
 /// file's content, not its path (the same scene moved elsewhere is the same scene; an edited
 /// MJCF reruns everything).
-pub fn stage_keys(study: &Study) -> Result<StageKeys, StudyError> {
+pub fn stage_keys(study: &Study, task: &Task) -> Result<StageKeys, StudyError> {
     let scene_text =
         std::fs::read_to_string(&study.scene.mjcf).map_err(|error| StudyError::Corrupt {
             path: study.scene.mjcf.clone(),
             message: format!("cannot read the scene: {error}"),
         })?;
-    Ok(StageKeys::of(study, &scene_text))
+    Ok(StageKeys::of(study, &scene_text, task))
 }
 
 /// Runs the study at `path`: its stages in order ([`demos_stage`], [`training_stages`],
@@ -182,7 +182,7 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
         output,
         task: task.clone(),
     };
-    let keys = stage_keys(&study)?;
+    let keys = stage_keys(&study, &task)?;
     let context = StudyContext {
         study: &study,
         task: &task,
@@ -341,8 +341,8 @@ fn oracle_stage(context: &StudyContext<'_>, run: &mut StudyRun) -> Result<(), St
     })
 }
 
-/// Rollouts of every arm over the same episodes, group after group (block reach: one; the
-/// kitchen: one per difficulty, with its guidance), each arm's checkpoint loaded once; every
+/// Rollouts of every arm over the same episodes, group after group (`TaskKind::rollout_groups`,
+/// each with its own study), each arm's checkpoint loaded once; every
 /// group's episodes read back into `run.episodes`.
 fn rollout_stages(
     context: &StudyContext<'_>,
@@ -550,9 +550,7 @@ pub fn summary_table(run: &StudyRun) -> String {
             };
             let scores: Vec<f64> = episodes.iter().filter_map(|e| e.legibility).collect();
             let successes: Vec<bool> = episodes.iter().map(|e| e.success).collect();
-            let done: Vec<f64> = count
-                .map(|count| episodes.iter().filter_map(|e| (count.of)(e)).collect())
-                .unwrap_or_default();
+            let done: Vec<f64> = episodes.iter().filter_map(|e| e.success_count()).collect();
             text += &format!(
                 "{:<width$} {:>4} {:>8.0}% {:>11.3} ± {:<6.3}{}\n",
                 label,
@@ -561,7 +559,8 @@ pub fn summary_table(run: &StudyRun) -> String {
                 mean(&scores).unwrap_or(f64::NAN),
                 sample_std(&scores).unwrap_or(f64::NAN),
                 match mean(&done) {
-                    Some(m) => format!(" {m:>6.2} ± {:<5.2}", sample_std(&done).unwrap_or(f64::NAN)),
+                    Some(m) =>
+                        format!(" {m:>6.2} ± {:<5.2}", sample_std(&done).unwrap_or(f64::NAN)),
                     None => String::new(),
                 }
             );
@@ -582,8 +581,8 @@ pub fn summary_table(run: &StudyRun) -> String {
 }
 
 /// `legible report RUN`: the report stage again from a run directory's files (its
-/// `config.toml`, `dataset.hdf5`, `oracle/` and every `rollouts/*.jsonl`, the kitchen's
-/// `rollouts/<difficulty>/*.jsonl`); the time per stage is kept from the run's `results.json`.
+/// `config.toml`, `dataset.hdf5`, `oracle/` and every `rollouts/[<group>/]*.jsonl` of its
+/// task's rollout groups); the time per stage is kept from the run's `results.json`.
 pub fn report_run(run_dir: &Path) -> Result<RunResults, StudyError> {
     let _lock = DirLock::exclusive(run_dir)?;
     let run = RunDir::new(run_dir);

@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use crate::files::{WriteError, write_atomic};
+pub use crate::tasks::KeyedStage;
 
 /// The key of a stage: SHA-256 of the JSON of everything it depends on, including the keys of
 /// the stages it reads.
@@ -28,23 +29,24 @@ pub struct StageKeys {
 }
 
 impl StageKeys {
-    /// The keys of `study` whose scene file holds `scene_text`.
-    pub fn of(study: &crate::settings::Study, scene_text: &str) -> Self {
+    /// The keys of `study` whose scene file holds `scene_text`, its task `task` (whose own
+    /// settings enter them where it says so: [`crate::tasks::TaskKind::key_part`]).
+    pub fn of(study: &crate::settings::Study, scene_text: &str, task: &crate::tasks::Task) -> Self {
         let scene_settings = crate::settings::SceneSettings {
             mjcf: PathBuf::new(),
             ..study.scene.clone()
         };
         let scene = key_of(&(&scene_settings, scene_text));
-        // Block reach's demos by `[demos]`; the kitchen's also by its demonstrator (a study
-        // without `[kitchen]` keeps the key it always had).
-        let demos = match &study.kitchen {
+        // The demos by `[demos]`, and by the part of the task's settings its demonstrator
+        // reads (a task without settings keeps the key it always had).
+        let demos = match task.key_part(KeyedStage::Demos) {
             None => key_of(&(&scene, &study.demos)),
-            Some(kitchen) => key_of(&(&scene, &study.demos, kitchen.demonstrator())),
+            Some(part) => key_of(&(&scene, &study.demos, part)),
         };
-        // The kitchen's plans also depend on its objects, heights and difficulties.
-        let oracle = match &study.kitchen {
+        // The plans by `[oracle]` and the task's settings, or the pre-grasp height.
+        let oracle = match task.key_part(KeyedStage::Oracle) {
             None => key_of(&(&scene, study.demos.pregrasp_height_m, &study.oracle)),
-            Some(kitchen) => key_of(&(&scene, &study.oracle, kitchen)),
+            Some(part) => key_of(&(&scene, &study.oracle, part)),
         };
         Self {
             scene,
@@ -82,7 +84,7 @@ impl StageKeys {
 
     /// Everything a sweep's numbers depend on but the checkpoint itself and the device (shards
     /// may run on different machines): the manifest's `settings_key`.
-    pub fn sweep(&self, study: &crate::settings::Study) -> String {
+    pub fn sweep(&self, study: &crate::settings::Study, task: &crate::tasks::Task) -> String {
         let training = crate::settings::TrainingSettings {
             device: String::new(),
             ..study.training.clone()
@@ -98,10 +100,10 @@ impl StageKeys {
             &study.sweep,
             training,
         ));
-        // The kitchen's also by its objects, goals and difficulties (block reach's unchanged).
-        match &study.kitchen {
+        // And by the task's settings, where it has them.
+        match task.key_part(KeyedStage::Sweep) {
             None => key,
-            Some(kitchen) => key_of(&(key, kitchen)),
+            Some(part) => key_of(&(key, part)),
         }
     }
 }

@@ -38,8 +38,8 @@ impl Measure {
     }
 }
 
-/// The figures' names: block reach `fig5_alpha_legibility` …, the kitchen's prefixed
-/// `kitchen_`, so that both tasks' figures can lie side by side.
+/// The figures' names, `fig5_alpha_legibility` …, after the task's prefix
+/// (`SweepNaming::file_prefix`), so that tasks' figures can lie side by side.
 pub fn figure_names(results: &SweepResults) -> Vec<String> {
     let prefix = results.file_prefix();
     FIGURES
@@ -149,10 +149,7 @@ fn view(results: &SweepResults, family: &str, measure: Measure) -> Option<BandVi
             SeriesLabelPosition::LowerLeft,
         ),
     };
-    let task = match &results.difficulty {
-        Some(difficulty) => format!("kitchen {difficulty}; "),
-        None => String::new(),
-    };
+    let task = &results.naming.title;
     Some(BandView {
         series,
         title: format!(

@@ -111,8 +111,12 @@ pub fn merge(shard_dirs: &[PathBuf]) -> Result<(SweepResults, Study), SweepError
             episodes[index] = Some(read);
         }
     }
-    let difficulty = study.kitchen.as_ref().map(|k| k.sweep_difficulty.clone());
-    let success = success_of(difficulty.is_some());
+    // The group swept (the kitchen's difficulty; `None`: the task's one group) and whether
+    // its success is a count.
+    let task = crate::tasks::Task::of_study(&study)?;
+    let difficulty = task.sweep_group(&study)?.name;
+    let naming = task.sweep_naming(difficulty.as_deref());
+    let success = success_of(naming.count);
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(study.evaluation.first_seed);
     let resamples = study.evaluation.bootstrap_resamples;
     let points: Vec<PointResult> = grid
@@ -143,6 +147,7 @@ pub fn merge(shard_dirs: &[PathBuf]) -> Result<(SweepResults, Study), SweepError
         ddim_cost: ddim_cost(&points, success),
         points,
         difficulty,
+        naming,
     };
     Ok((results, study))
 }

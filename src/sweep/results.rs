@@ -31,7 +31,7 @@ impl SuccessMeasure {
     pub fn per_episode(self, episode: &Episode) -> Option<f64> {
         match self {
             Self::Rate => Some(f64::from(u8::from(episode.success))),
-            Self::ObjectsDone => episode.kitchen.as_ref().map(|k| k.objects_done as f64),
+            Self::ObjectsDone => episode.success_count(),
         }
     }
 
@@ -73,6 +73,9 @@ pub struct SweepResults {
     /// count of g*'s objects done and whose legibility is Eq. 9; absent for block reach.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub difficulty: Option<String>,
+    /// How the task names and describes the sweep's files (not written: the task's).
+    #[serde(skip)]
+    pub naming: crate::tasks::SweepNaming,
 }
 
 /// One grid point's numbers: an arm's statistics as in `results.json` (the task's legibility,
@@ -99,19 +102,14 @@ pub struct DdimCost {
 }
 
 impl SweepResults {
-    /// What this sweep's success is: the kitchen's object count, else the success rate.
+    /// What this sweep's success is: the task's count where it has one, else the rate.
     pub fn success(&self) -> SuccessMeasure {
-        success_of(self.difficulty.is_some())
+        success_of(self.naming.count)
     }
 
-    /// The prefix of this sweep's figure, table and page names: the kitchen's `kitchen_`, so
-    /// that they never collide with block reach's; block reach's none.
-    pub fn file_prefix(&self) -> &'static str {
-        if self.difficulty.is_some() {
-            "kitchen_"
-        } else {
-            ""
-        }
+    /// The prefix of this sweep's figure, table and page names (`SweepNaming::file_prefix`).
+    pub fn file_prefix(&self) -> &str {
+        &self.naming.file_prefix
     }
 
     /// The lines of Fig. 5–8 for `family`: each value of the varied parameter (ascending) with
@@ -141,9 +139,9 @@ impl SweepResults {
     }
 }
 
-/// The success measure of a kitchen sweep (`kitchen`) or a block-reach one.
-pub fn success_of(kitchen: bool) -> SuccessMeasure {
-    if kitchen {
+/// The success measure of a sweep whose task counts its success (`count`) or not.
+pub fn success_of(count: bool) -> SuccessMeasure {
+    if count {
         SuccessMeasure::ObjectsDone
     } else {
         SuccessMeasure::Rate

@@ -130,7 +130,7 @@ pub fn run_shard(path: &Path, options: &SweepOptions) -> Result<ShardRun, SweepE
         format: MANIFEST_FORMAT.into(),
         study: name,
         shard,
-        settings_key: settings_key(&study)?,
+        settings_key: settings_key(&study, &task)?,
         checkpoint_sha256: file_sha256(&checkpoint)?,
         points: shard.points(points.len()),
         grid: points.clone(),
@@ -239,8 +239,8 @@ fn check_trained_with(
 }
 
 /// The key of everything a sweep's numbers depend on ([`crate::study::stage::StageKeys::sweep`]).
-fn settings_key(study: &Study) -> Result<String, SweepError> {
-    Ok(stage_keys(study)?.sweep(study))
+fn settings_key(study: &Study, task: &crate::tasks::Task) -> Result<String, SweepError> {
+    Ok(stage_keys(study, task)?.sweep(study, task))
 }
 
 fn file_sha256(path: &Path) -> Result<String, SweepError> {

@@ -54,16 +54,6 @@ pub fn tuned_point(
     best.map(|(index, _)| index)
 }
 
-/// The paper's Table III, block reach: (w, α, γ) for the real robot and for simulation.
-const PAPER_REAL: (f64, f64, f64) = (5.0, 0.9, 0.5);
-const PAPER_SIM: (f64, f64, f64) = (7.5, 1.0, 0.5);
-/// The paper's Table III, selective interaction: (w, α, γ) per difficulty.
-const PAPER_KITCHEN: [(&str, (f64, f64, f64)); 3] = [
-    ("easy", (5.0, 0.9, 0.75)),
-    ("medium", (5.0, 0.9, 0.95)),
-    ("hard", (1.0, 0.9, 1.0)),
-];
-
 /// One column of Table III: its Markdown and LaTeX headers and its (w, α, γ) as text.
 struct Column {
     md: String,
@@ -86,43 +76,22 @@ pub fn table3_name(results: &SweepResults) -> String {
     format!("{}table3_tuned", results.file_prefix())
 }
 
-/// Table III's columns: block reach's beside the paper's real and simulated settings; the
-/// kitchen's beside the paper's setting of the difficulty swept.
+/// Table III's columns as the task names them (`SweepNaming::table3`): ours, with `ours` as
+/// its values, then the paper's.
 fn columns(results: &SweepResults, ours: [String; 3]) -> Vec<Column> {
-    match &results.difficulty {
-        None => vec![
-            Column {
-                md: "block reach, sim (ours)".into(),
-                tex: "Block Reach Sim (ours)".into(),
-                values: ours,
+    results
+        .naming
+        .table3
+        .iter()
+        .map(|column| match column.paper {
+            None => Column {
+                md: column.md.clone(),
+                tex: column.tex.clone(),
+                values: ours.clone(),
             },
-            Column::paper(
-                "block reach, real (paper)".into(),
-                "Block Reach Real (paper)".into(),
-                PAPER_REAL,
-            ),
-            Column::paper(
-                "block reach, sim (paper)".into(),
-                "Block Reach Sim (paper)".into(),
-                PAPER_SIM,
-            ),
-        ],
-        Some(difficulty) => {
-            let mut columns = vec![Column {
-                md: format!("kitchen {difficulty} (ours)"),
-                tex: format!("Kitchen {difficulty} (ours)"),
-                values: ours,
-            }];
-            if let Some((_, paper)) = PAPER_KITCHEN.iter().find(|(d, _)| d == difficulty) {
-                columns.push(Column::paper(
-                    format!("kitchen {difficulty} (paper)"),
-                    format!("Kitchen {difficulty} (paper)"),
-                    *paper,
-                ));
-            }
-            columns
-        }
-    }
+            Some(paper) => Column::paper(column.md.clone(), column.tex.clone(), paper),
+        })
+        .collect()
 }
 
 /// `tables/table3_tuned.md` and `.tex` (the kitchen's: `kitchen_table3_tuned`).

@@ -26,7 +26,8 @@ use crate::policy::Policy;
 use crate::report::RunReport;
 use crate::settings::{DatasetKeys, EvaluationSettings, Study};
 
-/// Target name → the normalization of its Eq. 8 scores (block reach's; fitted on the demos).
+/// Target name → the normalization of its scores, fitted on the demos (empty for a task whose
+/// scores need none).
 pub type Normalization = BTreeMap<String, ScoreNormalization>;
 
 /// Target name → the oracle's planned end-effector path; and the objects' nominal positions.
@@ -41,12 +42,12 @@ pub struct Summary {
 /// One group of a study's rollouts ([`Task::rollout_groups`]).
 #[derive(Debug, Clone)]
 pub struct RolloutGroup {
-    /// Its folder under `rollouts/` and its stages' infix (`None`: block reach's one group).
+    /// Its folder under `rollouts/` and its stages' infix (`None`: a task's one group).
     pub name: Option<String>,
     /// The study its arms run with.
     pub study: Study,
     pub specs: Vec<EpisodeSpec>,
-    /// What else its rollouts depend on (the kitchen: the difficulty's settings).
+    /// What else its rollouts depend on (the group's own settings).
     pub key: serde_json::Value,
 }
 
@@ -123,6 +124,25 @@ pub trait TaskKind: std::fmt::Debug + Send + Sync {
         Ok(0)
     }
 
+    /// How its sweep of the rollout group `group` ([`TaskKind::sweep_group_index`]) is named.
+    fn sweep_naming(&self, _group: Option<&str>) -> SweepNaming {
+        let name = self.name();
+        SweepNaming {
+            file_prefix: format!("{name}_"),
+            figures: format!("figures/{name}"),
+            label: name.replace('_', " "),
+            title: String::new(),
+            study: name.to_string(),
+            notes: String::new(),
+            count: self.success_count().is_some(),
+            table3: vec![Table3Column {
+                md: format!("{} (ours)", name.replace('_', " ")),
+                tex: format!("{name} (ours)"),
+                paper: None,
+            }],
+        }
+    }
+
     /// What one of its rollout groups stands for, in messages.
     fn group_kind(&self) -> &'static str {
         "group"
@@ -178,8 +198,7 @@ pub trait TaskKind: std::fmt::Debug + Send + Sync {
     ) -> Result<Vec<Episode>, TaskError>;
 
     /// The objects a replay marks in `episode`: its target and the other goal.
-    fn marked_objects<'a>(&'a self, episode: &'a Episode)
-    -> Result<(&'a str, &'a str), TaskError>;
+    fn marked_objects<'a>(&'a self, episode: &'a Episode) -> Result<(&'a str, &'a str), TaskError>;
 
     /// The rollout group `episode` belongs to, in a report (`None`: the task's one group).
     fn group_of(&self, _episode: &Episode) -> Option<String> {
@@ -189,6 +208,12 @@ pub trait TaskKind: std::fmt::Debug + Send + Sync {
     /// Its success as a count, where it has one beside the rate (its name in the summary,
     /// and the episode's count).
     fn success_count(&self) -> Option<SuccessCount> {
+        None
+    }
+
+    /// The part of its own settings a stage's key holds (`None`: none, the default); its JSON
+    /// is hashed as written.
+    fn key_part(&self, _stage: KeyedStage) -> Option<Box<serde_json::value::RawValue>> {
         None
     }
 
@@ -207,12 +232,54 @@ pub trait TaskKind: std::fmt::Debug + Send + Sync {
     ) -> Result<Box<dyn RunReport>, TaskError>;
 }
 
-/// A task's success counted per episode (the kitchen: g*'s objects done).
+/// How a task's merged sweep names and describes what it writes (`legible report SHARDS`):
+/// its figures, Table III and ablations page.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SweepNaming {
+    /// The prefix of its figure, table and page names, so that tasks' files lie side by side.
+    pub file_prefix: String,
+    /// Where `--publish` puts its figures, relative to the repository.
+    pub figures: String,
+    /// What was swept, in the page's title (`kitchen medium`).
+    pub label: String,
+    /// The same at the start of a figure's title (empty, or `kitchen medium; `).
+    pub title: String,
+    /// The study file's stem, in the page (`studies/<study>.toml`).
+    pub study: String,
+    /// Sentences the page adds on what legibility and success are.
+    pub notes: String,
+    /// Whether its success is the task's count ([`SuccessCount`]) rather than the rate.
+    pub count: bool,
+    /// Table III's columns: ours first, then the paper's settings to compare with.
+    pub table3: Vec<Table3Column>,
+}
+
+/// A column of Table III: its Markdown and LaTeX headers, and the paper's (w, α, γ) where it
+/// is the paper's (`None`: ours).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table3Column {
+    pub md: String,
+    pub tex: String,
+    pub paper: Option<(f64, f64, f64)>,
+}
+
+/// The stages whose keys a task's settings may enter ([`TaskKind::key_part`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum KeyedStage {
+    /// The demos (what the demonstrator reads).
+    Demos,
+    /// The oracle's plans.
+    Oracle,
+    /// A sweep's numbers (the manifest's `settings_key`).
+    Sweep,
+}
+
+/// A task's success counted per episode, beside the rate: each line's
+/// [`crate::eval::episode::SUCCESS_COUNT`] ([`Episode::success_count`]).
 #[derive(Debug, Clone, Copy)]
 pub struct SuccessCount {
     /// Its column in the summary (`objects done`).
     pub name: &'static str,
-    pub of: fn(&Episode) -> Option<f64>,
 }
 
 /// A task that cannot be built from the study, or a task's part of a stage that failed.
@@ -317,8 +384,8 @@ impl Task {
         Self::build(study)
     }
 
-    /// The task named `name` in the scene `mjcf`, every other setting its default (a task
-    /// whose objects the scene alone defines: block reach).
+    /// The task named `name` in the scene `mjcf`, every other setting its default (for a task
+    /// whose objects the scene alone defines).
     pub fn of_scene(name: &str, mjcf: &Path) -> Result<Self, TaskError> {
         let mut study = Study::default();
         study.scene.task = name.to_string();

@@ -8,11 +8,23 @@ use super::{TaskError, TaskKind};
 use crate::settings::Study;
 
 /// A task's registry entry: its name (`[scene] task`) and how it is built from a study.
-#[derive(Debug, Clone, Copy)]
+#[derive(Clone, Copy)]
 pub struct TaskEntry {
     pub name: &'static str,
     /// The task of `study` (its scene, and its own settings section where it has one).
     pub build: fn(&Study) -> Result<Box<dyn TaskKind>, TaskError>,
+    /// Its own settings section, where it has one: parsed and validated by the task, kept in
+    /// [`Study::sections`].
+    pub section: Option<&'static dyn crate::settings::TaskSection>,
+}
+
+impl std::fmt::Debug for TaskEntry {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("TaskEntry")
+            .field("name", &self.name)
+            .field("section", &self.section.map(|s| s.name()))
+            .finish()
+    }
 }
 
 /// The tasks of this crate, in the order their names are listed.
@@ -23,7 +35,9 @@ static REGISTRY: LazyLock<RwLock<Vec<TaskEntry>>> =
 
 /// Adds `entry` (or replaces the entry of its name): every study loaded after names it.
 pub fn register(entry: TaskEntry) {
-    let mut tasks = REGISTRY.write().unwrap_or_else(|poisoned| poisoned.into_inner());
+    let mut tasks = REGISTRY
+        .write()
+        .unwrap_or_else(|poisoned| poisoned.into_inner());
     tasks.retain(|task| task.name != entry.name);
     tasks.push(entry);
 }
@@ -43,5 +57,8 @@ pub fn entries() -> Vec<TaskEntry> {
 
 /// Every task's name.
 pub fn names() -> Vec<String> {
-    entries().iter().map(|entry| entry.name.to_string()).collect()
+    entries()
+        .iter()
+        .map(|entry| entry.name.to_string())
+        .collect()
 }

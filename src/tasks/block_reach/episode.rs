@@ -10,9 +10,7 @@ use crate::engine::Demonstration;
 use crate::engine::Vec3;
 use crate::eval::{DraganGoals, Episode, ScoredPath, Trajectory};
 use crate::legibility::observer::squared_distance;
-use crate::legibility::{
-    ObserverModel, ScoreNormalization, block_reach_score, failure_cut, legibility,
-};
+use crate::legibility::{ObserverModel, ScoreNormalization, eq8_score, failure_cut, legibility};
 use crate::oracle::pregrasp;
 
 /// What an episode needs besides its recording.
@@ -112,7 +110,7 @@ pub fn episode(
         },
     };
     let scored_against = start[opposing(approached, &start).index()];
-    let legibility_raw = block_reach_score(
+    let legibility_raw = eq8_score(
         &recording.ee_position,
         scored_against,
         Some(last_step),
@@ -151,7 +149,7 @@ pub fn episode(
             last_step,
         }),
         settings: context.settings,
-        kitchen: None,
+        task_fields: Default::default(),
     }
 }
 

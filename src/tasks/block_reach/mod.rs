@@ -14,14 +14,17 @@
 pub mod arms;
 pub mod demos;
 pub mod episode;
+pub mod figures;
 pub mod modes;
 pub mod open_loop;
 pub mod outcome;
+pub mod paper;
 pub mod plan;
 pub mod record;
 pub mod report;
 pub mod script;
 pub mod summary;
+pub mod tables;
 pub mod task;
 
 use std::path::{Path, PathBuf};

@@ -10,19 +10,20 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use super::Blocks;
+use super::figures::{FigureInputs, write_figures};
+use super::paper::paper_row;
+use super::tables::write_tables;
 use crate::engine::Demonstration;
 use crate::eval::Episode;
 use crate::files::write_atomic;
 use crate::legibility::ObserverModel;
 use crate::report::combined::{Column, Measure, Part, mean_std};
-use crate::report::paper::paper_row;
 use crate::report::publish::{
     EXPERIMENTS, PublishError, copy_folder, read_table, stage_rows, write_replay,
 };
 use crate::report::tables::Cell;
 use crate::report::{
-    DIFFUSION_POLICY, FigureInputs, LEGIBILITY_DIFFUSER, Results, RunReport, compute_results,
-    write_figures, write_results, write_tables,
+    DIFFUSION_POLICY, LEGIBILITY_DIFFUSER, Results, RunReport, compute_results, write_results,
 };
 use crate::run_dir::RunDir;
 use crate::settings::Study;
@@ -105,13 +106,19 @@ impl RunReport for Report {
                 Column {
                     header: "block reach, paper".into(),
                     cell: Box::new(|arm: &str| {
-                        mean_std(paper_row(arm).and_then(|row| row.legibility).map(|(m, s)| (m, Some(s))))
+                        mean_std(
+                            paper_row(arm)
+                                .and_then(|row| row.legibility)
+                                .map(|(m, s)| (m, Some(s))),
+                        )
                     }),
                 },
                 Column {
                     header: "block reach, ours".into(),
                     cell: Box::new(move |arm: &str| {
-                        mean_std(ours(arm).and_then(|o| Some((o.legibility_mean?, o.legibility_std))))
+                        mean_std(
+                            ours(arm).and_then(|o| Some((o.legibility_mean?, o.legibility_std))),
+                        )
                     }),
                 },
             ],
@@ -203,10 +210,7 @@ fn learned_differences(study: &Study, results: &Results) -> String {
         None => "its training time is not in this run".into(),
     };
     let success = |arm: &str| results.arms.get(arm).and_then(|a| a.success_rate);
-    let drop = match (
-        success(DIFFUSION_POLICY),
-        success(LEGIBILITY_DIFFUSER),
-    ) {
+    let drop = match (success(DIFFUSION_POLICY), success(LEGIBILITY_DIFFUSER)) {
         (Some(dp), Some(ld)) if dp - ld > 0.05 => format!(
             "\n- **Guidance costs success here.** At the paper's setting Legibility Diffuser \
              succeeds in {:.0}% of the seeds against Diffusion Policy's {:.0}%. The experiments \

@@ -7,7 +7,7 @@ use std::collections::BTreeMap;
 use super::{Blocks, Criteria, Target, judge, opposing, positions};
 use crate::demos::DemosError;
 use crate::engine::{Dataset, Demonstration};
-use crate::legibility::block_reach_score;
+use crate::legibility::eq8_score;
 
 /// Smallest, median and largest of some values.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -73,7 +73,7 @@ pub fn summarize(
         let lift_step = judge(demo, target, criteria).ok();
         let start = positions(&demo.objects[0]);
         let opposing_goal = start[opposing(target, &start).index()];
-        let score = block_reach_score(&demo.ee_position, opposing_goal, lift_step, action_steps);
+        let score = eq8_score(&demo.ee_position, opposing_goal, lift_step, action_steps);
         let (steps, scores) = per_target.entry(demo.target.clone()).or_default();
         steps.push(demo.steps() as f64);
         scores.push(score);

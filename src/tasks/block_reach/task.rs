@@ -16,7 +16,13 @@ use crate::policy::Policy;
 use crate::report::RunReport;
 use crate::settings::{EvaluationSettings, Study};
 use crate::tasks::registry::TaskEntry;
-use crate::tasks::{Normalization, Summary, Target, TaskError, TaskKind};
+use crate::tasks::{
+    Normalization, Summary, SweepNaming, Table3Column, Target, TaskError, TaskKind,
+};
+
+/// The paper's Table III, block reach: (w, α, γ) for the real robot and for simulation.
+const PAPER_REAL: (f64, f64, f64) = (5.0, 0.9, 0.5);
+const PAPER_SIM: (f64, f64, f64) = (7.5, 1.0, 0.5);
 
 /// The task's registry name.
 pub const NAME: &str = "block_reach";
@@ -25,6 +31,7 @@ pub const NAME: &str = "block_reach";
 pub const ENTRY: TaskEntry = TaskEntry {
     name: NAME,
     build: |study| Ok(Box::new(Blocks::of_study(study)?)),
+    section: None,
 };
 
 impl From<super::BlocksError> for TaskError {
@@ -64,7 +71,8 @@ impl TaskKind for Blocks {
     }
 
     fn plan(&self, study: &Study, target: Target, out: &Path) -> Result<Summary, TaskError> {
-        Ok(plan::plan_study(study, self, target, out)?.summary(&plan::goal_names(self), self.name(target)))
+        Ok(plan::plan_study(study, self, target, out)?
+            .summary(&plan::goal_names(self), self.name(target)))
     }
 
     fn record_demos(
@@ -82,6 +90,42 @@ impl TaskKind for Blocks {
 
     fn episode_specs(&self, evaluation: &EvaluationSettings) -> Vec<EpisodeSpec> {
         crate::eval::schedule::episode_specs(evaluation, |seed| self.episode_target(seed))
+    }
+
+    /// Its files unprefixed (`fig5_alpha_legibility`, `table3_tuned`, `ablations.md`), beside
+    /// the paper's Table III settings for the real robot and for simulation.
+    fn sweep_naming(&self, _group: Option<&str>) -> SweepNaming {
+        let paper = |md: &str, tex: &str, values| Table3Column {
+            md: md.into(),
+            tex: tex.into(),
+            paper: Some(values),
+        };
+        SweepNaming {
+            file_prefix: String::new(),
+            figures: "figures".into(),
+            label: "block reach".into(),
+            title: String::new(),
+            study: NAME.into(),
+            notes: String::new(),
+            count: false,
+            table3: vec![
+                Table3Column {
+                    md: "block reach, sim (ours)".into(),
+                    tex: "Block Reach Sim (ours)".into(),
+                    paper: None,
+                },
+                paper(
+                    "block reach, real (paper)",
+                    "Block Reach Real (paper)",
+                    PAPER_REAL,
+                ),
+                paper(
+                    "block reach, sim (paper)",
+                    "Block Reach Sim (paper)",
+                    PAPER_SIM,
+                ),
+            ],
+        }
     }
 
     fn score_name(&self) -> &'static str {
@@ -138,10 +182,7 @@ impl TaskKind for Blocks {
         arms::policy_rollouts(study, self, policy, specs, demos, normalization, progress)
     }
 
-    fn marked_objects<'a>(
-        &'a self,
-        episode: &'a Episode,
-    ) -> Result<(&'a str, &'a str), TaskError> {
+    fn marked_objects<'a>(&'a self, episode: &'a Episode) -> Result<(&'a str, &'a str), TaskError> {
         Ok((&episode.target, opposing_object(episode, self.names())?))
     }
 

@@ -24,12 +24,13 @@ use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use super::DemoOrder;
 use super::Kitchen;
 use super::script::{GRIPPER_OPEN, Start, script};
 use crate::demos::DemosError;
 use crate::demos::{Playing, play_scripts};
 use crate::engine::{Action, Dataset, Demonstration, EngineError, MujocoSim, dataset};
-use crate::settings::{DemoOrder, Study};
+use crate::settings::Study;
 
 /// At most this many attempts per requested demo before giving up.
 pub const MAX_ATTEMPTS_PER_DEMO: usize = 3;

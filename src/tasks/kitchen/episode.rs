@@ -11,7 +11,7 @@
 
 use super::{Difficulty, Kitchen, score};
 use crate::engine::{Demonstration, Vec3};
-use crate::eval::{Episode, KitchenOutcome, Trajectory};
+use crate::eval::{Episode, TaskFields, Trajectory};
 
 /// What an episode needs besides its recording.
 pub struct EpisodeContext<'a> {
@@ -77,7 +77,7 @@ pub fn episode(
         legibility_raw: scored.legibility,
         legibility: Some(scored.legibility),
         settings: context.settings,
-        kitchen: Some(KitchenOutcome {
+        task_fields: TaskFields::of(&KitchenOutcome {
             difficulty: difficulty.name.clone(),
             completions: completions
                 .iter()
@@ -89,6 +89,31 @@ pub fn episode(
             o_minus: name(difficulty.o_minus),
             objects_done: scored.objects_done,
         }),
+    }
+}
+
+/// What a kitchen episode adds to its line: its difficulty, each object's first completion,
+/// and the parts of Eq. 9 (the line's `legibility` and `legibility_raw` are Eq. 9's score).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct KitchenOutcome {
+    /// The difficulty whose g*, g⁻ the episode was asked for (`easy`, `medium`, `hard`).
+    pub difficulty: String,
+    /// Object name → the first control step it was within its tolerance of its goal (`null`:
+    /// never).
+    pub completions: std::collections::BTreeMap<String, Option<usize>>,
+    /// Eq. 9's t_max: the longest training demo (control steps).
+    pub t_max: usize,
+    pub o_star: String,
+    pub o_minus: String,
+    /// How many of g*'s objects are at their goal at the end (0 ..= n): the line's
+    /// [`crate::eval::episode::SUCCESS_COUNT`].
+    pub objects_done: usize,
+}
+
+impl KitchenOutcome {
+    /// The kitchen's part of `episode`'s line; `None` where it has none or it does not parse.
+    pub fn of(episode: &Episode) -> Option<Self> {
+        episode.task_fields.read().and_then(Result::ok)
     }
 }
 

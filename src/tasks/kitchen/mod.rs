@@ -21,11 +21,13 @@ pub mod episode;
 pub mod paper;
 pub mod report;
 pub mod script;
+pub mod settings;
 pub mod task;
 
 use crate::engine::mjcf::{self, JointKind};
-use crate::settings::{GuidanceSettings, KitchenSettings, Study};
+use crate::settings::{GuidanceSettings, Study};
 use crate::tasks::ROBOT_STATE_DIM;
+pub use settings::{DemoOrder, KitchenSettings, ObjectSettings};
 
 /// One object of the kitchen, checked against the scene.
 #[derive(Debug, Clone, PartialEq)]
@@ -120,6 +122,8 @@ pub enum KitchenError {
     },
     #[error("the study has no [kitchen] section")]
     Missing,
+    #[error("[kitchen]: {0}")]
+    Section(#[from] toml::de::Error),
     #[error(
         "an open-loop kitchen arm runs one difficulty's episodes at a time; these ask for {}",
         difficulties.join(", ")
@@ -136,7 +140,7 @@ pub enum KitchenError {
 impl Kitchen {
     /// The study's kitchen, each object checked against its scene.
     pub fn of_study(study: &Study) -> Result<Self, KitchenError> {
-        let settings = study.kitchen.clone().ok_or(KitchenError::Missing)?;
+        let settings = settings::SECTION.of(study).ok_or(KitchenError::Missing)??;
         let scene = &study.scene.mjcf;
         let bodies = mjcf::jointed_bodies(scene)?;
         let mut objects = Vec::new();

@@ -16,17 +16,18 @@ use std::path::{Path, PathBuf};
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
+use super::episode::KitchenOutcome;
 use super::paper::{KITCHEN_DIFFICULTIES, kitchen_paper_row};
-use crate::report::results::{ArmResult, EQ9, OBJECTS_DONE, Results, compute_results};
-use crate::report::tables::{Cell, Table, write_table_files};
-use crate::report::{DATASET, display_order};
 use crate::eval::Episode;
+use crate::files::write_atomic;
 use crate::files::{self, WriteError};
 use crate::plot::timeline_view::{TimelinePanel, TimelineRow, TimelineView};
 use crate::plot::{self, PlotError};
 use crate::report::publish::{PublishError, copy_folder, read_table, stage_rows};
+use crate::report::results::{ArmResult, EQ9, OBJECTS_DONE, Results, compute_results};
+use crate::report::tables::{Cell, Table, write_table_files};
+use crate::report::{DATASET, display_order};
 use crate::report::{RunReport, combined};
-use crate::files::write_atomic;
 use crate::settings::Study;
 
 /// The kitchen's `results.json`.
@@ -45,7 +46,7 @@ pub fn by_difficulty(
     let mut split: BTreeMap<String, BTreeMap<String, Vec<Episode>>> = BTreeMap::new();
     for (arm, list) in episodes {
         for episode in list {
-            let Some(kitchen) = &episode.kitchen else {
+            let Some(kitchen) = KitchenOutcome::of(episode) else {
                 continue;
             };
             split
@@ -254,7 +255,7 @@ pub fn write_timelines(
         .collect();
     let mut written = Vec::new();
     for (difficulty, arms) in by_difficulty(episodes) {
-        let Some(first) = arms.values().flatten().find_map(|e| e.kitchen.as_ref()) else {
+        let Some(first) = arms.values().flatten().find_map(KitchenOutcome::of) else {
             continue;
         };
         let index = |name: &str| objects.iter().position(|o| o == name).unwrap_or(0);
@@ -279,7 +280,7 @@ pub fn write_timelines(
                 steps = steps.max(list.iter().map(|e| e.ee_path.len()).max().unwrap_or(0));
                 let rows = list
                     .iter()
-                    .filter_map(|e| e.kitchen.as_ref())
+                    .filter_map(KitchenOutcome::of)
                     .map(|k| TimelineRow {
                         completions: objects
                             .iter()
@@ -339,8 +340,8 @@ fn publish(
         .iter()
         .map(|d| format!("![the {d} timeline](../figures/kitchen/kitchen_timeline_{d}.png)\n\n"))
         .collect();
-    let guidance: String = study
-        .kitchen
+    let settings = super::settings::SECTION.of(study).and_then(Result::ok);
+    let guidance: String = settings
         .iter()
         .flat_map(|k| &k.difficulties)
         .map(|(name, d)| format!("{name}: w = {}, α = {}, γ = {}; ", d.w, d.alpha, d.gamma))
@@ -408,7 +409,6 @@ The sweep over w × α × γ on Kitchen Medium (the paper's Fig. 5–8 and its T
     Ok(written)
 }
 
-
 /// The kitchen's [`RunReport`]: its `results.json`, by difficulty.
 #[derive(Debug, Clone)]
 pub struct Report(pub KitchenResults);
@@ -471,12 +471,12 @@ impl RunReport for Report {
             columns.push(combined::Column {
                 header: format!("kitchen {difficulty}, paper"),
                 cell: Box::new(move |arm: &str| {
-                    let paper = kitchen_paper_row(arm).zip(column).and_then(|(row, column)| {
-                        match measure {
+                    let paper = kitchen_paper_row(arm)
+                        .zip(column)
+                        .and_then(|(row, column)| match measure {
                             combined::Measure::Legibility => Some(row.legibility[column]),
                             combined::Measure::Success => row.objects_done.map(|done| done[column]),
-                        }
-                    });
+                        });
                     combined::mean_std(paper.map(|(mean, std)| (mean, Some(std))))
                 }),
             });

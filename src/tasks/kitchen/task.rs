@@ -18,8 +18,16 @@ use crate::report::RunReport;
 use crate::settings::{EvaluationSettings, Study};
 use crate::tasks::registry::TaskEntry;
 use crate::tasks::{
-    Normalization, RolloutGroup, SuccessCount, Summary, Target, TaskError, TaskKind,
+    KeyedStage, Normalization, RolloutGroup, SuccessCount, Summary, SweepNaming, Table3Column,
+    Target, TaskError, TaskKind,
 };
+
+/// The paper's Table III, selective interaction: (w, α, γ) per difficulty.
+const PAPER_TABLE3: [(&str, (f64, f64, f64)); 3] = [
+    ("easy", (5.0, 0.9, 0.75)),
+    ("medium", (5.0, 0.9, 0.95)),
+    ("hard", (1.0, 0.9, 1.0)),
+];
 
 /// The task's registry name.
 pub const NAME: &str = "kitchen";
@@ -29,6 +37,7 @@ pub const NAME: &str = "kitchen";
 pub const ENTRY: TaskEntry = TaskEntry {
     name: NAME,
     build: |study| Ok(Box::new(Kitchen::of_study(study)?)),
+    section: Some(&super::settings::SECTION),
 };
 
 impl From<KitchenError> for TaskError {
@@ -112,7 +121,41 @@ impl TaskKind for Kitchen {
 
     /// `kitchen.sweep_difficulty`'s group.
     fn sweep_group_index(&self) -> Result<usize, TaskError> {
-        Ok(self.difficulty_index("kitchen.sweep_difficulty", &self.settings().sweep_difficulty)?)
+        Ok(self.difficulty_index(
+            "kitchen.sweep_difficulty",
+            &self.settings().sweep_difficulty,
+        )?)
+    }
+
+    /// Its files prefixed `kitchen_` beside its other figures (`figures/kitchen/`), beside
+    /// the paper's Table III setting of the difficulty swept.
+    fn sweep_naming(&self, group: Option<&str>) -> SweepNaming {
+        let difficulty = group.unwrap_or_default();
+        let mut table3 = vec![Table3Column {
+            md: format!("kitchen {difficulty} (ours)"),
+            tex: format!("Kitchen {difficulty} (ours)"),
+            paper: None,
+        }];
+        if let Some((_, paper)) = PAPER_TABLE3.iter().find(|(d, _)| *d == difficulty) {
+            table3.push(Table3Column {
+                md: format!("kitchen {difficulty} (paper)"),
+                tex: format!("Kitchen {difficulty} (paper)"),
+                paper: Some(*paper),
+            });
+        }
+        SweepNaming {
+            file_prefix: "kitchen_".into(),
+            figures: "figures/kitchen".into(),
+            label: format!("kitchen {difficulty}"),
+            title: format!("kitchen {difficulty}; "),
+            study: NAME.into(),
+            notes:
+                " Legibility is Eq. 9. Success is the mean count of g*'s objects done (of five, \
+                    Table II's measure)."
+                    .into(),
+            count: true,
+            table3,
+        }
     }
 
     fn group_kind(&self) -> &'static str {
@@ -180,30 +223,38 @@ impl TaskKind for Kitchen {
     }
 
     /// o* and o⁻.
-    fn marked_objects<'a>(
-        &'a self,
-        episode: &'a Episode,
-    ) -> Result<(&'a str, &'a str), TaskError> {
-        let outcome = episode
-            .kitchen
-            .as_ref()
-            .ok_or_else(|| TaskError::MissingField {
+    fn marked_objects<'a>(&'a self, episode: &'a Episode) -> Result<(&'a str, &'a str), TaskError> {
+        let field = |key: &str| episode.task_fields.get(key).and_then(|v| v.as_str());
+        match (field("o_star"), field("o_minus")) {
+            (Some(o_star), Some(o_minus)) => Ok((o_star, o_minus)),
+            _ => Err(TaskError::MissingField {
                 arm: episode.arm.clone(),
                 seed: episode.seed,
                 field: "o_star and o_minus",
-            })?;
-        Ok((&outcome.o_star, &outcome.o_minus))
+            }),
+        }
     }
 
     fn group_of(&self, episode: &Episode) -> Option<String> {
-        episode.kitchen.as_ref().map(|k| k.difficulty.clone())
+        Some(episode.task_fields.get("difficulty")?.as_str()?.to_string())
     }
 
     fn success_count(&self) -> Option<SuccessCount> {
         Some(SuccessCount {
             name: "objects done",
-            of: |episode| episode.kitchen.as_ref().map(|k| k.objects_done as f64),
         })
+    }
+
+    /// The demos by the demonstrator's settings (no difficulties); the plans and a sweep by
+    /// the whole section.
+    fn key_part(&self, stage: KeyedStage) -> Option<Box<serde_json::value::RawValue>> {
+        let part = match stage {
+            KeyedStage::Demos => serde_json::value::to_raw_value(&self.settings().demonstrator()),
+            KeyedStage::Oracle | KeyedStage::Sweep => {
+                serde_json::value::to_raw_value(self.settings())
+            }
+        };
+        Some(part.expect("the kitchen's settings serialize to JSON"))
     }
 
     fn report(

@@ -6,7 +6,7 @@
 //! columns are in `tasks::kitchen::paper`); the real-robot column is
 //! no task of ours.
 
-use super::{C_BET, DATASET, DATASET_BEST, DIFFUSION_POLICY, IBC, LEGIBILITY_DIFFUSER};
+use crate::report::{C_BET, DATASET, DATASET_BEST, DIFFUSION_POLICY, IBC, LEGIBILITY_DIFFUSER};
 
 /// A row of the paper's Tables I and II.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,4 +1,4 @@
-//! The run's figures, each as PNG and SVG under `figures/` (DESIGN.md, "Files a run writes"):
+//! Block reach's figures of a run, each as PNG and SVG under `figures/` (DESIGN.md, "Files a run writes"):
 //!
 //! - `rollouts`: every episode's end-effector path from above, one panel per arm and one for
 //!   the dataset (the paper's Fig. 4), coloured by target, the oracle's plans dashed on each.
@@ -7,7 +7,7 @@
 //! - `observer`: the observer's belief in the true goal, P(g* | ξ_{0→t}) (Dragan & Srinivasa
 //!   2013, `legibility::goal_probability_series`), per arm: mean and 25–75% range over the
 //!   episodes, against the fraction t / T of each path up to the lift.
-//! - `learned_vs_optimized`: per learned arm ([`super::is_learned`]), a histogram of each
+//! - `learned_vs_optimized`: per learned arm ([`crate::report::is_learned`]), a histogram of each
 //!   rollout's discrete Fréchet distance to the oracle's plan for the same target, titled
 //!   with the arm's mean Dragan legibility beside the oracle's.
 //!
@@ -22,9 +22,6 @@ use plotters::chart::SeriesLabelPosition;
 use plotters::style::RGBColor;
 use statrs::statistics::{Data, OrderStatistics};
 
-use super::distance::{densify, discrete_frechet};
-use super::results::Results;
-use super::{DATASET, display_order, is_learned};
 use crate::engine::{Demonstration, Vec3};
 use crate::eval::Episode;
 use crate::legibility::{ObserverModel, goal_probability_series};
@@ -34,6 +31,9 @@ use crate::plot::bars_view::{Bar, BarPanel, BarsView};
 use crate::plot::histogram_view::{HistogramPanel, HistogramView};
 use crate::plot::rollouts_view::{PathPanel, RolloutsView, target_colour};
 use crate::plot::{self, PlotError};
+use crate::report::distance::{densify, discrete_frechet};
+use crate::report::results::Results;
+use crate::report::{DATASET, display_order, is_learned};
 
 /// Points on the normalized time axis t / T ∈ [0, 1) of the observer figure.
 const OBSERVER_SAMPLES: usize = 100;
@@ -47,7 +47,7 @@ pub struct FigureInputs<'a> {
     /// Arm name → its episodes (`rollouts/<arm>.jsonl`). An arm named [`DATASET`] gets no
     /// rollout panel of its own: the dataset panel is drawn from `demos`.
     pub episodes: &'a BTreeMap<String, Vec<Episode>>,
-    /// The statistics of the same episodes ([`super::compute_results`]).
+    /// The statistics of the same episodes ([`crate::report::compute_results`]).
     pub results: &'a Results,
     /// The training demonstrations, with their target names.
     pub demos: &'a [Demonstration],
@@ -363,7 +363,7 @@ fn distance_view(inputs: &FigureInputs<'_>) -> HistogramView {
                     .get(arm)
                     .and_then(|result| result.dragan_legibility_mean)
             };
-            let legibility = match (dragan(arm), dragan(super::ORACLE)) {
+            let legibility = match (dragan(arm), dragan(crate::report::ORACLE)) {
                 (Some(ours), Some(oracle)) => {
                     format!("; Dragan legibility {ours:.2} (oracle {oracle:.2})")
                 }

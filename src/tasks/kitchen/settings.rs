@@ -6,8 +6,15 @@
 
 use std::collections::BTreeMap;
 
-use super::Problems;
-use super::guidance::{check_alpha, check_gamma, check_weight};
+use crate::settings::Problems;
+use crate::settings::guidance::{check_alpha, check_gamma, check_weight};
+
+/// The task's section of the study file, `[kitchen]`, for its registry entry.
+pub static SECTION: crate::settings::Section<KitchenSettings> = crate::settings::Section {
+    name: "kitchen",
+    validate: KitchenSettings::validate,
+    kind: std::marker::PhantomData,
+};
 
 /// The kitchen's settings.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
