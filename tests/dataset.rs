@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use legible::engine::dataset::{self, Dataset, Demonstration};
 use legible::engine::interpreter::with_python;
-use legible::settings::{DatasetKeys, Study};
+use legible::settings::DatasetKeys;
 use legible::tasks::Task;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -108,7 +108,7 @@ blocks = "cubes"
 actions = "commands"
 target_masks = ["red", "blue"]
 "#;
-    let study = Study::parse(text, &study_file).unwrap();
+    let study = legible::tasks::registry::parse_study(text, &study_file).unwrap();
     let read = dataset::read(&path, &study.dataset).unwrap();
     assert_eq!(read.env_args, serde_json::Value::Null);
     let demos = &read.demos;

@@ -16,7 +16,7 @@ use legible::tasks::block_reach::{Blocks, positions};
 /// The block-reach study with `count` demos on `environments` environments.
 fn study(count: usize, environments: usize, seed: u64) -> Study {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/block_reach.toml");
-    let mut study = Study::load(&path).unwrap();
+    let mut study = legible::tasks::registry::load_study(&path).unwrap();
     study.demos.count = count;
     study.demos.environments = environments;
     study.demos.seed = seed;

@@ -38,7 +38,7 @@ fn write_study(dir: &Path, edit: impl Fn(String) -> String) -> PathBuf {
 fn error_of(edit: impl Fn(String) -> String) -> String {
     let dir = tempfile::tempdir().unwrap();
     let path = write_study(dir.path(), edit);
-    match Study::load(&path) {
+    match legible::tasks::registry::load_study(&path) {
         Err(error) => error.to_string(),
         Ok(study) => match Task::of_study(&study) {
             Err(error) => error.to_string(),
@@ -49,7 +49,7 @@ fn error_of(edit: impl Fn(String) -> String) -> String {
 
 #[test]
 fn the_kitchen_study_loads_with_goals_of_five() {
-    let study = Study::load(&root().join("studies/kitchen.toml")).unwrap();
+    let study = legible::tasks::registry::load_study(&root().join("studies/kitchen.toml")).unwrap();
     let task = Task::of_study(&study).unwrap();
     assert_eq!(task.objects().len(), 7);
     // The end effector, the gripper, six joints and the kettle's centre.
@@ -196,7 +196,7 @@ fn every_demo_completes_its_four_objects_in_order() {
         "one of each subset"
     );
 
-    let study = Study::load(&study_path).unwrap();
+    let study = legible::tasks::registry::load_study(&study_path).unwrap();
     let task = Task::of_study(&study).unwrap();
     let dataset = task
         .read_dataset(&out.join("dataset.hdf5"), &study.dataset)
@@ -352,7 +352,7 @@ fn a_quick_kitchen_study_scores_every_arm_by_eq9_on_every_difficulty() {
         .unwrap();
     let summary = json_of(output);
     assert!(summary["seconds_per_stage"]["rollouts-medium-legibility-diffuser"].is_number());
-    let mut study = Study::load(&study_path).unwrap();
+    let mut study = legible::tasks::registry::load_study(&study_path).unwrap();
     legible::study::quick_profile(&mut study);
     let goals = goals(&study);
     let dataset = legible::engine::dataset::read(
@@ -680,7 +680,7 @@ fn sweep_on_kitchen_medium(
              success_margin = 0.25\n",
         )
     });
-    let study = Study::load(&study_path).unwrap();
+    let study = legible::tasks::registry::load_study(&study_path).unwrap();
     let medium = &kitchen_settings(&study).difficulties["medium"].clone();
     let (o_star, o_minus) = ("bottom_burner", "top_burner");
     common::assert_success(

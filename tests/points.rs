@@ -313,7 +313,9 @@ fn a_third_task_defined_outside_src_runs_a_study_and_every_command() {
             .replace("half_score_m = 0.04", "half_score_m = -1.0"),
     )
     .unwrap();
-    let error = Study::load(&bad).unwrap_err().to_string();
+    let error = legible::tasks::registry::load_study(&bad)
+        .unwrap_err()
+        .to_string();
     assert!(
         error.contains("points.half_score_m: must be a positive number"),
         "{error}"
@@ -325,7 +327,9 @@ fn a_third_task_defined_outside_src_runs_a_study_and_every_command() {
             .replace("half_score_m", "half_scor_m"),
     )
     .unwrap();
-    let error = Study::load(&bad).unwrap_err().to_string();
+    let error = legible::tasks::registry::load_study(&bad)
+        .unwrap_err()
+        .to_string();
     assert!(error.contains("unknown field `half_scor_m`"), "{error}");
 
     let out = dir.path().join("run");
@@ -334,7 +338,7 @@ fn a_third_task_defined_outside_src_runs_a_study_and_every_command() {
         &[&out, &study_path],
     );
     // The run records the section with its defaults filled in.
-    let recorded = Study::load(&out.join("config.toml")).unwrap();
+    let recorded = legible::tasks::registry::load_study(&out.join("config.toml")).unwrap();
     let settings = SECTION.of(&recorded).unwrap().unwrap();
     assert_eq!(
         settings,

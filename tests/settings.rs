@@ -10,7 +10,7 @@ fn studies() -> PathBuf {
 
 /// The error message of parsing `text` as `/studies/x.toml`.
 fn error_of(text: &str) -> String {
-    match Study::parse(text, Path::new("/studies/x.toml")) {
+    match legible::tasks::registry::parse_study(text, Path::new("/studies/x.toml")) {
         Err(error @ SettingsError::Invalid(_)) => error.to_string(),
         other => panic!("expected an invalid study, got {other:?}"),
     }
@@ -19,13 +19,13 @@ fn error_of(text: &str) -> String {
 #[test]
 fn the_shipped_study_spells_out_the_defaults() {
     let path = studies().join("block_reach.toml");
-    let study = Study::load(&path).unwrap();
+    let study = legible::tasks::registry::load_study(&path).unwrap();
     let mut defaults = Study::default();
     defaults.scene.mjcf = studies().join("scenes/block_reach.xml");
     assert_eq!(study, defaults);
     assert!(study.scene.mjcf.is_file());
     // An empty file is the defaults too, the scene resolved against the file's folder.
-    let empty = Study::parse("", &path).unwrap();
+    let empty = legible::tasks::registry::parse_study("", &path).unwrap();
     assert_eq!(empty, defaults);
     assert_eq!((study.scene.max_steps(), study.demos.count), (200, 200));
 }
@@ -181,7 +181,7 @@ fn a_bad_combination_of_defaults_says_the_key_is_not_in_the_file() {
 
 #[test]
 fn a_missing_file_is_a_read_error_naming_it() {
-    let error = Study::load(Path::new("/no/such/study.toml")).unwrap_err();
+    let error = legible::tasks::registry::load_study(Path::new("/no/such/study.toml")).unwrap_err();
     assert!(matches!(error, SettingsError::Read { .. }));
     assert!(
         error

@@ -5,8 +5,6 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 
-use crate::settings::Study;
-
 pub fn run(
     file: &Path,
     out: &Path,
@@ -15,7 +13,7 @@ pub fn run(
     quiet: bool,
     json: bool,
 ) -> anyhow::Result<ExitCode> {
-    let mut study = Study::load(file)?;
+    let mut study = crate::tasks::registry::load_study(file)?;
     if let Some(count) = demos {
         study.demos.count = usize::try_from(count).context("--demos")?;
     }

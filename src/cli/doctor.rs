@@ -4,7 +4,6 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use crate::engine::doctor::diagnose;
-use crate::settings::Study;
 
 pub fn run(study: Option<&Path>, json: bool) -> anyhow::Result<ExitCode> {
     let report = diagnose();
@@ -12,7 +11,7 @@ pub fn run(study: Option<&Path>, json: bool) -> anyhow::Result<ExitCode> {
     let device = match study {
         None => None,
         Some(path) => {
-            let asked = Study::load(path)?.training.device;
+            let asked = crate::tasks::registry::load_study(path)?.training.device;
             let resolved = crate::learning::device(&asked).map(|device| match device {
                 tch::Device::Cuda(index) => format!("cuda:{index}"),
                 _ => "cpu".to_string(),

@@ -3,11 +3,10 @@
 use std::path::Path;
 use std::process::ExitCode;
 
-use crate::settings::Study;
 use crate::tasks::Task;
 
 pub fn run(study_path: &Path, target: &str, out: &Path, json: bool) -> anyhow::Result<ExitCode> {
-    let study = Study::load(study_path)?;
+    let study = crate::tasks::registry::load_study(study_path)?;
     let task = Task::of_study(&study)?;
     let target = task
         .target_named(target)

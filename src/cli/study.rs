@@ -3,7 +3,6 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use crate::settings::Study;
 use crate::study::{RunResults, StudyOptions, report_run, run_study};
 
 pub fn run(
@@ -45,9 +44,17 @@ pub fn report(run_dir: &Path, publish_it: bool, json: bool) -> anyhow::Result<Ex
 /// `--publish`: the run's figures, tables and page into the repository, as its task
 /// publishes them.
 fn publish_run(run_dir: &Path, results: &RunResults) -> anyhow::Result<Vec<PathBuf>> {
-    let study = Study::load(&crate::run_dir::RunDir::new(run_dir).config())?;
+    let study = crate::tasks::registry::load_study(&crate::run_dir::RunDir::new(run_dir).config())?;
     let repository = Path::new(env!("CARGO_MANIFEST_DIR"));
-    Ok(results.publish(run_dir, repository, &study)?)
+    let mut written = results.publish(run_dir, repository, &study)?;
+    if let Some(folder) = results.replay_folder() {
+        written.extend(crate::replay::page::publish(
+            run_dir,
+            None,
+            &repository.join(folder),
+        )?);
+    }
+    Ok(written)
 }
 
 /// `legible report RUN RUN…`: each run's report redone (and published with `publish`), then

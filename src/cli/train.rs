@@ -6,7 +6,6 @@ use std::process::ExitCode;
 use anyhow::Context;
 
 use crate::learning::{TrainOptions, TrainingReport};
-use crate::settings::Study;
 
 pub fn run(
     file: &Path,
@@ -19,7 +18,7 @@ pub fn run(
 ) -> anyhow::Result<ExitCode> {
     let method = crate::policy::method_named(method)
         .map_err(|error| anyhow::anyhow!("--method: {error}"))?;
-    let study = Study::load(file)?;
+    let study = crate::tasks::registry::load_study(file)?;
     let task = crate::tasks::Task::of_study(&study)?;
     let demos = task.read_dataset(dataset, &study.dataset)?;
     let _lock = crate::run_dir::DirLock::exclusive(out)?;
@@ -77,7 +76,7 @@ pub fn bench(
     repeats: usize,
     json: bool,
 ) -> anyhow::Result<ExitCode> {
-    let study = Study::load(file)?;
+    let study = crate::tasks::registry::load_study(file)?;
     let task = crate::tasks::Task::of_study(&study)?;
     let bench = crate::bench::diffusion::bench_diffusion(
         &study.training,
@@ -108,7 +107,7 @@ pub fn race(
     json: bool,
 ) -> anyhow::Result<ExitCode> {
     use crate::bench::training::{Schedule, bench_training, format_table, write_figure};
-    let study = Study::load(file)?;
+    let study = crate::tasks::registry::load_study(file)?;
     let task = crate::tasks::Task::of_study(&study)?;
     let batch = study.training.batch_size;
     let own = format!("{}:{}", study.training.steps, study.training.learning_rate);

@@ -160,9 +160,11 @@ impl RunMotion {
 
 /// The settings a run directory was run with (its `config.toml`).
 pub fn run_study(run_dir: &Path) -> Result<Study, ReplayError> {
-    Study::load(&RunDir::new(run_dir).config()).map_err(|error| ReplayError::NotARun {
-        run: run_dir.to_path_buf(),
-        message: error.to_string(),
+    crate::tasks::registry::load_study(&RunDir::new(run_dir).config()).map_err(|error| {
+        ReplayError::NotARun {
+            run: run_dir.to_path_buf(),
+            message: error.to_string(),
+        }
     })
 }
 

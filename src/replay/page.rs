@@ -3,7 +3,7 @@
 //! target marked green and the other goal red, the end-effector trace drawn, each rollout
 //! named by its arm and seed in the page's caption.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use super::{ReplayError, RunMotion};
 use crate::engine::EngineError;
@@ -87,4 +87,34 @@ pub fn screenshot(page: &Path, png: &Path) -> Result<bool, PageError> {
         crate::files::commit(&temporary, png)?;
     }
     Ok(drawn)
+}
+
+/// The replay page beside a published run's figures, and a frame of it.
+pub const REPLAY_PAGE: &str = "replay.html";
+pub const REPLAY_FRAME: &str = "replay.png";
+
+/// Writes the 3-D replay of each arm's first seed of `run_dir` (its rollout group `group`) to
+/// `folder`/[`REPLAY_PAGE`] and, where Chromium is installed, a frame of it to
+/// [`REPLAY_FRAME`]; returns the paths written.
+pub fn publish(
+    run_dir: &Path,
+    group: Option<&str>,
+    folder: &Path,
+) -> Result<Vec<PathBuf>, PageError> {
+    let mut written = Vec::new();
+    let motion = super::RunMotion::read(run_dir, group)?;
+    let first_seeds = motion.select(None, &[])?;
+    let page = folder.join(REPLAY_PAGE);
+    write(&motion, &first_seeds, &page)?;
+    let frame = folder.join(REPLAY_FRAME);
+    if screenshot(&page, &frame)? {
+        written.push(frame);
+    } else {
+        eprintln!(
+            "no chromium: {} is not redrawn (Debian: apt-get install chromium)",
+            frame.display()
+        );
+    }
+    written.push(page);
+    Ok(written)
 }

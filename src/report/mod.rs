@@ -54,6 +54,11 @@ pub trait RunReport: std::fmt::Debug {
         repository: &std::path::Path,
         study: &crate::settings::Study,
     ) -> Result<Vec<std::path::PathBuf>, publish::PublishError>;
+    /// The repository's folder where `--publish` also writes the 3-D replay of each arm's
+    /// first seed (`replay::page::publish`); `None`: no replay is published.
+    fn replay_folder(&self) -> Option<&'static str> {
+        None
+    }
     /// Its part of the combined table of `measure`.
     fn combined(&self, measure: combined::Measure) -> combined::Part<'_>;
 }

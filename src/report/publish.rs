@@ -1,6 +1,6 @@
 //! Publishing a run (`legible report RUN --publish`): the generic parts each task's page
-//! uses (`RunReport::publish`): copying a run's figures and tables into the repository, the
-//! time-per-stage table, and the 3-D replay page.
+//! uses (`RunReport::publish`): copying a run's figures and tables into the repository and
+//! the time-per-stage table. The 3-D replay page beside them is `replay::page::publish`'s.
 
 use std::path::{Path, PathBuf};
 
@@ -11,45 +11,11 @@ use crate::files::{WriteError, write_atomic};
 pub enum PublishError {
     #[error(transparent)]
     Write(#[from] WriteError),
-    #[error("the replay page: {0}")]
-    Replay(#[from] crate::replay::page::PageError),
 }
 
-/// The replay page beside the figures, and a frame of it.
-pub const REPLAY_PAGE: &str = "replay.html";
-pub const REPLAY_FRAME: &str = "replay.png";
 /// `paper/experiments.md`: hand-written experiments, copied into `paper/README.md` after the
 /// differences from the paper.
 pub const EXPERIMENTS: &str = "experiments.md";
-
-/// Writes the 3-D replay of each arm's first seed of `run_dir` (its rollout group `group`) to
-/// `folder`/[`REPLAY_PAGE`] and, where Chromium is installed, a frame of it to
-/// [`REPLAY_FRAME`]; returns the paths written.
-pub fn write_replay(
-    run_dir: &Path,
-    group: Option<&str>,
-    folder: &Path,
-) -> Result<Vec<PathBuf>, PublishError> {
-    let mut written = Vec::new();
-    let motion = crate::replay::RunMotion::read(run_dir, group)
-        .map_err(crate::replay::page::PageError::from)?;
-    let first_seeds = motion
-        .select(None, &[])
-        .map_err(crate::replay::page::PageError::from)?;
-    let page = folder.join(REPLAY_PAGE);
-    crate::replay::page::write(&motion, &first_seeds, &page)?;
-    let frame = folder.join(REPLAY_FRAME);
-    if crate::replay::page::screenshot(&page, &frame)? {
-        written.push(frame);
-    } else {
-        eprintln!(
-            "no chromium: {} is not redrawn (Debian: apt-get install chromium)",
-            frame.display()
-        );
-    }
-    written.push(page);
-    Ok(written)
-}
 
 /// The table `name` (`table1_legibility.md`) of `run_dir`, empty where it is missing.
 pub fn read_table(run_dir: &Path, name: &str) -> String {

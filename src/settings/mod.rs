@@ -36,7 +36,7 @@ pub use oracle::{FiniteDifference, OracleSettings, QpBackend};
 pub use problems::{Problem, Problems};
 pub use scene::SceneSettings;
 pub use score::ScoreSettings;
-pub use section::{Section, TaskSection};
+pub use section::{Section, TaskCatalog, TaskSection};
 pub use sweep::{FAMILIES, SweepSettings};
 pub use training::{NullTokenPer, TrainingSettings};
 
@@ -195,18 +195,24 @@ impl std::fmt::Display for LocatedProblem {
 }
 
 impl Study {
-    /// Reads, resolves and validates the study file at `path`.
-    pub fn load(path: &Path) -> Result<Self, SettingsError> {
+    /// Reads, resolves and validates the study file at `path`, its task found in `tasks`
+    /// (`crate::tasks::registry::load_study` passes the registry).
+    pub fn load_with(path: &Path, tasks: &dyn TaskCatalog) -> Result<Self, SettingsError> {
         let text = std::fs::read_to_string(path).map_err(|source| SettingsError::Read {
             path: path.to_path_buf(),
             source,
         })?;
-        Self::parse(&text, path)
+        Self::parse_with(&text, path, tasks)
     }
 
     /// Parses `text` as the study file at `path` (relative paths inside resolve against its
-    /// folder) and validates it.
-    pub fn parse(text: &str, path: &Path) -> Result<Self, SettingsError> {
+    /// folder) and validates it, its task's own section by the task's [`TaskSection`] in
+    /// `tasks`.
+    pub fn parse_with(
+        text: &str,
+        path: &Path,
+        tasks: &dyn TaskCatalog,
+    ) -> Result<Self, SettingsError> {
         let locate = |problems: Vec<Problem>| {
             SettingsError::Invalid(
                 problems
@@ -220,10 +226,8 @@ impl Study {
         })?;
         let folder = path.parent().unwrap_or(Path::new(""));
         study.scene.mjcf = folder.join(&study.scene.mjcf);
-        let mut problems = study.validate();
-        if let Some(section) =
-            crate::tasks::registry::entry(&study.scene.task).and_then(|e| e.section)
-        {
+        let mut problems = study.validate_with(tasks);
+        if let Some(Some(section)) = tasks.section_of(&study.scene.task) {
             let parsed = section
                 .parse(text, &mut Problems::new(&mut problems))
                 .map_err(|error| {
@@ -250,7 +254,7 @@ impl Study {
         }
     }
 
-    /// Every invalid value or combination, by dotted key.
+    /// Every invalid value or combination of the study's own sections, by dotted key.
     pub fn validate(&self) -> Vec<Problem> {
         let mut found = Vec::new();
         let mut problems = Problems::new(&mut found);
@@ -274,24 +278,38 @@ impl Study {
             self.training.diffusion_steps,
             &mut problems.section("sweep"),
         );
-        // A table of no section of the study's task: another task's, or a typo.
-        let own = crate::tasks::registry::entry(&self.scene.task)
-            .and_then(|entry| entry.section)
-            .map(|section| section.name());
+        found
+    }
+
+    /// [`Study::validate`], and the study's task and tables against `tasks`: `scene.task`
+    /// must name one of them, and a table of no section of this study is another task's or
+    /// a typo.
+    pub fn validate_with(&self, tasks: &dyn TaskCatalog) -> Vec<Problem> {
+        let mut found = self.validate();
+        let mut problems = Problems::new(&mut found);
+        let Some(own) = tasks.section_of(&self.scene.task) else {
+            problems.section("scene").invalid(
+                "task",
+                format!(
+                    "{:?} is not a task; the tasks are {}",
+                    self.scene.task,
+                    tasks.names().join(", ")
+                ),
+            );
+            return found;
+        };
+        let own = own.map(|section| section.name());
         for name in self
             .sections
             .keys()
             .filter(|name| Some(name.as_str()) != own)
         {
-            let owner = crate::tasks::registry::entries()
-                .into_iter()
-                .find(|entry| entry.section.is_some_and(|s| s.name() == name));
             problems.invalid(
                 name,
-                match owner {
+                match tasks.owner_of(name) {
                     Some(owner) => format!(
-                        "[{name}] is for the {} task, not {:?}",
-                        owner.name, self.scene.task
+                        "[{name}] is for the {owner} task, not {:?}",
+                        self.scene.task
                     ),
                     None => format!(
                         "unknown field `{name}`: the sections are {}{}",

@@ -4,14 +4,16 @@ use std::path::PathBuf;
 
 use super::Problems;
 
-/// The task of a study that names none, and its scene `scenes/<task>.xml`.
-const DEFAULT_TASK: &str = crate::tasks::registry::BUILT_IN[0].name;
+/// The task of a study that names none (the paper's first), and its scene
+/// `scenes/<task>.xml`.
+const DEFAULT_TASK: &str = "block_reach";
 
 /// The scene and its episode settings.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SceneSettings {
-    /// The task (a name of `crate::tasks::registry`): the first built-in task when left out.
+    /// The task (a name of `crate::tasks::registry`, checked by `Study::validate_with`):
+    /// block reach when left out.
     pub task: String,
     /// The MJCF file, relative to the study file (resolved to a full path on load).
     pub mjcf: PathBuf,
@@ -64,16 +66,6 @@ impl SceneSettings {
             problems.invalid(
                 "jitter_m",
                 format!("must be below {MAX_JITTER_M} m, or the blocks can overlap"),
-            );
-        }
-        if crate::tasks::registry::entry(&self.task).is_none() {
-            problems.invalid(
-                "task",
-                format!(
-                    "{:?} is not a task; the tasks are {}",
-                    self.task,
-                    crate::tasks::registry::names().join(", ")
-                ),
             );
         }
         if self.mjcf.as_os_str().is_empty() {

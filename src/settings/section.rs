@@ -8,6 +8,17 @@ use serde::de::{DeserializeOwned, DeserializeSeed, IgnoredAny, MapAccess, Visito
 
 use super::Problems;
 
+/// The tasks a study may name, as the settings see them (`crate::tasks::registry` is one):
+/// passed in, so that this layer knows no task.
+pub trait TaskCatalog {
+    /// The task `name`'s own section (`Some(None)`: it has none); `None`: no such task.
+    fn section_of(&self, name: &str) -> Option<Option<&'static dyn TaskSection>>;
+    /// Every task's name.
+    fn names(&self) -> Vec<String>;
+    /// The task whose section the table `section` is.
+    fn owner_of(&self, section: &str) -> Option<String>;
+}
+
 /// What a task's registry entry says of its section.
 pub trait TaskSection: Send + Sync {
     /// The table's name (`kitchen`).

@@ -110,7 +110,7 @@ pub fn quick_profile(study: &mut Study) {
 /// The study at `path` as it runs: with the `--quick` profile if asked, the scene by absolute
 /// path (so `config.toml` finds it from anywhere); and its name (the file's stem).
 pub fn load_study(path: &Path, quick: bool) -> Result<(Study, String), StudyError> {
-    let mut study = Study::load(path)?;
+    let mut study = crate::tasks::registry::load_study(path)?;
     if quick {
         quick_profile(&mut study);
     }
@@ -586,7 +586,7 @@ pub fn summary_table(run: &StudyRun) -> String {
 pub fn report_run(run_dir: &Path) -> Result<RunResults, StudyError> {
     let _lock = DirLock::exclusive(run_dir)?;
     let run = RunDir::new(run_dir);
-    let study = Study::load(&run.config())?;
+    let study = crate::tasks::registry::load_study(&run.config())?;
     let task = Task::of_study(&study)?;
     let dataset = task.read_dataset(&run.dataset(), &study.dataset)?;
     let (dataset_episodes, normalization) =

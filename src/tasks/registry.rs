@@ -62,3 +62,34 @@ pub fn names() -> Vec<String> {
         .map(|entry| entry.name.to_string())
         .collect()
 }
+
+/// The registry as the settings see it.
+pub struct Registry;
+
+impl crate::settings::TaskCatalog for Registry {
+    fn section_of(&self, name: &str) -> Option<Option<&'static dyn crate::settings::TaskSection>> {
+        entry(name).map(|entry| entry.section)
+    }
+    fn names(&self) -> Vec<String> {
+        names()
+    }
+    fn owner_of(&self, section: &str) -> Option<String> {
+        entries()
+            .into_iter()
+            .find(|entry| entry.section.is_some_and(|s| s.name() == section))
+            .map(|entry| entry.name.to_string())
+    }
+}
+
+/// Reads, resolves and validates the study file at `path`, its task one of the registry's.
+pub fn load_study(path: &std::path::Path) -> Result<Study, crate::settings::SettingsError> {
+    Study::load_with(path, &Registry)
+}
+
+/// Parses `text` as the study file at `path`, its task one of the registry's.
+pub fn parse_study(
+    text: &str,
+    path: &std::path::Path,
+) -> Result<Study, crate::settings::SettingsError> {
+    Study::parse_with(text, path, &Registry)
+}

@@ -18,9 +18,7 @@ use crate::eval::Episode;
 use crate::files::write_atomic;
 use crate::legibility::ObserverModel;
 use crate::report::combined::{Column, Measure, Part, mean_std};
-use crate::report::publish::{
-    EXPERIMENTS, PublishError, copy_folder, read_table, stage_rows, write_replay,
-};
+use crate::report::publish::{EXPERIMENTS, PublishError, copy_folder, read_table, stage_rows};
 use crate::report::tables::Cell;
 use crate::report::{
     DIFFUSION_POLICY, LEGIBILITY_DIFFUSER, Results, RunReport, compute_results, write_results,
@@ -99,6 +97,10 @@ impl RunReport for Report {
         publish(run_dir, repository, study, &self.0)
     }
 
+    fn replay_folder(&self) -> Option<&'static str> {
+        Some("figures")
+    }
+
     fn combined(&self, measure: Measure) -> Part<'_> {
         let ours = |arm: &str| self.0.arms.get(arm);
         let columns = match measure {
@@ -154,8 +156,8 @@ impl RunReport for Report {
     }
 }
 
-/// Copies figures and tables of `run_dir` into `repository`, writes the replay page and
-/// `paper/README.md`.
+/// Copies figures and tables of `run_dir` into `repository` and writes `paper/README.md` (the
+/// replay page beside the figures is the caller's: [`RunReport::replay_folder`]).
 fn publish(
     run_dir: &Path,
     repository: &Path,
@@ -171,7 +173,6 @@ fn publish(
         &run_dir.join("tables"),
         &repository.join("paper").join("tables"),
     )?);
-    written.extend(write_replay(run_dir, None, &repository.join("figures"))?);
     let read = |name: &str| read_table(run_dir, name);
     let readme = repository.join("paper").join("README.md");
     // The experiments behind the differences, written by hand with the runs that made them.

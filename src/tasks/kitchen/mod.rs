@@ -339,7 +339,7 @@ mod tests {
     fn kitchen() -> Kitchen {
         let path =
             std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/studies/kitchen.toml"));
-        Kitchen::of_study(&Study::load(path).unwrap()).unwrap()
+        Kitchen::of_study(&crate::tasks::registry::load_study(path).unwrap()).unwrap()
     }
 
     #[test]
