@@ -17,7 +17,7 @@
 //!
 //! - [`engine`] (the bridge to Drake, MuJoCo and libtorch), [`legibility`] (pure maths: the
 //!   observer model, the functional and the paper's scores), [`stats`], [`settings`] (the study
-//!   file), [`files`] (atomic writes), [`run_dir`] (the run layout), [`arms`] (the registry of
+//!   file), [`defaults`] (the study a command runs when given none), [`files`] (atomic writes), [`run_dir`] (the run layout), [`arms`] (the registry of
 //!   arms, as data), [`progress`] (bars on a terminal, plain lines in a log);
 //! - [`scene`] (both engines on one scene) and the dataset format ([`engine::dataset`]);
 //! - the machinery every task shares: [`demos`] (what scripted demonstrators are made of),
@@ -39,6 +39,7 @@ pub mod arms;
 pub mod baselines;
 pub mod bench;
 pub mod cli;
+pub mod defaults;
 pub mod demos;
 pub mod diffusion;
 pub mod engine;

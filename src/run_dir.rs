@@ -208,20 +208,20 @@ mod tests {
 
     #[test]
     fn the_layout_is_designs() {
-        let run = RunDir::new("runs/block_reach/full");
+        let run = RunDir::new("runs/study/full");
         assert_eq!(
             run.rollouts("oracle"),
-            Path::new("runs/block_reach/full/rollouts/oracle.jsonl")
+            Path::new("runs/study/full/rollouts/oracle.jsonl")
         );
         assert_eq!(
             run.oracle_plan("left"),
-            Path::new("runs/block_reach/full/oracle/plan_left.json")
+            Path::new("runs/study/full/oracle/plan_left.json")
         );
         assert_eq!(
             run.figure("rollouts"),
-            Path::new("runs/block_reach/full/figures/rollouts")
+            Path::new("runs/study/full/figures/rollouts")
         );
-        assert_eq!(run.stages(), Path::new("runs/block_reach/full/.stages"));
+        assert_eq!(run.stages(), Path::new("runs/study/full/.stages"));
     }
 
     #[test]

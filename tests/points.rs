@@ -21,10 +21,10 @@ use clap::Parser;
 use indicatif::ProgressBar;
 use legible::arms::Arm;
 use legible::demos::DemosError;
-use legible::engine::{Demonstration, Vec3};
-use legible::eval::Episode;
+use legible::engine::{Demonstration, MujocoSim, Vec3};
+use legible::eval::policy_rollout::GoalsAtReset;
 use legible::eval::schedule::EpisodeSpec;
-use legible::policy::Policy;
+use legible::eval::{Episode, Recording};
 use legible::report::combined::{Column, Measure, Part, mean_std};
 use legible::report::publish::{PublishError, copy_folder};
 use legible::report::tables::Cell;
@@ -189,18 +189,34 @@ impl TaskKind for Points {
         )?;
         Ok(self.rescored(episodes))
     }
-    fn policy_rollouts(
+    fn rollout_goals<'a>(
+        &'a self,
+        study: &'a Study,
+        demos: &'a [Demonstration],
+    ) -> Box<GoalsAtReset<'a>> {
+        self.reach.rollout_goals(study, demos)
+    }
+    fn score_rollouts(
         &self,
-        study: &Study,
-        policy: &mut dyn Policy,
+        arm: &str,
+        recordings: Vec<Recording>,
         specs: &[EpisodeSpec],
+        sim: &MujocoSim,
+        study: &Study,
         demos: &[Demonstration],
         normalization: &Normalization,
-        progress: &ProgressBar,
+        settings: &serde_json::Value,
     ) -> Result<Vec<Episode>, TaskError> {
-        let episodes =
-            self.reach
-                .policy_rollouts(study, policy, specs, demos, normalization, progress)?;
+        let episodes = self.reach.score_rollouts(
+            arm,
+            recordings,
+            specs,
+            sim,
+            study,
+            demos,
+            normalization,
+            settings,
+        )?;
         Ok(self.rescored(episodes))
     }
     fn marked_objects<'a>(&'a self, episode: &'a Episode) -> Result<(&'a str, &'a str), TaskError> {

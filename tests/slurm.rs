@@ -17,7 +17,7 @@ use std::process::{Child, Command, Stdio};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
-use common::{assert_success, json_of, run, small_sweep_study};
+use common::{assert_success, json_of, quick_sweep_run, run};
 
 /// `local_cluster.sh`'s exit status when SLURM cannot be had.
 const UNAVAILABLE: i32 = 77;
@@ -150,16 +150,7 @@ fn the_shipped_sbatch_array_resumes_a_cancelled_task_and_merges_to_the_whole_swe
         panic!("studies/slurm/local_cluster.sh failed ({status}):\n{log}");
     }
 
-    let study = small_sweep_study(dir.path());
-    let run_dir = dir.path().join("run");
-    json_of(run(
-        &["study", "--quick", "--json", "--out"],
-        &[&run_dir, &study],
-    ));
-    json_of(run(
-        &["sweep", "--quick", "--json", "--run"],
-        &[&run_dir, &study],
-    ));
+    let (study, run_dir, _) = quick_sweep_run(dir.path());
     let whole_json = std::fs::read(run_dir.join("sweep/sweep.json")).unwrap();
     eprintln!(
         "{:>5.1} s  quick study and unsharded sweep done",

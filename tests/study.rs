@@ -551,8 +551,9 @@ fn a_study_killed_mid_run_resumes_to_the_same_results() {
         .lock()
         .unwrap_or_else(|poisoned| poisoned.into_inner());
     let dir = tempfile::tempdir().unwrap();
-    let clean = dir.path().join("clean");
-    run_quick(&clean, &study_file());
+    // The shared quick run, made once for the tests that only read it.
+    let (study_file, clean, _) = common::quick_sweep_run(&dir.path().join("clean"));
+    let study_file = || study_file.clone();
     let killed = dir.path().join("killed");
     for delay_ms in [1500, 4000] {
         let mut child = legible()
@@ -628,4 +629,23 @@ fn the_oracles_executed_reach_scores_its_plans_dragan_legibility() {
             episode.seed
         );
     }
+}
+
+/// `legible report RUN` redoes a run's `results.json` from the rollout files its study's
+/// stage graph names, and refuses a run missing one, naming the file and its stage.
+#[test]
+fn report_redoes_a_run_and_refuses_one_missing_a_rollouts_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let (_, run_dir, _) = common::quick_sweep_run(dir.path());
+    let before = results_without_times(&run_dir.join("results.json"));
+    common::assert_success(&common::run(&["report", "--quiet"], &[&run_dir]));
+    assert_eq!(results_without_times(&run_dir.join("results.json")), before);
+    std::fs::remove_file(run_dir.join("rollouts/ibc.jsonl")).unwrap();
+    let output = common::run(&["report", "--quiet"], &[&run_dir]);
+    assert!(!output.status.success());
+    let message = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        message.contains("rollouts/ibc.jsonl: missing") && message.contains("rollouts-ibc"),
+        "{message}"
+    );
 }

@@ -7,7 +7,7 @@ mod common;
 use std::path::Path;
 use std::process::Output;
 
-use common::{episodes, json_of, legible, run, small_sweep_study};
+use common::{episodes, json_of, legible, quick_sweep_run, run};
 
 fn error(output: Output) -> String {
     assert!(!output.status.success(), "expected a failure");
@@ -30,18 +30,8 @@ fn sweep_shard(study: &Path, run_dir: &Path, spec: &str, out: &Path) -> Output {
 #[test]
 fn shards_merge_to_the_whole_sweep_and_bad_shard_sets_are_named() {
     let dir = tempfile::tempdir().unwrap();
-    let study = small_sweep_study(dir.path());
-    let run_dir = dir.path().join("run");
-    json_of(run(
-        &["study", "--quick", "--json", "--out"],
-        &[&run_dir, &study],
-    ));
-
-    // The whole grid in one shard, merged at once into <run>/sweep.
-    let whole = json_of(run(
-        &["sweep", "--quick", "--json", "--run"],
-        &[&run_dir, &study],
-    ));
+    // The quick study and the whole grid in one shard, merged at once into <run>/sweep.
+    let (study, run_dir, whole) = quick_sweep_run(dir.path());
     assert_eq!(whole["evaluated"].as_array().unwrap().len(), 4, "{whole}");
     let merged = run_dir.join("sweep");
     let whole_json = std::fs::read(merged.join("sweep.json")).unwrap();

@@ -50,8 +50,8 @@ pub fn bench_oracle(
 ) -> Result<Vec<BenchRow>, EngineError> {
     let home = arm.home()?;
     let (lower, upper) = arm.joint_limits()?;
-    let blocks = arm.object_positions()?;
-    let goals: Vec<_> = blocks
+    let objects = arm.object_positions()?;
+    let goals: Vec<_> = objects
         .iter()
         .map(|b| pregrasp(*b, pregrasp_height_m))
         .collect();
@@ -77,7 +77,7 @@ pub fn bench_oracle(
         target,
         observer: ObserverModel {
             rationality: settings.observer_rationality,
-            priors: vec![1.0; blocks.len()],
+            priors: vec![1.0; objects.len()],
         },
         dt_secs: settings.dt_secs(),
         budget: settings.budget

@@ -17,9 +17,9 @@ pub fn oracle(
     cap_secs: f64,
     json: bool,
 ) -> anyhow::Result<ExitCode> {
-    // The oracle's problem is block reach's: a reach to one block, the others the goals to
-    // tell it from.
-    let task = Task::of_scene("block_reach", scene)?;
+    // The oracle's benchmark problem is the default task's reach to one target, the others
+    // the goals to tell it from.
+    let task = Task::of_scene(crate::defaults::TASK, scene)?;
     let target = task
         .target_named(target)
         .map_err(|error| anyhow::anyhow!("--target {error}"))?

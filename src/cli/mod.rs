@@ -39,7 +39,7 @@ pub enum Command {
     /// Run a whole study: demos, oracle plans, rollouts of every arm over the same seeds,
     /// statistics, figures and tables, in one run directory (reused where still valid).
     Study {
-        #[arg(default_value = "studies/block_reach.toml")]
+        #[arg(default_value = crate::defaults::STUDY)]
         study: PathBuf,
         /// The run directory (default runs/<study>/full, or runs/<study>/quick).
         #[arg(long)]
@@ -98,7 +98,7 @@ pub enum Command {
     /// Evaluate Legibility Diffuser over the study's [sweep] grid of w, α, γ with the study's
     /// trained checkpoint; --shard i/n runs one slice (merge with `legible report`).
     Sweep {
-        #[arg(default_value = "studies/block_reach.toml")]
+        #[arg(default_value = crate::defaults::STUDY)]
         study: PathBuf,
         /// The study's run directory (default runs/<study>/full, or .../quick).
         #[arg(long)]
@@ -208,7 +208,7 @@ pub enum BenchCommand {
     /// and the paper's α = 1) in one batched call against three separate calls per step, in
     /// this crate and in PyTorch; the sides take turns.
     Diffusion {
-        #[arg(long, default_value = "studies/block_reach.toml")]
+        #[arg(long, default_value = crate::defaults::STUDY)]
         study: PathBuf,
         #[arg(long, default_value_t = 256, value_parser = at_least_one)]
         batch: usize,
@@ -223,7 +223,7 @@ pub enum BenchCommand {
     /// each run's validation loss against its training time, when it reaches the first
     /// schedule's final validation loss, and where a step's time goes.
     Training {
-        #[arg(long, default_value = "studies/block_reach.toml")]
+        #[arg(long, default_value = crate::defaults::STUDY)]
         study: PathBuf,
         /// The demonstrations, e.g. a run's dataset.hdf5.
         #[arg(long)]
@@ -239,7 +239,7 @@ pub enum BenchCommand {
     /// The oracle's problem solved by Drake's NLP solvers (SNOPT and IPOPT), each capped in
     /// wall time, by the oracle with OSQP and by the oracle with Clarabel.
     Oracle {
-        #[arg(long, default_value = "studies/scenes/block_reach.xml")]
+        #[arg(long, default_value = crate::defaults::SCENE)]
         scene: PathBuf,
         /// The target: its body name, or that name without a `block_` prefix.
         #[arg(long, default_value = "left")]

@@ -1,5 +1,5 @@
 //! `dataset.png|svg`: every demonstration's end-effector path seen from above, coloured by its
-//! target, over the blocks drawn to scale at their nominal poses (the paper's Fig. 4,
+//! target, over the objects drawn to scale at their nominal poses (the paper's Fig. 4,
 //! "dataset" panel).
 
 use plotters::coord::Shift;
@@ -40,7 +40,7 @@ impl Figure for DatasetView<'_> {
         let text = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
         root.fill(&WHITE).map_err(text)?;
         let view = View::Top;
-        let blocks: Vec<(Vec<(f64, f64)>, RGBColor)> = self
+        let objects: Vec<(Vec<(f64, f64)>, RGBColor)> = self
             .geometry
             .iter()
             .filter_map(|geom| {
@@ -60,7 +60,7 @@ impl Figure for DatasetView<'_> {
                 )
             })
             .collect();
-        let points = blocks
+        let points = objects
             .iter()
             .chain(&paths)
             .flat_map(|(points, _)| points.iter().copied());
@@ -83,7 +83,7 @@ impl Figure for DatasetView<'_> {
             .light_line_style(WHITE.mix(0.0))
             .draw()
             .map_err(text)?;
-        for (outline, colour) in &blocks {
+        for (outline, colour) in &objects {
             let mut closed = outline.clone();
             closed.extend(outline.first().copied());
             chart

@@ -1,5 +1,5 @@
 //! `plan.png|svg`: the optimized end-effector path beside the predictable one, from above and
-//! from the side, with the blocks and the goals the observer weighs.
+//! from the side, with the objects and the goals the observer weighs.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -14,8 +14,8 @@ const BLOCK_SIZE_M: f64 = 0.05;
 pub struct PlanView<'a> {
     pub optimized: &'a [Vec3],
     pub predictable: &'a [Vec3],
-    /// The blocks' centres, in the task's order.
-    pub blocks: &'a [Vec3],
+    /// The objects' centres, in the task's order.
+    pub objects: &'a [Vec3],
     /// Index of the target block.
     pub target: usize,
     pub title: String,
@@ -38,7 +38,7 @@ impl Figure for PlanView<'_> {
                 self.optimized
                     .iter()
                     .chain(self.predictable)
-                    .chain(self.blocks.iter())
+                    .chain(self.objects.iter())
             };
             let range = |axis: usize| {
                 let (lo, hi) = all().fold((f64::MAX, f64::MIN), |(lo, hi), p| {
@@ -63,10 +63,10 @@ impl Figure for PlanView<'_> {
                 .y_label_formatter(&super::tick_label)
                 .draw()
                 .map_err(text)?;
-            for (index, block) in self.blocks.iter().enumerate() {
+            for (index, object) in self.objects.iter().enumerate() {
                 let colour = object_colour(index);
                 let half = BLOCK_SIZE_M / 2.0;
-                let (cx, cy) = (block[0], block[vertical]);
+                let (cx, cy) = (object[0], object[vertical]);
                 chart
                     .draw_series(std::iter::once(Rectangle::new(
                         [(cx - half, cy - half), (cx + half, cy + half)],

@@ -1,5 +1,5 @@
 //! `rollouts.png|svg`: end-effector paths seen from above, one panel per arm and one for the
-//! dataset (the paper's Fig. 4), on shared axes, the blocks drawn, every path coloured by its
+//! dataset (the paper's Fig. 4), on shared axes, the objects drawn, every path coloured by its
 //! target, and the oracle's planned paths dashed over every panel.
 
 use plotters::coord::Shift;
@@ -32,8 +32,8 @@ pub struct PathPanel<'a> {
 
 pub struct RolloutsView<'a> {
     pub panels: Vec<PathPanel<'a>>,
-    /// The blocks' centres, in the task's order (coloured by `object_colour`).
-    pub blocks: &'a [Vec3],
+    /// The objects' centres, in the task's order (coloured by `object_colour`).
+    pub objects: &'a [Vec3],
     /// Drawn dashed on every panel (the oracle's plan per target), with their colours.
     pub overlays: Vec<(&'a [Vec3], RGBColor)>,
     pub title: String,
@@ -58,7 +58,7 @@ impl Figure for RolloutsView<'_> {
         let root = root.titled(&self.title, (FONT, 26)).map_err(text)?;
         let half = BLOCK_SIZE_M / 2.0;
         let corners = self
-            .blocks
+            .objects
             .iter()
             .flat_map(|b| [(b[0] - half, b[1] - half), (b[0] + half, b[1] + half)]);
         let points = self
@@ -89,9 +89,9 @@ impl Figure for RolloutsView<'_> {
                 .light_line_style(WHITE.mix(0.0))
                 .draw()
                 .map_err(text)?;
-            for (index, block) in self.blocks.iter().enumerate() {
+            for (index, object) in self.objects.iter().enumerate() {
                 let colour = object_colour(index);
-                let (x, y) = (block[0], block[1]);
+                let (x, y) = (object[0], object[1]);
                 let square = [(x - half, y - half), (x + half, y + half)];
                 chart
                     .draw_series([

@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 use crate::eval::{Episode, read_episodes};
 use crate::run_dir::RunDir;
 use crate::settings::Study;
+use crate::study::graph::StudyGraph;
 use crate::tasks::Task;
 
 /// A run's rollouts cannot be had as asked.
@@ -87,12 +88,19 @@ impl RunMotion {
                 .display()
                 .to_string(),
         };
+        // The group's files the study's graph names, those that are there.
+        let graph = StudyGraph::of(&study, &task, run_dir).map_err(|error| ReplayError::NotARun {
+            run: run_dir.to_path_buf(),
+            message: error.to_string(),
+        })?;
         let mut arms = BTreeMap::new();
-        for entry in std::fs::read_dir(&folder).map_err(|_| no_rollouts())? {
-            let path = entry.map_err(|_| no_rollouts())?.path();
-            let arm = path.file_stem().map(|s| s.to_string_lossy().into_owned());
-            if let (Some(arm), Some("jsonl")) = (arm, path.extension().and_then(|e| e.to_str())) {
-                arms.insert(arm, read_episodes(&path)?);
+        for (_, arm, node) in graph
+            .rollouts()
+            .filter(|(g, _, _)| g.name == group)
+        {
+            let file = &node.stage.outputs[0];
+            if file.exists() {
+                arms.insert(arm.name.to_string(), read_episodes(file)?);
             }
         }
         if arms.is_empty() {

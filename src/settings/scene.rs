@@ -4,23 +4,22 @@ use std::path::PathBuf;
 
 use super::Problems;
 
-/// The task of a study that names none (the paper's first), and its scene
-/// `scenes/<task>.xml`.
-const DEFAULT_TASK: &str = "block_reach";
+/// The task of a study that names none, and its scene `scenes/<task>.xml`.
+const DEFAULT_TASK: &str = crate::defaults::TASK;
 
 /// The scene and its episode settings.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SceneSettings {
     /// The task (a name of `crate::tasks::registry`, checked by `Study::validate_with`):
-    /// block reach when left out.
+    /// [`crate::defaults::TASK`] when left out.
     pub task: String,
     /// The MJCF file, relative to the study file (resolved to a full path on load).
     pub mjcf: PathBuf,
     /// Control rate (Hz): one end-effector target per control step; the rate demos are
     /// recorded at and policies act at.
     pub control_hz: f64,
-    /// The free objects (block reach's blocks) are jittered by up to ± this in x and y at each
+    /// The free objects are jittered by up to ± this in x and y at each
     /// reset (m).
     pub jitter_m: f64,
     /// Episode time limit (s): a lift after it is a failure.

@@ -118,9 +118,11 @@ pub fn evaluate(
             "--arm {arm_name} samples with w = 0; pass --arm {guided} for w > 0"
         )));
     }
-    let groups: Vec<(RolloutGroup, Study)> = task
-        .rollout_groups(&study)
-        .into_iter()
+    // The study's graph in `out`: its groups, and where each group's file of the arm goes.
+    let graph = super::graph::StudyGraph::of(&study, &task, request.out)?;
+    let groups: Vec<(&RolloutGroup, Study)> = graph
+        .groups
+        .iter()
         .map(|group| {
             let group_study = with_flags(group.study.clone(), flags)?;
             Ok((group, group_study))
@@ -163,10 +165,13 @@ pub fn evaluate(
             &progress,
         )?;
         progress.finish_and_clear();
-        let file = RunDir::new(request.out).rollouts_in(group.name.as_deref(), arm_name);
+        let file = graph
+            .rollouts_file(group.name.as_deref(), arm_name)
+            .expect("the study's graph has every learned arm in every group")
+            .to_path_buf();
         write_episodes(&file, &episodes)?;
         evaluations.push(GroupEvaluation {
-            group: group.name,
+            group: group.name.clone(),
             file,
             episodes,
             schedule: guided.map(|_| learned.schedule),

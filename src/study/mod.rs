@@ -4,8 +4,8 @@
 //! on ([`stage`]) and reused while still valid, so a rerun after an interruption continues
 //! where it stopped and a changed setting recomputes only what depends on it.
 
-pub mod arms;
 pub mod evaluate;
+pub mod graph;
 pub mod stage;
 
 use std::collections::BTreeMap;
@@ -16,14 +16,14 @@ use indicatif::{MultiProgress, ProgressBar};
 
 use crate::progress::style;
 
+use self::graph::{StageNode, StudyGraph, Work};
 use self::stage::{Stage, StageKeys};
-use crate::arms::Source;
 use crate::demos::DemosError;
 use crate::engine::{Dataset, EngineError};
 use crate::eval::schedule::episode_rngs;
 use crate::eval::{Episode, EpisodeFileError, read_episodes, write_episodes};
 use crate::files::{WriteError, write_atomic};
-use crate::policy::{TrainedMethod, method_of};
+use crate::policy::TrainedMethod;
 use crate::run_dir::{DirLock, LockError, RunDir};
 use crate::settings::{SettingsError, Study};
 use crate::tasks::{Normalization, Task, TaskError};
@@ -148,8 +148,8 @@ pub fn stage_keys(study: &Study, task: &Task) -> Result<StageKeys, StudyError> {
     Ok(StageKeys::of(study, &scene_text, task))
 }
 
-/// Runs the study at `path`: its stages in order ([`demos_stage`], [`training_stages`],
-/// [`oracle_stage`], [`rollout_stages`]), then the report.
+/// Runs the study at `path`: the stages of its [`StudyGraph`] in order, each skipped while its
+/// outputs are valid, then the report.
 pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyError> {
     let (study, name) = load_study(path, options.quick)?;
     let run_dir = options
@@ -168,10 +168,11 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
     )?;
 
     let task = Task::of_study(&study)?;
+    let graph = StudyGraph::of(&study, &task, &run_dir)?;
     let output = crate::progress::Output::of(options.quiet);
     let bars = MultiProgress::with_draw_target(output.target());
     let overall = bars.add(
-        ProgressBar::new(arms::stage_count(task.rollout_groups(&study).len()) as u64)
+        ProgressBar::new(graph.nodes.len() as u64)
             .with_style(style("study {bar:30} {pos}/{len} stages {elapsed} {msg}")),
     );
     let mut run = StudyRun {
@@ -182,30 +183,23 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
         output,
         task: task.clone(),
     };
-    let keys = stage_keys(&study, &task)?;
     let context = StudyContext {
         study: &study,
         task: &task,
         run_dir: &run_dir,
-        keys: &keys,
+        graph: &graph,
         bars: &bars,
         overall: &overall,
     };
-
-    let dataset = demos_stage(&context, &mut run)?;
-    let dataset_path = RunDir::new(&run_dir).dataset();
-    let trainings = training_stages(&context, &mut run, &dataset)?;
-    let (dataset_episodes, normalization) =
-        task.score_demos(&dataset.demos, &dataset_path, &study)?;
-    oracle_stage(&context, &mut run)?;
-    let scored = Scored {
-        demos: &dataset.demos,
-        episodes: &dataset_episodes,
-        normalization: &normalization,
-    };
-    rollout_stages(&context, &mut run, &trainings, &scored)?;
+    let mut state = RunState::default();
+    for node in &graph.nodes {
+        run_node(&context, &mut run, &mut state, node)?;
+    }
+    state.scored(&context)?;
+    let dataset = state.dataset.as_ref().expect("read by the demos stage");
+    let (dataset_episodes, normalization) = state.scored.as_ref().expect("scored above");
     run.episodes
-        .insert(crate::arms::DATASET.into(), dataset_episodes);
+        .insert(crate::arms::DATASET.into(), dataset_episodes.clone());
 
     // Metrics, statistics, figures, tables: always redone (seconds), from the files above.
     overall.set_message("report");
@@ -215,7 +209,7 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
         &study,
         &task,
         &run.episodes,
-        &normalization,
+        normalization,
         &dataset.demos,
         run.seconds_per_stage.clone(),
     )?;
@@ -230,7 +224,7 @@ struct StudyContext<'a> {
     study: &'a Study,
     task: &'a Task,
     run_dir: &'a Path,
-    keys: &'a StageKeys,
+    graph: &'a StudyGraph,
     bars: &'a MultiProgress,
     overall: &'a ProgressBar,
 }
@@ -243,146 +237,119 @@ impl StudyContext<'_> {
     }
 }
 
-/// A learned method's training: its stage key and checkpoint.
-struct Training {
-    key: String,
-    checkpoint: PathBuf,
+/// What the stages of a run hand on: the dataset (read back once its stage is done), the demos
+/// scored as the `dataset` arm's episodes with the scores' normalization fitted on them, and
+/// each learned method's loaded checkpoint.
+#[derive(Default)]
+struct RunState {
+    dataset: Option<Dataset>,
+    scored: Option<(Vec<Episode>, Normalization)>,
+    loaded: BTreeMap<&'static str, Box<dyn TrainedMethod>>,
 }
 
-/// The demos as the rollouts need them: the dataset's, scored as the `dataset` arm's episodes,
-/// and the scores' normalization fitted on them.
-struct Scored<'a> {
-    demos: &'a [crate::engine::Demonstration],
-    episodes: &'a [Episode],
-    normalization: &'a Normalization,
-}
-
-/// The `demos` stage: the task's scripted demos recorded into `dataset.hdf5`, then read back
-/// (checked against the task).
-fn demos_stage(context: &StudyContext<'_>, run: &mut StudyRun) -> Result<Dataset, StudyError> {
-    let (study, task, run_dir) = (context.study, context.task, context.run_dir);
-    let dataset_path = RunDir::new(run_dir).dataset();
-    let stage = Stage::new(
-        run_dir,
-        "demos",
-        context.keys.demos.clone(),
-        vec![dataset_path.clone()],
-    );
-    timed(run, context.overall, &stage, || {
-        let bar = context.bar("  demos {bar:30} {pos}/{len} {elapsed} (eta {eta}) {msg}");
-        task.record_demos(study, run_dir, &bar)?;
-        Ok(())
-    })?;
-    Ok(task.read_dataset(&dataset_path, &study.dataset)?)
-}
-
-/// One training per learned method the arms sample (the diffusion network: `train`; IBC and
-/// C-BeT: `train-ibc`, `train-c-bet`), by method name. An interrupted run resumes from its last
-/// checkpoint; a checkpoint left by other settings of its method is removed and training
-/// starts over.
-fn training_stages(
-    context: &StudyContext<'_>,
-    run: &mut StudyRun,
-    dataset: &Dataset,
-) -> Result<BTreeMap<&'static str, Training>, StudyError> {
-    let (study, run_dir) = (context.study, context.run_dir);
-    let dataset_path = RunDir::new(run_dir).dataset();
-    let mut trainings = BTreeMap::new();
-    for method in crate::arms::run_order().into_iter().filter_map(method_of) {
-        if trainings.contains_key(method.name()) {
-            continue;
+impl RunState {
+    /// The dataset of the `demos` stage, read back (checked against the task).
+    fn dataset(&mut self, context: &StudyContext<'_>) -> Result<&Dataset, StudyError> {
+        if self.dataset.is_none() {
+            let path = RunDir::new(context.run_dir).dataset();
+            let dataset = context
+                .task
+                .read_dataset(&path, &context.study.dataset)?;
+            self.dataset = Some(dataset);
         }
-        let key = context.keys.train(&method.training_settings(study));
-        let checkpoint = RunDir::new(run_dir).checkpoint(method.checkpoint_file());
-        let stage = Stage::new(
-            run_dir,
-            method.stage(),
-            key.clone(),
-            vec![checkpoint.clone()],
-        );
-        timed(run, context.overall, &stage, || {
-            let bar = context.bar(&format!(
-                "  {} {{bar:30}} {{pos}}/{{len}} {{elapsed}} (eta {{eta}}) {{msg}}",
-                method.stage()
-            ));
-            if !stage.begin()? && checkpoint.exists() {
-                std::fs::remove_file(&checkpoint).map_err(|source| WriteError {
-                    path: checkpoint.clone(),
-                    source,
-                })?;
-            }
-            let resume = crate::learning::TrainOptions {
-                resume: true,
-                stop_after: None,
-            };
-            method.train(study, dataset, &dataset_path, run_dir, resume, &bar)?;
-            bar.finish_and_clear();
-            Ok(())
-        })?;
-        trainings.insert(method.name(), Training { key, checkpoint });
+        Ok(self.dataset.as_ref().expect("read above"))
     }
-    Ok(trainings)
+
+    /// The demos scored as episodes, and the normalization fitted on them.
+    fn scored(
+        &mut self,
+        context: &StudyContext<'_>,
+    ) -> Result<(&[Episode], &Normalization), StudyError> {
+        if self.scored.is_none() {
+            let path = RunDir::new(context.run_dir).dataset();
+            let demos = &self.dataset(context)?.demos;
+            let scored = context.task.score_demos(demos, &path, context.study)?;
+            self.scored = Some(scored);
+        }
+        let (episodes, normalization) = self.scored.as_ref().expect("scored above");
+        Ok((episodes, normalization))
+    }
 }
 
-/// The `oracle` stage: the task's plans, one per target.
-fn oracle_stage(context: &StudyContext<'_>, run: &mut StudyRun) -> Result<(), StudyError> {
-    let (study, task, run_dir) = (context.study, context.task, context.run_dir);
-    let plan_paths = task.plan_paths(run_dir);
-    let stage = Stage::new(
-        run_dir,
-        "oracle",
-        context.keys.oracle.clone(),
-        plan_paths.clone(),
-    );
-    timed(run, context.overall, &stage, || {
-        let bar = context.bar("  oracle plans {bar:30} {pos}/{len} {elapsed} {msg}");
-        bar.set_length(plan_paths.len() as u64);
-        Ok(task.plan_all(study, run_dir, &bar)?)
-    })
-}
-
-/// Rollouts of every arm over the same episodes, group after group (`TaskKind::rollout_groups`,
-/// each with its own study), each arm's checkpoint loaded once; every
-/// group's episodes read back into `run.episodes`.
-fn rollout_stages(
+/// Runs `node` (or reuses its outputs): demos, a training, the oracle's plans, or an arm's
+/// rollouts over a group, whose episodes are read back into `run.episodes`.
+fn run_node(
     context: &StudyContext<'_>,
     run: &mut StudyRun,
-    trainings: &BTreeMap<&'static str, Training>,
-    scored: &Scored<'_>,
+    state: &mut RunState,
+    node: &StageNode,
 ) -> Result<(), StudyError> {
-    let (study, task, run_dir, keys) = (context.study, context.task, context.run_dir, context.keys);
-    let mut loaded: BTreeMap<&str, Box<dyn TrainedMethod>> = BTreeMap::new();
-    for group in task.rollout_groups(study) {
-        let group_study = &group.study;
-        for arm in crate::arms::run_order() {
-            let arm_stage = arm.stage.expect("the arms the study runs have a stage");
-            let file = RunDir::new(run_dir).rollouts_in(group.name.as_deref(), arm.name);
-            let stage_name = match &group.name {
-                None => arm_stage.to_string(),
-                Some(name) => arm_stage.replacen("rollouts-", &format!("rollouts-{name}-"), 1),
-            };
-            let method = method_of(arm);
-            let key = match (arm.source, method) {
-                (Source::Optimizer, _) => keys.rollouts(group_study, &keys.oracle, None),
-                (Source::DemoReplay, _) => keys.rollouts(group_study, &keys.demos, None),
-                (_, Some(method)) => {
-                    keys.rollouts(group_study, &trainings[method.name()].key, Some(arm.name))
+    let (study, task, run_dir) = (context.study, context.task, context.run_dir);
+    let stage = &node.stage;
+    match node.work {
+        Work::Demos => {
+            timed(run, context.overall, stage, || {
+                let bar = context.bar("  demos {bar:30} {pos}/{len} {elapsed} (eta {eta}) {msg}");
+                task.record_demos(study, run_dir, &bar)?;
+                Ok(())
+            })?;
+            state.dataset(context)?;
+        }
+        // An interrupted training resumes from its last checkpoint; a checkpoint left by other
+        // settings of its method is removed and training starts over.
+        Work::Train(method) => {
+            let dataset = state.dataset(context)?;
+            let dataset_path = RunDir::new(run_dir).dataset();
+            let checkpoint = &stage.outputs[0];
+            timed(run, context.overall, stage, || {
+                let bar = context.bar(&format!(
+                    "  {} {{bar:30}} {{pos}}/{{len}} {{elapsed}} (eta {{eta}}) {{msg}}",
+                    method.stage()
+                ));
+                if !stage.begin()? && checkpoint.exists() {
+                    std::fs::remove_file(checkpoint).map_err(|source| WriteError {
+                        path: checkpoint.clone(),
+                        source,
+                    })?;
                 }
-                (source, None) => unreachable!("{source:?} has no rollouts"),
-            };
-            let key = match &group.key {
-                serde_json::Value::Null => key,
-                extra => stage::key_of(&(key, extra)),
-            };
-            let stage = Stage::new(run_dir, stage_name, key, vec![file.clone()]);
+                let resume = crate::learning::TrainOptions {
+                    resume: true,
+                    stop_after: None,
+                };
+                method.train(study, dataset, &dataset_path, run_dir, resume, &bar)?;
+                bar.finish_and_clear();
+                Ok(())
+            })?;
+        }
+        Work::Oracle => {
+            // The demos are scored before the plans, as the study always has.
+            state.scored(context)?;
+            timed(run, context.overall, stage, || {
+                let bar = context.bar("  oracle plans {bar:30} {pos}/{len} {elapsed} {msg}");
+                bar.set_length(stage.outputs.len() as u64);
+                Ok(task.plan_all(study, run_dir, &bar)?)
+            })?;
+        }
+        Work::Rollouts { group, arm, method } => {
+            let group = &context.graph.groups[group];
+            let group_study = &group.study;
             if let Some(method) = method
-                && !loaded.contains_key(method.name())
+                && !state.loaded.contains_key(method.name())
             {
-                let checkpoint = &trainings[method.name()].checkpoint;
+                let checkpoint = &context
+                    .graph
+                    .node(method.stage())
+                    .expect("a learned arm's training is in the graph")
+                    .stage
+                    .outputs[0];
                 let trained = method.load(study, checkpoint, task.observation_dim())?;
-                loaded.insert(method.name(), trained);
+                state.loaded.insert(method.name(), trained);
             }
-            timed(run, context.overall, &stage, || {
+            state.scored(context)?;
+            let demos = &state.dataset.as_ref().expect("read by the demos stage").demos;
+            let (episodes, normalization) = state.scored.as_ref().expect("scored above");
+            let file = &stage.outputs[0];
+            timed(run, context.overall, stage, || {
                 let template = match method {
                     Some(_) => {
                         "  rollouts {prefix} {bar:30} {pos}/{len} control steps {elapsed} (eta {eta})"
@@ -394,17 +361,17 @@ fn rollout_stages(
                     None => arm.name.to_string(),
                     Some(name) => format!("{name} {}", arm.name),
                 });
-                let episodes = match method {
+                let rolled = match method {
                     Some(method) => {
-                        let trained = &loaded[method.name()];
+                        let trained = &state.loaded[method.name()];
                         let mut policy =
                             trained.policy(arm, group_study, episode_rngs(&group.specs));
                         task.policy_rollouts(
                             group_study,
                             policy.as_mut(),
                             &group.specs,
-                            scored.demos,
-                            scored.normalization,
+                            demos,
+                            normalization,
                             &bar,
                         )?
                     }
@@ -415,19 +382,19 @@ fn rollout_stages(
                             group_study,
                             &group.specs,
                             run_dir,
-                            scored.demos,
-                            scored.episodes,
-                            scored.normalization,
+                            demos,
+                            episodes,
+                            normalization,
                         )?
                     }
                 };
                 bar.finish_and_clear();
-                Ok(write_episodes(&file, &episodes)?)
+                Ok(write_episodes(file, &rolled)?)
             })?;
             run.episodes
                 .entry(arm.name.to_string())
                 .or_default()
-                .extend(read_episodes(&file)?);
+                .extend(read_episodes(file)?);
         }
     }
     Ok(())
@@ -581,8 +548,9 @@ pub fn summary_table(run: &StudyRun) -> String {
 }
 
 /// `legible report RUN`: the report stage again from a run directory's files (its
-/// `config.toml`, `dataset.hdf5`, `oracle/` and every `rollouts/[<group>/]*.jsonl` of its
-/// task's rollout groups); the time per stage is kept from the run's `results.json`.
+/// `config.toml`, `dataset.hdf5`, `oracle/` and every rollouts file its [`StudyGraph`] names; a
+/// missing one is refused, naming it and its stage); the time per stage is kept from the run's
+/// `results.json`.
 pub fn report_run(run_dir: &Path) -> Result<RunResults, StudyError> {
     let _lock = DirLock::exclusive(run_dir)?;
     let run = RunDir::new(run_dir);
@@ -592,24 +560,24 @@ pub fn report_run(run_dir: &Path) -> Result<RunResults, StudyError> {
     let (dataset_episodes, normalization) =
         task.score_demos(&dataset.demos, &run.dataset(), &study)?;
     let mut episodes = BTreeMap::from([(crate::arms::DATASET.to_string(), dataset_episodes)]);
-    let rollouts = run.rollouts_dir();
-    let mut files = Vec::new();
-    for group in task.rollout_groups(&study) {
-        let folder = match &group.name {
-            None => rollouts.clone(),
-            Some(name) => rollouts.join(name),
-        };
-        files.extend(jsonl_files(&folder)?);
-    }
-    for file in files {
-        let arm = file
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default();
+    // Every rollout file the study's graph names, and only those.
+    let graph = StudyGraph::of(&study, &task, run_dir)?;
+    for (_, arm, node) in graph.rollouts() {
+        let file = &node.stage.outputs[0];
+        if !file.exists() {
+            return Err(StudyError::Corrupt {
+                path: file.clone(),
+                message: format!(
+                    "missing: the run's stage {} has not written it (rerun `legible study` on \
+                     this run to finish it)",
+                    node.stage.name
+                ),
+            });
+        }
         episodes
-            .entry(arm)
+            .entry(arm.name.to_string())
             .or_default()
-            .extend(read_episodes(&file)?);
+            .extend(read_episodes(file)?);
     }
     let seconds_per_stage = std::fs::read_to_string(run.results())
         .ok()
@@ -625,18 +593,4 @@ pub fn report_run(run_dir: &Path) -> Result<RunResults, StudyError> {
         &dataset.demos,
         seconds_per_stage,
     )
-}
-
-/// The `*.jsonl` files of `folder`, sorted.
-fn jsonl_files(folder: &Path) -> Result<Vec<PathBuf>, StudyError> {
-    let entries = std::fs::read_dir(folder).map_err(|error| StudyError::Corrupt {
-        path: folder.to_path_buf(),
-        message: error.to_string(),
-    })?;
-    let mut files: Vec<PathBuf> = entries
-        .filter_map(|entry| entry.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|e| e == "jsonl"))
-        .collect();
-    files.sort();
-    Ok(files)
 }

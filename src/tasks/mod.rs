@@ -17,9 +17,10 @@ use indicatif::ProgressBar;
 
 use crate::arms::Arm;
 use crate::demos::DemosError;
-use crate::engine::{Dataset, Demonstration, EngineError, Vec3, dataset};
-use crate::eval::Episode;
+use crate::engine::{Dataset, Demonstration, EngineError, MujocoSim, Vec3, dataset};
+use crate::eval::policy_rollout::GoalsAtReset;
 use crate::eval::schedule::EpisodeSpec;
+use crate::eval::{Episode, Recording};
 pub use crate::eval::schedule::Target;
 use crate::legibility::ScoreNormalization;
 use crate::policy::Policy;
@@ -66,6 +67,48 @@ impl std::ops::Deref for Task {
     type Target = dyn TaskKind;
     fn deref(&self) -> &Self::Target {
         &*self.0
+    }
+}
+
+impl Task {
+    /// `policy` (a learned arm's) over the episodes `specs`, all in one batch of environments
+    /// of the study's scene: conditioned on the task's goals ([`TaskKind::rollout_goals`]),
+    /// scored by the task ([`TaskKind::score_rollouts`]); `demos` are the training demos. The
+    /// one rollout of a learned arm, whatever the task.
+    pub fn policy_rollouts(
+        &self,
+        study: &Study,
+        policy: &mut dyn Policy,
+        specs: &[EpisodeSpec],
+        demos: &[Demonstration],
+        normalization: &Normalization,
+        progress: &ProgressBar,
+    ) -> Result<Vec<Episode>, TaskError> {
+        let goals = self.rollout_goals(study, demos);
+        let target_name = |target: Target| self.target_name(target).to_string();
+        let rollout = crate::eval::policy_rollout::RolloutGoals {
+            target_name: &target_name,
+            goals: &*goals,
+        };
+        let (sim, recordings) = crate::eval::policy_rollout::rollout_in_scene(
+            study,
+            self.objects(),
+            policy,
+            &rollout,
+            specs,
+            progress,
+        )?;
+        let settings = policy.settings();
+        self.score_rollouts(
+            policy.name(),
+            recordings,
+            specs,
+            &sim,
+            study,
+            demos,
+            normalization,
+            &settings,
+        )
     }
 }
 
@@ -185,16 +228,28 @@ pub trait TaskKind: std::fmt::Debug + Send + Sync {
         normalization: &Normalization,
     ) -> Result<Vec<Episode>, TaskError>;
 
-    /// `policy` (a learned arm's) over the episodes `specs`, all in one batch of
-    /// environments; `demos` are the training demos.
-    fn policy_rollouts(
+    /// The goal observations `[g*, g⁻]` of an episode from its environment's observation at
+    /// reset: what a learned arm is conditioned on ([`Task::policy_rollouts`]); `demos` are the
+    /// training demos.
+    fn rollout_goals<'a>(
+        &'a self,
+        study: &'a Study,
+        demos: &'a [Demonstration],
+    ) -> Box<GoalsAtReset<'a>>;
+
+    /// A learned arm's recordings (one per episode of `specs`, in `sim`'s environments) scored
+    /// as its episodes; `settings` what the arm sampled with, recorded on each line.
+    #[allow(clippy::too_many_arguments)]
+    fn score_rollouts(
         &self,
-        study: &Study,
-        policy: &mut dyn Policy,
+        arm: &str,
+        recordings: Vec<Recording>,
         specs: &[EpisodeSpec],
+        sim: &MujocoSim,
+        study: &Study,
         demos: &[Demonstration],
         normalization: &Normalization,
-        progress: &ProgressBar,
+        settings: &serde_json::Value,
     ) -> Result<Vec<Episode>, TaskError>;
 
     /// The objects a replay marks in `episode`: its target and the other goal.

@@ -88,3 +88,66 @@ pub fn small_sweep_study(dir: &Path) -> std::path::PathBuf {
     std::fs::write(&path, text).unwrap();
     path
 }
+
+/// The quick run of [`small_sweep_study`] and its whole sweep (`run/sweep`), as the tests that
+/// only need such a run share it: made once per build of the binary (in
+/// `CARGO_TARGET_TMPDIR`, keyed by the binary's size and time) and copied into `dir` for each
+/// test, as `dir/block_reach.toml` and `dir/run`, so that a test may write into its copy.
+/// Returns the study file, the run directory and what `legible sweep --json` printed.
+pub fn quick_sweep_run(dir: &Path) -> (PathBuf, PathBuf, serde_json::Value) {
+    static MAKING: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    let _one = MAKING
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner());
+    let binary = std::fs::metadata(env!("CARGO_BIN_EXE_legible")).unwrap();
+    let made = binary
+        .modified()
+        .unwrap()
+        .duration_since(std::time::UNIX_EPOCH)
+        .unwrap();
+    let shared = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!(
+        "quick-sweep-run-{}-{}",
+        binary.len(),
+        made.as_nanos()
+    ));
+    if !shared.join("sweep.json").is_file() {
+        // Made beside it and renamed, so that a run killed halfway is never taken for one.
+        let making = shared.with_extension(format!("making-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&making);
+        std::fs::create_dir_all(&making).unwrap();
+        let study = small_sweep_study(&making);
+        let run_dir = making.join("run");
+        json_of(run(
+            &["study", "--quick", "--json", "--out"],
+            &[&run_dir, &study],
+        ));
+        let sweep = run(&["sweep", "--quick", "--json", "--run"], &[&run_dir, &study]);
+        assert_success(&sweep);
+        std::fs::write(making.join("sweep.json"), &sweep.stdout).unwrap();
+        if std::fs::rename(&making, &shared).is_err() {
+            // Another process made it first.
+            std::fs::remove_dir_all(&making).unwrap();
+        }
+    }
+    copy_dir(&shared, dir);
+    let printed = std::fs::read(dir.join("sweep.json")).unwrap();
+    (
+        dir.join("block_reach.toml"),
+        dir.join("run"),
+        serde_json::from_slice(&printed).unwrap(),
+    )
+}
+
+/// Copies the files under `from` into `to` (made where missing).
+pub fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for entry in std::fs::read_dir(from).unwrap() {
+        let entry = entry.unwrap();
+        let target = to.join(entry.file_name());
+        if entry.file_type().unwrap().is_dir() {
+            copy_dir(&entry.path(), &target);
+        } else {
+            std::fs::copy(entry.path(), &target).unwrap();
+        }
+    }
+}

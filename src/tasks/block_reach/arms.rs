@@ -1,7 +1,7 @@
 //! How block reach builds each arm of the registry (`crate::arms`) over a study's episodes:
 //! the dataset's own demos (the reference row), the oracle's plans executed over the episodes,
 //! `dataset-best` (the paper's oracle: the most legible demo per target, replayed), and the
-//! learned arms sampled from a trained network.
+//! goals and scores of the learned arms' rollouts (`Task::policy_rollouts`).
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -14,63 +14,64 @@ use super::plan::write_plan;
 use super::script::grasp_and_lift;
 use super::{Blocks, Criteria, Target, goal_observation, opposing, positions};
 use crate::engine::{Demonstration, Joints, MujocoSim, Vec3};
-use crate::eval::policy_rollout::{RolloutGoals, rollout_in_scene};
+use crate::eval::policy_rollout::GoalsAtReset;
 use crate::eval::schedule::{EpisodeSpec, episode_specs, seeds_for};
-use crate::eval::{Episode, Trajectory};
+use crate::eval::{Episode, Recording, Trajectory};
 use crate::legibility::ScoreNormalization;
-use crate::policy::Policy;
 use crate::run_dir::RunDir;
 use crate::settings::{GoalSource, Study};
 use crate::tasks::{TaskError, read_plan_field};
 
-/// `policy` over the episodes `specs`, all in one batch of environments, scored with
-/// `normalization` (`demos` give the closed gripper's opening of the goals).
-pub fn policy_rollouts(
-    study: &Study,
-    blocks: &Blocks,
-    policy: &mut dyn Policy,
-    specs: &[EpisodeSpec],
-    demos: &[Demonstration],
-    normalization: &BTreeMap<String, ScoreNormalization>,
-    progress: &ProgressBar,
-) -> Result<Vec<Episode>, TaskError> {
-    // The closed gripper's opening in a goal: the demos' mean final opening.
+/// The goals `[g*, g⁻]` of an episode from where its blocks lie after the reset: synthesized
+/// from the study (the closed gripper's opening the demos' mean final opening), or a demo's
+/// final observation (`evaluation.goals`).
+pub fn rollout_goals<'a>(
+    study: &'a Study,
+    blocks: &'a Blocks,
+    demos: &'a [Demonstration],
+) -> Box<GoalsAtReset<'a>> {
     let closed = demos
         .iter()
         .filter_map(|demo| demo.gripper_opening.last())
         .sum::<f64>()
         / demos.len().max(1) as f64;
-    // g* and g⁻ from where each episode's blocks lie after the reset.
-    let goal = |start: &[Vec3], target: Target| match study.evaluation.goals {
+    let goal = move |start: &[Vec3], target: Target| match study.evaluation.goals {
         GoalSource::Synthesized => goal_observation(start, target, study, closed),
         source => crate::learning::data::goal(demo_goal(demos, blocks, start, target, source)),
     };
-    let goals = |observation: &crate::engine::Observation, env: usize, target: Target| {
-        let start = positions(&observation.objects[env]);
-        let other = opposing(target, &start);
-        [goal(&start, target), goal(&start, other)]
-    };
-    let target_name = |target: Target| blocks.name(target).to_string();
-    let task = RolloutGoals {
-        target_name: &target_name,
-        goals: &goals,
-    };
-    let (_, recordings) = rollout_in_scene(study, blocks.names(), policy, &task, specs, progress)?;
-    let settings = policy.settings();
+    Box::new(
+        move |observation: &crate::engine::Observation, env: usize, target: Target| {
+            let start = positions(&observation.objects[env]);
+            let other = opposing(target, &start);
+            [goal(&start, target), goal(&start, other)]
+        },
+    )
+}
+
+/// A learned arm's recordings scored with `normalization`, one episode per spec.
+pub fn score_rollouts(
+    arm: &str,
+    recordings: Vec<Recording>,
+    specs: &[EpisodeSpec],
+    study: &Study,
+    blocks: &Blocks,
+    normalization: &BTreeMap<String, ScoreNormalization>,
+    settings: &serde_json::Value,
+) -> Vec<Episode> {
     let mut all = Vec::new();
     for (spec, recording) in specs.iter().zip(recordings) {
         all.extend(episodes(
-            policy.name(),
+            arm,
             vec![recording],
             blocks,
             spec.target,
             &[spec.seed],
             study,
             Some(normalization),
-            &settings,
+            settings,
         ));
     }
-    Ok(all)
+    all
 }
 
 /// The demo to `target` whose final observation is its goal under `source` (not

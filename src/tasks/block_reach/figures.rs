@@ -220,7 +220,7 @@ fn rollouts_view<'a>(inputs: &FigureInputs<'a>) -> RolloutsView<'a> {
     }
     RolloutsView {
         panels,
-        blocks: inputs.blocks,
+        objects: inputs.blocks,
         overlays: inputs
             .oracle_paths
             .iter()

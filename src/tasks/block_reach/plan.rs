@@ -64,7 +64,7 @@ pub fn write_plan(
     let figure = PlanView {
         optimized: &plan.outcome.ee_path,
         predictable: &plan.predictable_ee_path,
-        blocks: &positions,
+        objects: &positions,
         target: target.index(),
         title: format!(
             "legible reach to the {} block: legibility {:.3} (straight line {:.3}), {:?}",

@@ -12,7 +12,9 @@ use crate::demos::DemosError;
 use crate::engine::Demonstration;
 use crate::eval::Episode;
 use crate::eval::schedule::EpisodeSpec;
-use crate::policy::Policy;
+use crate::engine::MujocoSim;
+use crate::eval::policy_rollout::GoalsAtReset;
+use crate::eval::Recording;
 use crate::report::RunReport;
 use crate::settings::{EvaluationSettings, Study};
 use crate::tasks::registry::TaskEntry;
@@ -170,16 +172,34 @@ impl TaskKind for Blocks {
         }
     }
 
-    fn policy_rollouts(
+    fn rollout_goals<'a>(
+        &'a self,
+        study: &'a Study,
+        demos: &'a [Demonstration],
+    ) -> Box<GoalsAtReset<'a>> {
+        arms::rollout_goals(study, self, demos)
+    }
+
+    fn score_rollouts(
         &self,
-        study: &Study,
-        policy: &mut dyn Policy,
+        arm: &str,
+        recordings: Vec<Recording>,
         specs: &[EpisodeSpec],
-        demos: &[Demonstration],
+        _sim: &MujocoSim,
+        study: &Study,
+        _demos: &[Demonstration],
         normalization: &Normalization,
-        progress: &ProgressBar,
+        settings: &serde_json::Value,
     ) -> Result<Vec<Episode>, TaskError> {
-        arms::policy_rollouts(study, self, policy, specs, demos, normalization, progress)
+        Ok(arms::score_rollouts(
+            arm,
+            recordings,
+            specs,
+            study,
+            self,
+            normalization,
+            settings,
+        ))
     }
 
     fn marked_objects<'a>(&'a self, episode: &'a Episode) -> Result<(&'a str, &'a str), TaskError> {

@@ -26,13 +26,12 @@ use super::script::{GRIPPER_OPEN, Start, grasp_point, script};
 use super::{Difficulty, Kitchen};
 use crate::demos::{Playing, play_scripts};
 use crate::engine::{Action, Demonstration, DrakeArm, EngineError, MujocoSim, Vec3};
-use crate::eval::policy_rollout::{RolloutGoals, rollout_in_scene};
+use crate::eval::policy_rollout::GoalsAtReset;
 use crate::eval::schedule::{EpisodeSpec, Target};
 use crate::eval::{Episode, Recording, Trajectory};
 use crate::files::write_atomic;
 use crate::oracle::plan_reach;
 use crate::plot::plan_view::PlanView;
-use crate::policy::Policy;
 use crate::run_dir::RunDir;
 use crate::settings::Study;
 use crate::tasks::block_reach::plan::PlanError;
@@ -145,41 +144,37 @@ fn difficulty_of<'a>(
     Ok((first, &kitchen.difficulties()[first]))
 }
 
-/// `policy` over the episodes `specs` (one difficulty's), all in one batch of environments.
-pub fn policy_rollouts(
-    study: &Study,
-    kitchen: &Kitchen,
-    policy: &mut dyn Policy,
-    specs: &[EpisodeSpec],
-    demos: &[Demonstration],
-    progress: &ProgressBar,
-) -> Result<Vec<Episode>, TaskError> {
-    let goals = |_: &crate::engine::Observation, _: usize, target: Target| {
+/// The goals `[g*, g⁻]` of an episode: its difficulty's goal states of o* and o⁻.
+pub fn rollout_goals(kitchen: &Kitchen) -> Box<GoalsAtReset<'_>> {
+    Box::new(move |_: &crate::engine::Observation, _: usize, target: Target| {
         let difficulty = &kitchen.difficulties()[target.index()];
         [
             kitchen.goal_observation(&difficulty.g_star),
             kitchen.goal_observation(&difficulty.g_minus),
         ]
-    };
-    let target_name = |target: Target| kitchen.difficulties()[target.index()].name.clone();
-    let task = RolloutGoals {
-        target_name: &target_name,
-        goals: &goals,
-    };
-    let (sim, recordings) =
-        rollout_in_scene(study, kitchen.names(), policy, &task, specs, progress)?;
-    let settings = policy.settings();
-    // Each episode scored for its own difficulty (a study's group has one; any batch works).
+    })
+}
+
+/// A learned arm's recordings, each scored for its own episode's difficulty (a study's group
+/// has one; any batch works).
+pub fn score_rollouts(
+    arm: &str,
+    recordings: Vec<Recording>,
+    specs: &[EpisodeSpec],
+    sim: &MujocoSim,
+    (study, kitchen, demos): (&Study, &Kitchen, &[Demonstration]),
+    settings: &serde_json::Value,
+) -> Result<Vec<Episode>, TaskError> {
     let mut all = Vec::new();
     for (spec, recording) in specs.iter().zip(recordings) {
         let difficulty = &kitchen.difficulties()[spec.target.index()];
         all.extend(episodes(
-            policy.name(),
+            arm,
             vec![recording],
             &[spec.seed],
-            (study, kitchen, difficulty, &sim),
+            (study, kitchen, difficulty, sim),
             t_max(demos),
-            &settings,
+            settings,
         )?);
     }
     Ok(all)
@@ -269,7 +264,7 @@ pub fn plan_all(
         let figure = PlanView {
             optimized: &plan.outcome.ee_path,
             predictable: &plan.predictable_ee_path,
-            blocks: &[grasps[difficulty.o_star], grasps[difficulty.o_minus]],
+            objects: &[grasps[difficulty.o_star], grasps[difficulty.o_minus]],
             target: 0,
             title: format!(
                 "kitchen {}: legible reach to {} against {}: legibility {:.3} (straight line {:.3}), {:?}",

@@ -13,7 +13,9 @@ use crate::demos::DemosError;
 use crate::engine::{Dataset, Demonstration};
 use crate::eval::Episode;
 use crate::eval::schedule::EpisodeSpec;
-use crate::policy::Policy;
+use crate::engine::MujocoSim;
+use crate::eval::policy_rollout::GoalsAtReset;
+use crate::eval::Recording;
 use crate::report::RunReport;
 use crate::settings::{EvaluationSettings, Study};
 use crate::tasks::registry::TaskEntry;
@@ -210,16 +212,26 @@ impl TaskKind for Kitchen {
         }
     }
 
-    fn policy_rollouts(
+    fn rollout_goals<'a>(
+        &'a self,
+        _study: &'a Study,
+        _demos: &'a [Demonstration],
+    ) -> Box<GoalsAtReset<'a>> {
+        arms::rollout_goals(self)
+    }
+
+    fn score_rollouts(
         &self,
-        study: &Study,
-        policy: &mut dyn Policy,
+        arm: &str,
+        recordings: Vec<Recording>,
         specs: &[EpisodeSpec],
+        sim: &MujocoSim,
+        study: &Study,
         demos: &[Demonstration],
         _normalization: &Normalization,
-        progress: &ProgressBar,
+        settings: &serde_json::Value,
     ) -> Result<Vec<Episode>, TaskError> {
-        arms::policy_rollouts(study, self, policy, specs, demos, progress)
+        arms::score_rollouts(arm, recordings, specs, sim, (study, self, demos), settings)
     }
 
     /// o* and o⁻.
