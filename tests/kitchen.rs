@@ -463,16 +463,8 @@ fn a_quick_kitchen_study_scores_every_arm_by_eq9_on_every_difficulty() {
     common::assert_success(&legible().arg("report").arg(&out).output().unwrap());
     assert_eq!(std::fs::read(out.join("results.json")).unwrap(), written);
 
-    // With a block-reach run: the combined tables of both tasks.
-    let block = dir.path().join("block");
-    common::assert_success(
-        &legible()
-            .args(["study", "--quick", "--quiet", "--out"])
-            .arg(&block)
-            .arg(root().join("studies/block_reach.toml"))
-            .output()
-            .unwrap(),
-    );
+    // With a block-reach run (the suite's shared quick run): the combined tables of both tasks.
+    let (_, block, _) = common::quick_sweep_run(&dir.path().join("block"));
     let combined = dir.path().join("combined");
     common::assert_success(
         &legible()

@@ -89,15 +89,13 @@ impl RunMotion {
                 .to_string(),
         };
         // The group's files the study's graph names, those that are there.
-        let graph = StudyGraph::of(&study, &task, run_dir).map_err(|error| ReplayError::NotARun {
-            run: run_dir.to_path_buf(),
-            message: error.to_string(),
-        })?;
+        let graph =
+            StudyGraph::of(&study, &task, run_dir).map_err(|error| ReplayError::NotARun {
+                run: run_dir.to_path_buf(),
+                message: error.to_string(),
+            })?;
         let mut arms = BTreeMap::new();
-        for (_, arm, node) in graph
-            .rollouts()
-            .filter(|(g, _, _)| g.name == group)
-        {
+        for (_, arm, node) in graph.rollouts().filter(|(g, _, _)| g.name == group) {
             let file = &node.stage.outputs[0];
             if file.exists() {
                 arms.insert(arm.name.to_string(), read_episodes(file)?);

@@ -13,10 +13,6 @@ pub enum PublishError {
     Write(#[from] WriteError),
 }
 
-/// `paper/experiments.md`: hand-written experiments, copied into `paper/README.md` after the
-/// differences from the paper.
-pub const EXPERIMENTS: &str = "experiments.md";
-
 /// The table `name` (`table1_legibility.md`) of `run_dir`, empty where it is missing.
 pub fn read_table(run_dir: &Path, name: &str) -> String {
     std::fs::read_to_string(crate::run_dir::RunDir::new(run_dir).tables().join(name))

@@ -70,84 +70,61 @@ pub struct Study {
     pub sections: std::collections::BTreeMap<String, toml::Value>,
 }
 
-/// The tables of [`Study`] (but the task's own), in the order a study file is written.
-pub const FIELDS: [&str; 11] = [
-    "scene",
-    "demos",
-    "dataset",
-    "score",
-    "oracle",
-    "evaluation",
-    "guidance",
-    "training",
-    "ibc",
-    "c_bet",
-    "sweep",
-];
+/// [`FIELDS`], [`Study`]'s serializer and its deserializer, made from one list of its tables.
+macro_rules! study_tables {
+    ($($table:ident),* $(,)?) => {
+        /// The tables of [`Study`] (but the task's own), in the order a study file is written.
+        pub const FIELDS: &[&str] = &[$(stringify!($table)),*];
 
-impl serde::Serialize for Study {
-    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        use serde::ser::SerializeMap;
-        let mut map = serializer.serialize_map(None)?;
-        map.serialize_entry("scene", &self.scene)?;
-        map.serialize_entry("demos", &self.demos)?;
-        map.serialize_entry("dataset", &self.dataset)?;
-        map.serialize_entry("score", &self.score)?;
-        map.serialize_entry("oracle", &self.oracle)?;
-        map.serialize_entry("evaluation", &self.evaluation)?;
-        map.serialize_entry("guidance", &self.guidance)?;
-        map.serialize_entry("training", &self.training)?;
-        map.serialize_entry("ibc", &self.ibc)?;
-        map.serialize_entry("c_bet", &self.c_bet)?;
-        map.serialize_entry("sweep", &self.sweep)?;
-        for (name, section) in &self.sections {
-            map.serialize_entry(name, section)?;
-        }
-        map.end()
-    }
-}
-
-/// Every table of [`FIELDS`] by its type (missing ones their default); any other table is
-/// kept whole in [`Study::sections`], for the task's [`TaskSection`] to parse or refuse
-/// ([`Study::validate`]).
-impl<'de> serde::Deserialize<'de> for Study {
-    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        struct StudyVisitor;
-        impl<'de> serde::de::Visitor<'de> for StudyVisitor {
-            type Value = Study;
-            fn expecting(&self, formatter: &mut std::fmt::Formatter) -> std::fmt::Result {
-                formatter.write_str("a study file")
+        impl serde::Serialize for Study {
+            fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+                use serde::ser::SerializeMap;
+                let mut map = serializer.serialize_map(None)?;
+                $(map.serialize_entry(stringify!($table), &self.$table)?;)*
+                for (name, section) in &self.sections {
+                    map.serialize_entry(name, section)?;
+                }
+                map.end()
             }
-            fn visit_map<A: serde::de::MapAccess<'de>>(
-                self,
-                mut map: A,
-            ) -> Result<Study, A::Error> {
-                let mut study = Study::default();
-                while let Some(key) = map.next_key::<String>()? {
-                    match key.as_str() {
-                        "scene" => study.scene = map.next_value()?,
-                        "demos" => study.demos = map.next_value()?,
-                        "dataset" => study.dataset = map.next_value()?,
-                        "score" => study.score = map.next_value()?,
-                        "oracle" => study.oracle = map.next_value()?,
-                        "evaluation" => study.evaluation = map.next_value()?,
-                        "guidance" => study.guidance = map.next_value()?,
-                        "training" => study.training = map.next_value()?,
-                        "ibc" => study.ibc = map.next_value()?,
-                        "c_bet" => study.c_bet = map.next_value()?,
-                        "sweep" => study.sweep = map.next_value()?,
-                        section => {
-                            let value = map.next_value::<toml::Value>()?;
-                            study.sections.insert(section.to_string(), value);
+        }
+
+        /// Every table of [`FIELDS`] by its type (missing ones their default); any other table
+        /// is kept whole in [`Study::sections`], for the task's [`TaskSection`] to parse or
+        /// refuse ([`Study::validate`]).
+        impl<'de> serde::Deserialize<'de> for Study {
+            fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+                struct StudyVisitor;
+                impl<'de> serde::de::Visitor<'de> for StudyVisitor {
+                    type Value = Study;
+                    fn expecting(&self, formatter: &mut std::fmt::Formatter) -> std::fmt::Result {
+                        formatter.write_str("a study file")
+                    }
+                    fn visit_map<A: serde::de::MapAccess<'de>>(
+                        self,
+                        mut map: A,
+                    ) -> Result<Study, A::Error> {
+                        let mut study = Study::default();
+                        while let Some(key) = map.next_key::<String>()? {
+                            match key.as_str() {
+                                $(stringify!($table) => study.$table = map.next_value()?,)*
+                                section => {
+                                    let value = map.next_value::<toml::Value>()?;
+                                    study.sections.insert(section.to_string(), value);
+                                }
+                            }
                         }
+                        Ok(study)
                     }
                 }
-                Ok(study)
+                deserializer.deserialize_map(StudyVisitor)
             }
         }
-        deserializer.deserialize_map(StudyVisitor)
-    }
+    };
 }
+
+study_tables!(
+    scene, demos, dataset, score, oracle, evaluation, guidance, training, ibc, c_bet, sweep,
+);
 
 /// A study file that could not be used.
 #[derive(Debug, thiserror::Error)]

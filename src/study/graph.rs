@@ -184,9 +184,17 @@ mod tests {
         let mut seen: Vec<&str> = Vec::new();
         for node in &graph.nodes {
             for read in &node.reads {
-                assert!(seen.contains(&read.as_str()), "{} reads {read}", node.stage.name);
+                assert!(
+                    seen.contains(&read.as_str()),
+                    "{} reads {read}",
+                    node.stage.name
+                );
             }
-            assert!(!seen.contains(&node.stage.name.as_str()), "{}", node.stage.name);
+            assert!(
+                !seen.contains(&node.stage.name.as_str()),
+                "{}",
+                node.stage.name
+            );
             seen.push(&node.stage.name);
         }
         let groups = graph.groups.len();
@@ -198,8 +206,16 @@ mod tests {
         let group = graph.groups[0].name.clone();
         assert_eq!(
             graph.rollouts_file(group.as_deref(), "oracle"),
-            Some(RunDir::new("run").rollouts_in(group.as_deref(), "oracle").as_path())
+            Some(
+                RunDir::new("run")
+                    .rollouts_in(group.as_deref(), "oracle")
+                    .as_path()
+            )
         );
-        assert_eq!(graph.rollouts_file(None, "oracle"), None, "no unnamed group");
+        assert_eq!(
+            graph.rollouts_file(None, "oracle"),
+            None,
+            "no unnamed group"
+        );
     }
 }

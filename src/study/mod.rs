@@ -252,9 +252,7 @@ impl RunState {
     fn dataset(&mut self, context: &StudyContext<'_>) -> Result<&Dataset, StudyError> {
         if self.dataset.is_none() {
             let path = RunDir::new(context.run_dir).dataset();
-            let dataset = context
-                .task
-                .read_dataset(&path, &context.study.dataset)?;
+            let dataset = context.task.read_dataset(&path, &context.study.dataset)?;
             self.dataset = Some(dataset);
         }
         Ok(self.dataset.as_ref().expect("read above"))
@@ -346,7 +344,11 @@ fn run_node(
                 state.loaded.insert(method.name(), trained);
             }
             state.scored(context)?;
-            let demos = &state.dataset.as_ref().expect("read by the demos stage").demos;
+            let demos = &state
+                .dataset
+                .as_ref()
+                .expect("read by the demos stage")
+                .demos;
             let (episodes, normalization) = state.scored.as_ref().expect("scored above");
             let file = &stage.outputs[0];
             timed(run, context.overall, stage, || {

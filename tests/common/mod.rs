@@ -121,7 +121,10 @@ pub fn quick_sweep_run(dir: &Path) -> (PathBuf, PathBuf, serde_json::Value) {
             &["study", "--quick", "--json", "--out"],
             &[&run_dir, &study],
         ));
-        let sweep = run(&["sweep", "--quick", "--json", "--run"], &[&run_dir, &study]);
+        let sweep = run(
+            &["sweep", "--quick", "--json", "--run"],
+            &[&run_dir, &study],
+        );
         assert_success(&sweep);
         std::fs::write(making.join("sweep.json"), &sweep.stdout).unwrap();
         if std::fs::rename(&making, &shared).is_err() {

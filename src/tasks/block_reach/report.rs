@@ -18,7 +18,7 @@ use crate::eval::Episode;
 use crate::files::write_atomic;
 use crate::legibility::ObserverModel;
 use crate::report::combined::{Column, Measure, Part, mean_std};
-use crate::report::publish::{EXPERIMENTS, PublishError, copy_folder, read_table, stage_rows};
+use crate::report::publish::{PublishError, copy_folder, read_table, stage_rows};
 use crate::report::tables::Cell;
 use crate::report::{
     DIFFUSION_POLICY, LEGIBILITY_DIFFUSER, Results, RunReport, compute_results, write_results,
@@ -26,6 +26,10 @@ use crate::report::{
 use crate::run_dir::RunDir;
 use crate::settings::Study;
 use crate::tasks::{Normalization, TaskError, TaskKind};
+
+/// `paper/experiments.md`: hand-written experiments, copied into `paper/README.md` after the
+/// differences from the paper.
+const EXPERIMENTS: &str = "experiments.md";
 
 /// Block reach's [`RunReport`]: its `results.json`.
 #[derive(Debug, Clone)]

@@ -10,11 +10,11 @@ use super::{BLOCK_STATE_DIM, Blocks, arms, demos, opposing_object, plan, report}
 use crate::arms::{Arm, Source};
 use crate::demos::DemosError;
 use crate::engine::Demonstration;
-use crate::eval::Episode;
-use crate::eval::schedule::EpisodeSpec;
 use crate::engine::MujocoSim;
-use crate::eval::policy_rollout::GoalsAtReset;
+use crate::eval::Episode;
 use crate::eval::Recording;
+use crate::eval::policy_rollout::GoalsAtReset;
+use crate::eval::schedule::EpisodeSpec;
 use crate::report::RunReport;
 use crate::settings::{EvaluationSettings, Study};
 use crate::tasks::registry::TaskEntry;

@@ -146,13 +146,15 @@ fn difficulty_of<'a>(
 
 /// The goals `[g*, g⁻]` of an episode: its difficulty's goal states of o* and o⁻.
 pub fn rollout_goals(kitchen: &Kitchen) -> Box<GoalsAtReset<'_>> {
-    Box::new(move |_: &crate::engine::Observation, _: usize, target: Target| {
-        let difficulty = &kitchen.difficulties()[target.index()];
-        [
-            kitchen.goal_observation(&difficulty.g_star),
-            kitchen.goal_observation(&difficulty.g_minus),
-        ]
-    })
+    Box::new(
+        move |_: &crate::engine::Observation, _: usize, target: Target| {
+            let difficulty = &kitchen.difficulties()[target.index()];
+            [
+                kitchen.goal_observation(&difficulty.g_star),
+                kitchen.goal_observation(&difficulty.g_minus),
+            ]
+        },
+    )
 }
 
 /// A learned arm's recordings, each scored for its own episode's difficulty (a study's group
