@@ -2,8 +2,9 @@
 //! files it writes and the work it does, built from the task (its rollout groups and plans) ×
 //! the learned methods × the arms. `legible study` runs it in order ([`super::run_study`]);
 //! `legible report` reads the rollout files it names, `legible evaluate` writes its arm's files
-//! where it names them and `legible replay`/`export` read a group's files from it, so none of
-//! them can disagree with the study about a task's groups, keys or files.
+//! where it names them, `legible replay`/`export` read a group's files from it and `legible
+//! sweep` samples the checkpoint its training stage writes, so none of them can disagree with
+//! the study about a task's groups, keys or files.
 
 use std::path::Path;
 

@@ -103,19 +103,26 @@ pub fn run_shard(path: &Path, options: &SweepOptions) -> Result<ShardRun, SweepE
     // The kitchen sweeps one difficulty, with that difficulty's [guidance] as the tuned values
     // the grid holds fixed.
     let task = crate::tasks::Task::of_study(&study)?;
-    let group = task.sweep_group(&study)?;
-    let (study, specs) = (group.study, group.specs);
     let run_dir = options
         .run_dir
         .clone()
         .unwrap_or_else(|| default_run_dir(&name, options.quick));
+    // The checkpoint the study's graph trains the diffusion network into.
+    let graph = crate::study::graph::StudyGraph::of(&study, &task, &run_dir)?;
+    let checkpoint = graph
+        .node(DIFFUSION.stage())
+        .expect("a study trains the diffusion network")
+        .stage
+        .outputs[0]
+        .clone();
+    let group = task.sweep_group(&study)?;
+    let (study, specs) = (group.study, group.specs);
     let shard = options.shard;
     let shard_dir = options.out.clone().unwrap_or_else(|| {
         RunDir::new(&run_dir)
             .sweep()
             .join(format!("shard-{}-of-{}", shard.index, shard.count))
     });
-    let checkpoint = RunDir::new(&run_dir).checkpoint(DIFFUSION.checkpoint_file());
     if !checkpoint.exists() {
         return Err(SweepError::NoCheckpoint { checkpoint });
     }
