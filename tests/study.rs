@@ -524,8 +524,9 @@ fn a_second_writer_of_a_run_directory_is_refused_naming_the_first() {
         error.contains(&format!("is in use by PID {} (", first.id())) && error.contains("study"),
         "{error}"
     );
-    assert!(first.wait().unwrap().success());
-    assert!(out.join("results.json").is_file());
+    // The first need not finish: what it leaves is a killed run's (tested below).
+    first.kill().unwrap();
+    first.wait().unwrap();
 }
 
 fn reused(summary: &serde_json::Value) -> Vec<&str> {
@@ -635,6 +636,9 @@ fn the_oracles_executed_reach_scores_its_plans_dragan_legibility() {
 /// stage graph names, and refuses a run missing one, naming the file and its stage.
 #[test]
 fn report_redoes_a_run_and_refuses_one_missing_a_rollouts_file() {
+    let _serial = ONE_AT_A_TIME
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner());
     let dir = tempfile::tempdir().unwrap();
     let (_, run_dir, _) = common::quick_sweep_run(dir.path());
     let before = results_without_times(&run_dir.join("results.json"));
