@@ -44,6 +44,14 @@ impl Output {
         ProgressBar::with_draw_target(Some(0), self.target()).with_style(style(template))
     }
 
+    /// A line for the reader on a terminal or in a log (not with `--quiet`): what a command
+    /// did that its flags do not show.
+    pub fn say(self, line: &str) {
+        if self != Self::Quiet {
+            eprintln!("{line}");
+        }
+    }
+
     /// A plain line in a log (a stage begun, done); on a terminal the bars say it.
     pub fn note(self, line: &str) {
         if self == Self::Log {

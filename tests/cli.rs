@@ -341,6 +341,8 @@ fn a_control_rate_that_does_not_divide_the_physics_rate_names_the_key() {
         "{error}"
     );
     assert!(!error.contains("Traceback"), "{error}");
+    // A study refused before any stage finished leaves no run directory behind.
+    assert!(!dir.path().join("run").exists());
 }
 
 /// A full disk is one clear error naming the file, exit 1, and no partial file left behind: on a

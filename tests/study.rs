@@ -52,6 +52,8 @@ fn a_quick_study_writes_its_files_and_reuses_them() {
     let log = log_of(run_quick_with(&out, &study_file(), &[]));
     // Progress in a log: a plain line as each stage begins and ends, and the bars' lines.
     for line in [
+        // What the profile overrides of the study file, said first.
+        "--quick sets demos.count 200 → 8, oracle.max_iterations 200 → 60, evaluation.seeds 50 → 4",
         "stage demos: begun",
         "stage train: begun",
         "stage rollouts-legibility-diffuser: done in ",
@@ -652,4 +654,33 @@ fn report_redoes_a_run_and_refuses_one_missing_a_rollouts_file() {
         message.contains("rollouts/ibc.jsonl: missing") && message.contains("rollouts-ibc"),
         "{message}"
     );
+}
+
+/// A rerun on a run whose dataset was truncated after its stage finished does not reuse it:
+/// it says which file is not what the stage wrote, makes it again and ends with the same
+/// results; the stages after it, whose outputs are intact, are reused.
+#[test]
+fn a_damaged_output_is_made_again_not_reused() {
+    let _serial = ONE_AT_A_TIME
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner());
+    let dir = tempfile::tempdir().unwrap();
+    let (study, run_dir, _) = common::quick_sweep_run(dir.path());
+    let before = results_without_times(&run_dir.join("results.json"));
+    let dataset = run_dir.join("dataset.hdf5");
+    let bytes = std::fs::read(&dataset).unwrap();
+    std::fs::write(&dataset, &bytes[..bytes.len() / 2]).unwrap();
+    let log = log_of(run_quick_with(&run_dir, &study, &[]));
+    assert!(
+        log.contains(&format!(
+            "stage demos: {} is {} bytes; the stage wrote {}: made again",
+            dataset.display(),
+            bytes.len() / 2,
+            bytes.len()
+        )),
+        "{log}"
+    );
+    assert!(log.contains("stage train: reused"), "{log}");
+    assert_eq!(std::fs::read(&dataset).unwrap(), bytes);
+    assert_eq!(results_without_times(&run_dir.join("results.json")), before);
 }

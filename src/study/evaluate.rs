@@ -79,7 +79,7 @@ pub fn evaluate(
     bar: impl Fn(&str) -> ProgressBar,
     differences: impl FnOnce(&[String]),
 ) -> Result<Evaluation, StudyError> {
-    let (mut study, _) = load_study(request.study, false)?;
+    let (mut study, _) = load_study(request.study)?;
     if let Some(seeds) = request.seeds {
         // Checked as the study key is.
         study.evaluation.seeds = seeds;

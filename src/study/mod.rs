@@ -17,7 +17,7 @@ use indicatif::{MultiProgress, ProgressBar};
 use crate::progress::style;
 
 use self::graph::{StageNode, StudyGraph, Work};
-use self::stage::{Stage, StageKeys};
+use self::stage::{Stage, StageKeys, StageState};
 use crate::demos::DemosError;
 use crate::engine::{Dataset, EngineError};
 use crate::eval::schedule::episode_rngs;
@@ -107,13 +107,52 @@ pub fn quick_profile(study: &mut Study) {
     }
 }
 
-/// The study at `path` as it runs: with the `--quick` profile if asked, the scene by absolute
-/// path (so `config.toml` finds it from anywhere); and its name (the file's stem).
-pub fn load_study(path: &Path, quick: bool) -> Result<(Study, String), StudyError> {
-    let mut study = crate::tasks::registry::load_study(path)?;
-    if quick {
-        quick_profile(&mut study);
+/// The keys the `--quick` profile sets to another value than `study` has, each as
+/// `table.key was → now` (the values as the study file writes them), in the file's order.
+pub fn quick_changes(study: &Study) -> Vec<String> {
+    let mut quick = study.clone();
+    quick_profile(&mut quick);
+    let table = |study: &Study| toml::Value::try_from(study).expect("a study serializes");
+    let mut changes = Vec::new();
+    changed_keys("", &table(study), &table(&quick), &mut changes);
+    changes
+}
+
+/// The leaves of `before` that differ in `after`, under `prefix`.
+fn changed_keys(prefix: &str, before: &toml::Value, after: &toml::Value, out: &mut Vec<String>) {
+    match (before, after) {
+        (toml::Value::Table(before), toml::Value::Table(after)) => {
+            for (key, was) in before {
+                let name = match prefix {
+                    "" => key.clone(),
+                    prefix => format!("{prefix}.{key}"),
+                };
+                match after.get(key) {
+                    Some(now) => changed_keys(&name, was, now, out),
+                    None => out.push(format!("{name} {was} → (none)")),
+                }
+            }
+        }
+        (was, now) if was != now => out.push(format!("{prefix} {was} → {now}")),
+        _ => {}
     }
+}
+
+/// Applies the `--quick` profile to `study`, saying on `output` which keys of the study file
+/// it overrides ([`quick_changes`]) before anything runs.
+pub fn apply_quick(study: &mut Study, output: crate::progress::Output) {
+    let changes = quick_changes(study);
+    quick_profile(study);
+    output.say(&match changes.as_slice() {
+        [] => "--quick changes none of the study file's settings".to_string(),
+        changes => format!("--quick sets {}", changes.join(", ")),
+    });
+}
+
+/// The study at `path` as it runs, the scene by absolute path (so `config.toml` finds it from
+/// anywhere); and its name (the file's stem).
+pub fn load_study(path: &Path) -> Result<(Study, String), StudyError> {
+    let mut study = crate::tasks::registry::load_study(path)?;
     study.scene.mjcf =
         std::fs::canonicalize(&study.scene.mjcf).map_err(|error| StudyError::Corrupt {
             path: path.to_path_buf(),
@@ -151,11 +190,40 @@ pub fn stage_keys(study: &Study, task: &Task) -> Result<StageKeys, StudyError> {
 /// Runs the study at `path`: the stages of its [`StudyGraph`] in order, each skipped while its
 /// outputs are valid, then the report.
 pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyError> {
-    let (study, name) = load_study(path, options.quick)?;
+    let (mut study, name) = load_study(path)?;
+    let output = crate::progress::Output::of(options.quiet);
+    if options.quick {
+        apply_quick(&mut study, output);
+    }
     let run_dir = options
         .out
         .clone()
         .unwrap_or_else(|| default_run_dir(&name, options.quick));
+    // A study that fails before any stage finishes leaves no run directory it made.
+    let fresh = !run_dir.exists();
+    let run = run_in(&study, &run_dir, output);
+    if run.is_err() && fresh && !any_stage_done(&run_dir) {
+        let _ = std::fs::remove_dir_all(&run_dir);
+    }
+    run
+}
+
+/// Whether a stage of the run in `run_dir` has finished (its stamp is there).
+fn any_stage_done(run_dir: &Path) -> bool {
+    std::fs::read_dir(RunDir::new(run_dir).stages()).is_ok_and(|entries| {
+        entries
+            .flatten()
+            .any(|entry| entry.path().extension().is_some_and(|e| e == "key"))
+    })
+}
+
+/// [`run_study`] in `run_dir`, the study's settings and output resolved.
+fn run_in(
+    study: &Study,
+    run_dir: &Path,
+    output: crate::progress::Output,
+) -> Result<StudyRun, StudyError> {
+    let run_dir = run_dir.to_path_buf();
     crate::files::create_dir_all(&run_dir).map_err(|source| WriteError {
         path: run_dir.clone(),
         source,
@@ -164,12 +232,11 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
     let _lock = DirLock::exclusive(&run_dir)?;
     write_atomic(
         &RunDir::new(&run_dir).config(),
-        resolved_config(&study).as_bytes(),
+        resolved_config(study).as_bytes(),
     )?;
 
-    let task = Task::of_study(&study)?;
-    let graph = StudyGraph::of(&study, &task, &run_dir)?;
-    let output = crate::progress::Output::of(options.quiet);
+    let task = Task::of_study(study)?;
+    let graph = StudyGraph::of(study, &task, &run_dir)?;
     let bars = MultiProgress::with_draw_target(output.target());
     let overall = bars.add(
         ProgressBar::new(graph.nodes.len() as u64)
@@ -184,7 +251,7 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
         task: task.clone(),
     };
     let context = StudyContext {
-        study: &study,
+        study,
         task: &task,
         run_dir: &run_dir,
         graph: &graph,
@@ -206,7 +273,7 @@ pub fn run_study(path: &Path, options: &StudyOptions) -> Result<StudyRun, StudyE
     let started = Instant::now();
     report(
         &run_dir,
-        &study,
+        study,
         &task,
         &run.episodes,
         normalization,
@@ -304,11 +371,8 @@ fn run_node(
                     "  {} {{bar:30}} {{pos}}/{{len}} {{elapsed}} (eta {{eta}}) {{msg}}",
                     method.stage()
                 ));
-                if !stage.begin()? && checkpoint.exists() {
-                    std::fs::remove_file(checkpoint).map_err(|source| WriteError {
-                        path: checkpoint.clone(),
-                        source,
-                    })?;
+                if !stage.begin()? {
+                    remove_if_there(checkpoint)?;
                 }
                 let resume = crate::learning::TrainOptions {
                     resume: true,
@@ -431,7 +495,8 @@ pub fn report(
 }
 
 /// Runs `body` unless `stage` is done and marks it done; records its wall time (for a reused
-/// stage, the time it took when it ran).
+/// stage, the time it took when it ran). A stage whose outputs are not what it wrote
+/// ([`StageState::Damaged`]) is said so, its outputs removed, and run again.
 fn timed(
     run: &mut StudyRun,
     overall: &ProgressBar,
@@ -439,8 +504,9 @@ fn timed(
     body: impl FnOnce() -> Result<(), StudyError>,
 ) -> Result<(), StudyError> {
     overall.set_message(stage.name.clone());
-    let seconds = match stage.done_in() {
-        Some(seconds) => {
+    let state = stage.state();
+    let seconds = match state {
+        StageState::Done(seconds) => {
             run.output.note(&format!(
                 "stage {}: reused (made in {seconds:.1} s)",
                 stage.name
@@ -448,7 +514,17 @@ fn timed(
             run.reused.push(stage.name.clone());
             seconds
         }
-        None => {
+        StageState::NotDone | StageState::Damaged { .. } => {
+            if let StageState::Damaged { path, what } = state {
+                run.output.note(&format!(
+                    "stage {}: {} {what}: made again",
+                    stage.name,
+                    path.display()
+                ));
+                for output in &stage.outputs {
+                    remove_if_there(output)?;
+                }
+            }
             run.output.note(&format!("stage {}: begun", stage.name));
             let started = Instant::now();
             body()?;
@@ -463,6 +539,17 @@ fn timed(
         .insert(stage.name.to_string(), seconds);
     overall.inc(1);
     Ok(())
+}
+
+/// Removes the file at `path`, if there is one.
+fn remove_if_there(path: &Path) -> Result<(), WriteError> {
+    match std::fs::remove_file(path) {
+        Err(error) if error.kind() != std::io::ErrorKind::NotFound => Err(WriteError {
+            path: path.to_path_buf(),
+            source: error,
+        }),
+        _ => Ok(()),
+    }
 }
 
 /// The settings as run, with the project version and git commit.

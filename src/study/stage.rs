@@ -135,13 +135,55 @@ impl Stage {
         }
     }
 
-    /// If the stage's outputs are complete and were made with these settings: the seconds the
-    /// stage took when it made them.
-    pub fn done_in(&self) -> Option<f64> {
-        let stamp = std::fs::read_to_string(&self.stamp).ok()?;
-        let (key, seconds) = stamp.split_once('\n')?;
-        let complete = key == self.key && self.outputs.iter().all(|path| path.exists());
-        complete.then(|| seconds.trim().parse().ok()).flatten()
+    /// Whether the stage's outputs are complete, made with these settings and as it wrote them
+    /// (each one's size and SHA-256, recorded in its stamp, checked again).
+    pub fn state(&self) -> StageState {
+        let Ok(stamp) = std::fs::read_to_string(&self.stamp) else {
+            return StageState::NotDone;
+        };
+        let mut lines = stamp.lines();
+        let (Some(key), Some(seconds)) = (lines.next(), lines.next()) else {
+            return StageState::NotDone;
+        };
+        let Ok(seconds) = seconds.trim().parse() else {
+            return StageState::NotDone;
+        };
+        if key != self.key || !self.outputs.iter().all(|path| path.exists()) {
+            return StageState::NotDone;
+        }
+        // A stamp written before stamps recorded their outputs has nothing to check them by.
+        let written: Vec<&str> = lines.collect();
+        if written.is_empty() {
+            return StageState::Done(seconds);
+        }
+        for (path, line) in self.outputs.iter().zip(&written) {
+            let mut fields = line.split(' ');
+            let (Some(sha256), Some(size)) = (fields.next(), fields.next()) else {
+                return StageState::NotDone;
+            };
+            let now = match Written::of(path) {
+                Ok(now) => now,
+                Err(error) => {
+                    return StageState::Damaged {
+                        path: path.clone(),
+                        what: format!("cannot be read ({error})"),
+                    };
+                }
+            };
+            if now.size.to_string() != size {
+                return StageState::Damaged {
+                    path: path.clone(),
+                    what: format!("is {} bytes; the stage wrote {size}", now.size),
+                };
+            }
+            if now.sha256 != sha256 {
+                return StageState::Damaged {
+                    path: path.clone(),
+                    what: "is not the file the stage wrote (its SHA-256 differs)".into(),
+                };
+            }
+        }
+        StageState::Done(seconds)
     }
 
     /// Marks the stage as begun with its key; `true` if it had begun with this same key before
@@ -154,9 +196,46 @@ impl Stage {
         Ok(same)
     }
 
-    /// Records that the outputs are complete, made in `seconds`.
+    /// Records that the outputs are complete, made in `seconds`, with each one's SHA-256 and
+    /// size (`<sha256> <bytes> <file name>`, a line each, in the outputs' order).
     pub fn mark_done(&self, seconds: f64) -> Result<(), WriteError> {
-        write_atomic(&self.stamp, format!("{}\n{seconds}\n", self.key).as_bytes())
+        let mut stamp = format!("{}\n{seconds}\n", self.key);
+        for path in &self.outputs {
+            let written = Written::of(path).map_err(|source| WriteError {
+                path: path.clone(),
+                source,
+            })?;
+            let name = path.file_name().unwrap_or_default().to_string_lossy();
+            stamp += &format!("{} {} {name}\n", written.sha256, written.size);
+        }
+        write_atomic(&self.stamp, stamp.as_bytes())
+    }
+}
+
+/// What a stage's stamp says of its outputs ([`Stage::state`]).
+#[derive(Debug, Clone, PartialEq)]
+pub enum StageState {
+    /// Made with this key, every output as written: the seconds the stage took.
+    Done(f64),
+    /// Never finished with this key, or an output is missing: the stage runs.
+    NotDone,
+    /// Finished with this key, but `path` is not what it wrote (`what`).
+    Damaged { path: PathBuf, what: String },
+}
+
+/// An output as written: its size and SHA-256.
+struct Written {
+    size: u64,
+    sha256: String,
+}
+
+impl Written {
+    fn of(path: &Path) -> std::io::Result<Self> {
+        let bytes = std::fs::read(path)?;
+        Ok(Self {
+            size: bytes.len() as u64,
+            sha256: crate::files::sha256_hex(&bytes),
+        })
     }
 }
 
@@ -169,16 +248,43 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let output = dir.path().join("out.txt");
         let stage = Stage::new(dir.path(), "demo", key_of(&("a", 1)), vec![output.clone()]);
-        assert_eq!(stage.done_in(), None);
+        assert_eq!(stage.state(), StageState::NotDone);
         std::fs::write(&output, "x").unwrap();
-        assert_eq!(stage.done_in(), None, "no stamp yet");
+        assert_eq!(stage.state(), StageState::NotDone, "no stamp yet");
         stage.mark_done(1.5).unwrap();
-        assert_eq!(stage.done_in(), Some(1.5));
+        assert_eq!(stage.state(), StageState::Done(1.5));
         let changed = Stage::new(dir.path(), "demo", key_of(&("a", 2)), vec![output.clone()]);
-        assert_eq!(changed.done_in(), None, "another key");
+        assert_eq!(changed.state(), StageState::NotDone, "another key");
         std::fs::remove_file(&output).unwrap();
-        assert_eq!(stage.done_in(), None, "an output is missing");
+        assert_eq!(stage.state(), StageState::NotDone, "an output is missing");
         assert_eq!(key_of(&("a", 1)).len(), 64);
+    }
+
+    #[test]
+    fn a_stage_whose_output_changed_since_it_was_written_is_damaged() {
+        let dir = tempfile::tempdir().unwrap();
+        let output = dir.path().join("dataset.hdf5");
+        std::fs::write(&output, "0123456789").unwrap();
+        let stage = Stage::new(dir.path(), "demos", key_of(&1), vec![output.clone()]);
+        stage.mark_done(2.0).unwrap();
+        assert_eq!(stage.state(), StageState::Done(2.0));
+        std::fs::write(&output, "01234").unwrap();
+        assert_eq!(
+            stage.state(),
+            StageState::Damaged {
+                path: output.clone(),
+                what: "is 5 bytes; the stage wrote 10".into()
+            }
+        );
+        std::fs::write(&output, "9876543210").unwrap();
+        assert!(matches!(
+            stage.state(),
+            StageState::Damaged { what, .. } if what.contains("SHA-256")
+        ));
+        // A stamp of before stamps recorded their outputs: taken as it is.
+        let stamp = dir.path().join(".stages/demos.key");
+        std::fs::write(&stamp, format!("{}\n3.5\n", key_of(&1))).unwrap();
+        assert_eq!(stage.state(), StageState::Done(3.5));
     }
 
     #[test]

@@ -98,7 +98,10 @@ pub fn point_file(shard_dir: &Path, point: &GridPoint) -> PathBuf {
 
 /// Runs the slice `options.shard` of the sweep of the study at `path`.
 pub fn run_shard(path: &Path, options: &SweepOptions) -> Result<ShardRun, SweepError> {
-    let (mut study, name) = load_study(path, options.quick)?;
+    let (mut study, name) = load_study(path)?;
+    if options.quick {
+        crate::study::apply_quick(&mut study, crate::progress::Output::of(options.quiet));
+    }
     study.evaluation.seeds = study.sweep.seeds;
     // The kitchen sweeps one difficulty, with that difficulty's [guidance] as the tuned values
     // the grid holds fixed.
