@@ -635,7 +635,8 @@ fn the_oracles_executed_reach_scores_its_plans_dragan_legibility() {
 }
 
 /// `legible report RUN` redoes a run's `results.json` from the rollout files its study's
-/// stage graph names, and refuses a run missing one, naming the file and its stage.
+/// stage graph names, and refuses a run that lost an episode (a line deleted) or a whole
+/// file, naming the file and its stage.
 #[test]
 fn report_redoes_a_run_and_refuses_one_missing_a_rollouts_file() {
     let _serial = ONE_AT_A_TIME
@@ -646,7 +647,27 @@ fn report_redoes_a_run_and_refuses_one_missing_a_rollouts_file() {
     let before = results_without_times(&run_dir.join("results.json"));
     common::assert_success(&common::run(&["report", "--quiet"], &[&run_dir]));
     assert_eq!(results_without_times(&run_dir.join("results.json")), before);
-    std::fs::remove_file(run_dir.join("rollouts/ibc.jsonl")).unwrap();
+    let ibc = run_dir.join("rollouts/ibc.jsonl");
+    let text = std::fs::read_to_string(&ibc).unwrap();
+    let shorter: String = text
+        .lines()
+        .skip(1)
+        .map(|line| format!("{line}\n"))
+        .collect();
+    std::fs::write(&ibc, &shorter).unwrap();
+    let output = common::run(&["report", "--quiet"], &[&run_dir]);
+    assert_eq!(output.status.code(), Some(1));
+    let message = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        message.contains(&format!(
+            "rollouts/ibc.jsonl: is {} bytes; the stage wrote {}: the run lost or changed data \
+             since its stage rollouts-ibc wrote it",
+            shorter.len(),
+            text.len()
+        )),
+        "{message}"
+    );
+    std::fs::remove_file(&ibc).unwrap();
     let output = common::run(&["report", "--quiet"], &[&run_dir]);
     assert!(!output.status.success());
     let message = String::from_utf8_lossy(&output.stderr);

@@ -636,6 +636,69 @@ pub fn summary_table(run: &StudyRun) -> String {
     text
 }
 
+/// The episodes of a rollout `stage` of `group` and `arm`, refused (naming the file and what
+/// to do) unless the stage finished it and it is as the stage wrote it, each seed once, of the
+/// group's seeds, and, for a learned arm (which rolls out every episode), all of them.
+fn checked_rollouts(
+    stage: &Stage,
+    group: &crate::tasks::RolloutGroup,
+    arm: &crate::arms::Arm,
+) -> Result<Vec<Episode>, StudyError> {
+    let file = &stage.outputs[0];
+    let refused = |message: String| StudyError::Corrupt {
+        path: file.clone(),
+        message,
+    };
+    let rerun = "rerun `legible study` on this run to make it again";
+    match stage.state() {
+        StageState::Done(_) => {}
+        StageState::Damaged { what, .. } => {
+            return Err(refused(format!(
+                "{what}: the run lost or changed data since its stage {} wrote it; {rerun}",
+                stage.name
+            )));
+        }
+        StageState::NotDone if !file.exists() => {
+            return Err(refused(format!(
+                "missing: the run's stage {} has not written it (rerun `legible study` on \
+                 this run to finish it)",
+                stage.name
+            )));
+        }
+        StageState::NotDone => {
+            return Err(refused(format!(
+                "its stage {} did not finish it with this run's settings (no stamp of its key \
+                 in .stages/); {rerun}",
+                stage.name
+            )));
+        }
+    }
+    let episodes = read_episodes(file)?;
+    let asked: std::collections::BTreeSet<u64> = group.specs.iter().map(|s| s.seed).collect();
+    let mut seen = std::collections::BTreeSet::new();
+    for episode in &episodes {
+        if !asked.contains(&episode.seed) {
+            return Err(refused(format!(
+                "seed {} is not one of the study's episodes",
+                episode.seed
+            )));
+        }
+        if !seen.insert(episode.seed) {
+            return Err(refused(format!("seed {} is there twice", episode.seed)));
+        }
+    }
+    let missing: Vec<String> = asked.difference(&seen).map(u64::to_string).collect();
+    if arm.is_learned() && !missing.is_empty() {
+        return Err(refused(format!(
+            "{} of the study's {} episodes missing (seeds {}); {rerun}",
+            missing.len(),
+            asked.len(),
+            missing.join(", ")
+        )));
+    }
+    Ok(episodes)
+}
+
 /// `legible report RUN`: the report stage again from a run directory's files (its
 /// `config.toml`, `dataset.hdf5`, `oracle/` and every rollouts file its [`StudyGraph`] names; a
 /// missing one is refused, naming it and its stage); the time per stage is kept from the run's
@@ -649,24 +712,14 @@ pub fn report_run(run_dir: &Path) -> Result<RunResults, StudyError> {
     let (dataset_episodes, normalization) =
         task.score_demos(&dataset.demos, &run.dataset(), &study)?;
     let mut episodes = BTreeMap::from([(crate::arms::DATASET.to_string(), dataset_episodes)]);
-    // Every rollout file the study's graph names, and only those.
+    // Every rollout file the study's graph names, and only those, each as its stage wrote it.
     let graph = StudyGraph::of(&study, &task, run_dir)?;
-    for (_, arm, node) in graph.rollouts() {
-        let file = &node.stage.outputs[0];
-        if !file.exists() {
-            return Err(StudyError::Corrupt {
-                path: file.clone(),
-                message: format!(
-                    "missing: the run's stage {} has not written it (rerun `legible study` on \
-                     this run to finish it)",
-                    node.stage.name
-                ),
-            });
-        }
+    for (group, arm, node) in graph.rollouts() {
+        let read = checked_rollouts(&node.stage, group, arm)?;
         episodes
             .entry(arm.name.to_string())
             .or_default()
-            .extend(read_episodes(file)?);
+            .extend(read);
     }
     let seconds_per_stage = std::fs::read_to_string(run.results())
         .ok()
