@@ -30,9 +30,23 @@ def _first_joint_type(model: mujoco.MjModel, body: int):
     return mujoco.mjtJoint(model.jnt_type[model.body_jntadr[body]])
 
 
+class SceneError(ValueError):
+    """A scene MuJoCo refuses to load, said as one line naming the file (no traceback)."""
+
+
+def load_model(mjcf_path: str) -> mujoco.MjModel:
+    """The scene's model; MuJoCo's refusal (a keyframe that does not match the bodies, an XML
+    error) as a SceneError naming the file."""
+    try:
+        return mujoco.MjModel.from_xml_path(mjcf_path)
+    except ValueError as error:
+        message = " ".join(str(error).split())
+        raise SceneError(f"{mjcf_path}: MuJoCo cannot load it: {message}") from None
+
+
 def free_bodies(mjcf_path: str) -> list[str]:
     """Names of the scene's bodies whose first joint is free, in body-id order."""
-    m = mujoco.MjModel.from_xml_path(mjcf_path)
+    m = load_model(mjcf_path)
     return [m.body(b).name for b in range(m.nbody)
             if _first_joint_type(m, b) == mujoco.mjtJoint.mjJNT_FREE]
 
@@ -56,7 +70,7 @@ class SceneSim:
 
     def __init__(self, mjcf_path: str, n_envs: int, control_hz: float = 20.0,
                  objects=(), jitter_m: float = 0.0):
-        self.model = mujoco.MjModel.from_xml_path(mjcf_path)
+        self.model = load_model(mjcf_path)
         m = self.model
         ratio = 1.0 / (control_hz * m.opt.timestep)
         if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:

@@ -116,6 +116,39 @@ fn scene_check_of_a_missing_file_names_it() {
     assert!(stderr.contains("/no/such/scene.xml"), "{stderr}");
 }
 
+/// A scene whose keyframe does not match its bodies (two numbers too many in `qpos`; MuJoCo
+/// pads a short one) is one line from `scene check` naming the file and MuJoCo's reason, not
+/// a Python traceback.
+#[test]
+fn scene_check_of_a_keyframe_that_does_not_match_the_bodies_is_one_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(block_reach_scene()).unwrap();
+    let broken = text.replacen(
+        "0.55 -0.10 0.025 1 0 0 0\"",
+        "0.55 -0.10 0.025 1 0 0 0 5 5\"",
+        1,
+    );
+    assert_ne!(broken, text);
+    let scene = dir.path().join("long_key.xml");
+    std::fs::write(&scene, broken).unwrap();
+    let output = legible()
+        .args(["scene", "check"])
+        .arg(&scene)
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        stderr.contains(&format!("{}: MuJoCo cannot load it: ", scene.display()))
+            && stderr.contains("invalid qpos size, expected 23, got 25"),
+        "{stderr}"
+    );
+    assert!(
+        !stderr.contains("Traceback") && stderr.lines().count() <= 2,
+        "{stderr}"
+    );
+}
+
 #[test]
 fn scene_show_writes_both_views_as_png_and_svg() {
     let out = tempfile::tempdir().unwrap();
@@ -393,6 +426,72 @@ fn a_full_disk_is_one_clear_error_and_leaves_no_partial_file() {
     );
     assert!(
         error.lines().count() <= 2 && !error.contains("Traceback"),
+        "{error}"
+    );
+    assert!(
+        left.iter()
+            .all(|name| !name.to_string_lossy().contains("partial")),
+        "{left:?}"
+    );
+}
+
+/// A full disk while a training writes its checkpoint is one line naming the checkpoint and
+/// the cause (not the libraries' `Debug` dump), exit 1, and no partial file: the default
+/// network (megabytes) trained 2 steps on the shared quick run's demos into a 300 kB tmpfs
+/// (mounted when the tests run as root, as CI does; skipped, saying so, otherwise).
+#[test]
+fn a_full_disk_while_writing_a_checkpoint_is_one_line_naming_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let mount_point = dir.path().join("disk");
+    std::fs::create_dir(&mount_point).unwrap();
+    let mounted = std::process::Command::new("mount")
+        .args(["-t", "tmpfs", "-o", "size=300k", "tmpfs"])
+        .arg(&mount_point)
+        .output()
+        .is_ok_and(|output| output.status.success());
+    if !mounted {
+        eprintln!(
+            "skipped: mounting a small tmpfs needs root (CI runs as root); the full-disk \
+             check did not run"
+        );
+        return;
+    }
+    let (_, run_dir, _) = common::quick_sweep_run(&dir.path().join("shared"));
+    let study = dir.path().join("two_steps.toml");
+    let text = common::study_text()
+        .replace("steps = 10000 ", "steps = 2 ")
+        .replace("warmup_steps = 500", "warmup_steps = 1")
+        .replace("validation_every = 500", "validation_every = 1")
+        .replace("checkpoint_every = 1000", "checkpoint_every = 1");
+    assert!(text.contains("steps = 2 ") && text.contains("checkpoint_every = 1\n"));
+    std::fs::write(&study, text).unwrap();
+    let out = mount_point.join("train");
+    let output = legible()
+        .args(["train", "--quiet", "--dataset"])
+        .arg(run_dir.join("dataset.hdf5"))
+        .arg("--out")
+        .arg(&out)
+        .arg(&study)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    let left: Vec<_> = std::fs::read_dir(&out)
+        .map(|entries| entries.flatten().map(|entry| entry.file_name()).collect())
+        .unwrap_or_default();
+    let _ = std::process::Command::new("umount")
+        .arg(&mount_point)
+        .status();
+    assert_eq!(output.status.code(), Some(1), "{output:?}");
+    let error = String::from_utf8(output.stderr).unwrap();
+    assert!(
+        error.contains(&format!(
+            "cannot write {}: No space left on device",
+            out.join("checkpoint.safetensors").display()
+        )),
+        "{error}"
+    );
+    assert!(
+        error.lines().count() <= 2 && !error.contains("IoError") && !error.contains("Os {"),
         "{error}"
     );
     assert!(

@@ -76,6 +76,18 @@ fn shards_merge_to_the_whole_sweep_and_bad_shard_sets_are_named() {
     let other = error(sweep_shard(&study, &run_dir, "1/2", &shard(0)));
     assert!(other.contains("another sweep"), "{other}");
 
+    // `legible replay` of a shard says what it is, not "no rollouts".
+    let page = dir.path().join("page.html");
+    let replayed = error(run(
+        &["replay", "--out", &page.display().to_string()],
+        &[&shard(0)],
+    ));
+    assert!(
+        replayed.contains("is not a study's run: its rollouts/ holds w")
+            && replayed.contains("no stage of its study writes"),
+        "{replayed}"
+    );
+
     // Missing, duplicated and mismatched shards.
     let missing = error(run(&["report"], &[&shard(0)]));
     assert!(missing.contains("shard 1/2 is missing"), "{missing}");

@@ -106,14 +106,14 @@ fn compile_module<'py>(
 
 /// Formats the exception with its traceback, as Python would print it.
 fn python_error(py: Python<'_>, call: &str, error: PyErr) -> EngineError {
-    // Our modules' refusals of bad files (`DatasetError`) are messages for the user, each
-    // naming the file and the place: no traceback.
+    // Our modules' refusals of bad files (`DatasetError`, `SceneError`) are messages for the
+    // user, each naming the file and the place: no traceback.
     let kind = error
         .get_type(py)
         .name()
         .map(|name| name.to_string())
         .unwrap_or_default();
-    if kind == "DatasetError" {
+    if kind == "DatasetError" || kind == "SceneError" {
         return EngineError::Data(error.value(py).to_string());
     }
     let traceback = error

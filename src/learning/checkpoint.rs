@@ -271,7 +271,15 @@ pub fn write(path: &Path, tensors: &[(String, Tensor)]) -> Result<(), LearningEr
     let mut all: Vec<(&str, &Tensor)> = tensors.iter().map(|(n, t)| (n.as_str(), t)).collect();
     all.push((CHECKSUMS, &checksums));
     let temporary = files::temporary_path(path);
-    files::discard_on_error(&temporary, Tensor::write_safetensors(&all, &temporary))?;
+    let written = Tensor::write_safetensors(&all, &temporary).map_err(|error| match error {
+        // The disk's refusal (full, read-only) is the file's, said as one line.
+        tch::TchError::SafeTensorError {
+            err: safetensors::SafeTensorError::IoError(source),
+            ..
+        } => LearningError::from(io(source)),
+        other => other.into(),
+    });
+    files::discard_on_error(&temporary, written)?;
     let synced = std::fs::File::open(&temporary).and_then(|file| file.sync_all());
     files::discard_on_error(&temporary, synced).map_err(io)?;
     files::commit(&temporary, path)?;

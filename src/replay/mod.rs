@@ -21,6 +21,15 @@ pub enum ReplayError {
     NotARun { run: PathBuf, message: String },
     #[error("{run} has no rollouts (no {folder}/*.jsonl): run `legible study` for it first")]
     NoRollouts { run: PathBuf, folder: String },
+    #[error(
+        "{run} is not a study's run: its {folder}/ holds {files}, which no stage of its study \
+         writes (a sweep shard's points?); the arms' files are <arm>.jsonl"
+    )]
+    OtherRollouts {
+        run: PathBuf,
+        folder: String,
+        files: String,
+    },
     #[error("{run} has a group of rollouts per {task} ({groups}): choose one with --group")]
     GroupNeeded {
         run: PathBuf,
@@ -80,14 +89,11 @@ impl RunMotion {
         let task = Task::of_study(&study).map_err(Box::new)?;
         let group = chosen_group(run_dir, &study, &task, group)?;
         let folder = run.group_dir(group.as_deref());
-        let no_rollouts = || ReplayError::NoRollouts {
-            run: run_dir.to_path_buf(),
-            folder: folder
-                .strip_prefix(run_dir)
-                .unwrap_or(&folder)
-                .display()
-                .to_string(),
-        };
+        let relative = folder
+            .strip_prefix(run_dir)
+            .unwrap_or(&folder)
+            .display()
+            .to_string();
         // The group's files the study's graph names, those that are there.
         let graph =
             StudyGraph::of(&study, &task, run_dir).map_err(|error| ReplayError::NotARun {
@@ -102,7 +108,32 @@ impl RunMotion {
             }
         }
         if arms.is_empty() {
-            return Err(no_rollouts());
+            // Rollout files of another layout are said to be so, not "no rollouts".
+            let mut others: Vec<String> = std::fs::read_dir(&folder)
+                .map(|entries| {
+                    entries
+                        .flatten()
+                        .map(|entry| entry.file_name().to_string_lossy().into_owned())
+                        .filter(|name| name.ends_with(".jsonl"))
+                        .collect()
+                })
+                .unwrap_or_default();
+            others.sort();
+            let run = run_dir.to_path_buf();
+            return Err(match others.as_slice() {
+                [] => ReplayError::NoRollouts {
+                    run,
+                    folder: relative,
+                },
+                [first, rest @ ..] => ReplayError::OtherRollouts {
+                    run,
+                    folder: relative,
+                    files: match rest.len() {
+                        0 => first.clone(),
+                        n => format!("{first} and {n} more"),
+                    },
+                },
+            });
         }
         Ok(Self {
             run,
