@@ -378,14 +378,12 @@ fn a_control_rate_that_does_not_divide_the_physics_rate_names_the_key() {
     assert!(!dir.path().join("run").exists());
 }
 
-/// A full disk is one clear error naming the file, exit 1, and no partial file left behind: on a
-/// 300 kB tmpfs (mounted when the tests run as root, as CI does; skipped, saying so, otherwise).
-#[test]
-fn a_full_disk_is_one_clear_error_and_leaves_no_partial_file() {
-    let mount_point = tempfile::tempdir().unwrap();
+/// Mounts a 300 kB tmpfs at `mount_point`; `false`, saying the check is skipped, where that
+/// needs root and the tests do not run as root (CI does).
+fn mount_small_tmpfs(mount_point: &Path) -> bool {
     let mounted = std::process::Command::new("mount")
         .args(["-t", "tmpfs", "-o", "size=300k", "tmpfs"])
-        .arg(mount_point.path())
+        .arg(mount_point)
         .output()
         .is_ok_and(|output| output.status.success());
     if !mounted {
@@ -393,39 +391,43 @@ fn a_full_disk_is_one_clear_error_and_leaves_no_partial_file() {
             "skipped: mounting a small tmpfs needs root (CI runs as root); the full-disk \
              check did not run"
         );
-        return;
     }
-    let out = mount_point.path().join("run");
-    let output = legible()
-        .args([
-            "demos",
-            "studies/block_reach.toml",
-            "--demos",
-            "20",
-            "--quiet",
-            "--out",
-        ])
-        .arg(&out)
+    mounted
+}
+
+/// Runs `command`, which writes `out/<file>` on the small tmpfs at `mount_point`, unmounts it,
+/// and asserts one clear error: exit 1, `cannot write <out>/<file>: No space left on device`
+/// in at most two lines (no traceback, no `Debug` dump), and no partial file left behind.
+fn assert_refused_for_a_full_disk(
+    command: &mut std::process::Command,
+    mount_point: &Path,
+    out: &Path,
+    file: &str,
+) {
+    let output = command
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .unwrap();
-    let left: Vec<_> = std::fs::read_dir(&out)
+    let left: Vec<_> = std::fs::read_dir(out)
         .map(|entries| entries.flatten().map(|entry| entry.file_name()).collect())
         .unwrap_or_default();
     let _ = std::process::Command::new("umount")
-        .arg(mount_point.path())
+        .arg(mount_point)
         .status();
     assert_eq!(output.status.code(), Some(1), "{output:?}");
     let error = String::from_utf8(output.stderr).unwrap();
     assert!(
         error.contains(&format!(
             "cannot write {}: No space left on device",
-            out.join("dataset.hdf5").display()
+            out.join(file).display()
         )),
         "{error}"
     );
     assert!(
-        error.lines().count() <= 2 && !error.contains("Traceback"),
+        error.lines().count() <= 2
+            && !error.contains("Traceback")
+            && !error.contains("IoError")
+            && !error.contains("Os {"),
         "{error}"
     );
     assert!(
@@ -435,25 +437,41 @@ fn a_full_disk_is_one_clear_error_and_leaves_no_partial_file() {
     );
 }
 
-/// A full disk while a training writes its checkpoint is one line naming the checkpoint and
-/// the cause (not the libraries' `Debug` dump), exit 1, and no partial file: the default
-/// network (megabytes) trained 2 steps on the shared quick run's demos into a 300 kB tmpfs
-/// (mounted when the tests run as root, as CI does; skipped, saying so, otherwise).
+/// A full disk while the demos are written is one clear error naming the dataset, and no
+/// partial file left behind.
+#[test]
+fn a_full_disk_is_one_clear_error_and_leaves_no_partial_file() {
+    let mount_point = tempfile::tempdir().unwrap();
+    if !mount_small_tmpfs(mount_point.path()) {
+        return;
+    }
+    let out = mount_point.path().join("run");
+    assert_refused_for_a_full_disk(
+        legible()
+            .args([
+                "demos",
+                "studies/block_reach.toml",
+                "--demos",
+                "20",
+                "--quiet",
+                "--out",
+            ])
+            .arg(&out),
+        mount_point.path(),
+        &out,
+        "dataset.hdf5",
+    );
+}
+
+/// A full disk while a training writes its checkpoint is the same one line, naming the
+/// checkpoint: the default network (megabytes) trained 2 steps on the shared quick run's
+/// demos.
 #[test]
 fn a_full_disk_while_writing_a_checkpoint_is_one_line_naming_it() {
     let dir = tempfile::tempdir().unwrap();
     let mount_point = dir.path().join("disk");
     std::fs::create_dir(&mount_point).unwrap();
-    let mounted = std::process::Command::new("mount")
-        .args(["-t", "tmpfs", "-o", "size=300k", "tmpfs"])
-        .arg(&mount_point)
-        .output()
-        .is_ok_and(|output| output.status.success());
-    if !mounted {
-        eprintln!(
-            "skipped: mounting a small tmpfs needs root (CI runs as root); the full-disk \
-             check did not run"
-        );
+    if !mount_small_tmpfs(&mount_point) {
         return;
     }
     let (_, run_dir, _) = common::quick_sweep_run(&dir.path().join("shared"));
@@ -466,38 +484,16 @@ fn a_full_disk_while_writing_a_checkpoint_is_one_line_naming_it() {
     assert!(text.contains("steps = 2 ") && text.contains("checkpoint_every = 1\n"));
     std::fs::write(&study, text).unwrap();
     let out = mount_point.join("train");
-    let output = legible()
-        .args(["train", "--quiet", "--dataset"])
-        .arg(run_dir.join("dataset.hdf5"))
-        .arg("--out")
-        .arg(&out)
-        .arg(&study)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap();
-    let left: Vec<_> = std::fs::read_dir(&out)
-        .map(|entries| entries.flatten().map(|entry| entry.file_name()).collect())
-        .unwrap_or_default();
-    let _ = std::process::Command::new("umount")
-        .arg(&mount_point)
-        .status();
-    assert_eq!(output.status.code(), Some(1), "{output:?}");
-    let error = String::from_utf8(output.stderr).unwrap();
-    assert!(
-        error.contains(&format!(
-            "cannot write {}: No space left on device",
-            out.join("checkpoint.safetensors").display()
-        )),
-        "{error}"
-    );
-    assert!(
-        error.lines().count() <= 2 && !error.contains("IoError") && !error.contains("Os {"),
-        "{error}"
-    );
-    assert!(
-        left.iter()
-            .all(|name| !name.to_string_lossy().contains("partial")),
-        "{left:?}"
+    assert_refused_for_a_full_disk(
+        legible()
+            .args(["train", "--quiet", "--dataset"])
+            .arg(run_dir.join("dataset.hdf5"))
+            .arg("--out")
+            .arg(&out)
+            .arg(&study),
+        &mount_point,
+        &out,
+        "checkpoint.safetensors",
     );
 }
 
