@@ -365,7 +365,11 @@ fn a_quick_kitchen_study_scores_every_arm_by_eq9_on_every_difficulty() {
         ),
     )
     .unwrap();
-    let t_max = dataset.demos.iter().map(|d| d.actions.len()).max().unwrap();
+    // Eq. 9's t_max: the episode's step limit (the default `score.eq9_t_max`); the line's
+    // variant divides by the longest demo.
+    let longest = dataset.demos.iter().map(|d| d.actions.len()).max().unwrap();
+    let t_max = (study.scene.t_max_s * study.scene.control_hz).floor() as usize;
+    assert!(longest < t_max, "{longest} {t_max}");
     let results: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
     let kitchen = kitchen_settings(&study);
@@ -399,7 +403,7 @@ fn a_quick_kitchen_study_scores_every_arm_by_eq9_on_every_difficulty() {
                 .map(|l| serde_json::from_str(l).unwrap())
                 .collect();
             assert_eq!(lines.len(), study.evaluation.seeds, "{}", path.display());
-            let (mut scores, mut counts) = (Vec::new(), Vec::new());
+            let (mut scores, mut counts, mut dragans) = (Vec::new(), Vec::new(), Vec::new());
             for line in &lines {
                 assert_eq!(line["difficulty"], difficulty.as_str());
                 assert_eq!(line["o_star"], o_star.as_str());
@@ -409,6 +413,25 @@ fn a_quick_kitchen_study_scores_every_arm_by_eq9_on_every_difficulty() {
                     recompute(line, &goals, &settings.g_star, o_star, o_minus, t_max);
                 let legibility = line["legibility"].as_f64().unwrap();
                 assert!((legibility - expected).abs() < 1e-12, "{arm} {difficulty}");
+                let (with_longest, _) =
+                    recompute(line, &goals, &settings.g_star, o_star, o_minus, longest);
+                let variant = line["legibility_variant"].as_f64().unwrap();
+                assert!((variant - with_longest).abs() < 1e-12, "{arm} {difficulty}");
+                // Dragan's legibility up to the first step the gripper closes to below half
+                // its opening at the start.
+                let gripper: Vec<f64> = line["joint_path"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|joints| joints[7].as_f64().unwrap())
+                    .collect();
+                let last = gripper.len() - 1;
+                let closes = gripper.iter().position(|&g| g < gripper[0] / 2.0);
+                let end = closes.unwrap_or(last).clamp(1, last);
+                assert_eq!(line["dragan_end_step"], end, "{arm} {difficulty}");
+                let dragan = line["dragan_legibility"].as_f64().unwrap();
+                assert!((0.0..=1.0).contains(&dragan), "{arm} {difficulty}: {dragan}");
+                dragans.push(dragan);
                 assert_eq!(line["objects_done"], count, "{arm} {difficulty}");
                 assert_eq!(line["success"], count == 5);
                 let count = count as f64;
@@ -425,6 +448,7 @@ fn a_quick_kitchen_study_scores_every_arm_by_eq9_on_every_difficulty() {
                 );
             };
             close("legibility_mean", mean(&scores));
+            close("dragan_legibility_mean", mean(&dragans));
             close("objects_done_mean", mean(&counts));
             if arm == "oracle" {
                 // The paper's oracle: its first interaction is with o*.

@@ -136,6 +136,7 @@ fn episode(arm: &str, index: usize, legibility: Option<f64>, success: bool) -> E
         scored: None,
         legibility_raw: legibility.unwrap_or(0.0) * 3.0 + 1.0,
         legibility,
+        legibility_variant: legibility.map(|l| l / 2.0),
         settings: serde_json::json!({}),
         task_fields: Default::default(),
     }
@@ -300,6 +301,8 @@ fn results_json_has_exactly_the_documented_fields() {
             "legibility_mean",
             "legibility_std",
             "legibility_success_mean",
+            "legibility_variant_mean",
+            "legibility_variant_std",
             "n",
             "success_rate"
         ]
@@ -527,7 +530,8 @@ fn every_figure_is_written_as_png_and_svg() {
 fn tables_put_our_numbers_beside_the_papers() {
     let folder = tempfile::tempdir().unwrap();
     let results = results(&arms(), 3);
-    let written = write_tables(folder.path(), &results).unwrap();
+    let written =
+        write_tables(folder.path(), &results, legible::legibility::Eq8Norm::ThreeD).unwrap();
     assert_eq!(written.len(), 4);
     let read =
         |name: &str| std::fs::read_to_string(folder.path().join("tables").join(name)).unwrap();
@@ -548,6 +552,13 @@ fn tables_put_our_numbers_beside_the_papers() {
         "{ld}"
     );
     assert!(ld.contains("(reference)"));
+    // Beside ours in 3-D, the same score in xy (here half of it: 0.53 ± 0.07).
+    assert!(
+        table1.contains("normalized Eq. 8 score in 3-D")
+            && table1.contains("| ours | ours, Eq. 8 in xy |")
+            && ld.contains("| 1.06 ± 0.14 | 0.53 ± 0.07 |"),
+        "{table1}"
+    );
     let dp = line(&table1, "diffusion-policy");
     assert!(
         dp.contains("0.77 ± 0.29") && dp.contains("0.70 ± 0.18") && dp.contains("0.006"),
@@ -570,4 +581,82 @@ fn tables_put_our_numbers_beside_the_papers() {
     assert!(tex.contains("$1.14 \\pm 0.15$") && tex.contains("$1.06 \\pm 0.14$"));
     assert!(tex.contains("\\toprule") && tex.contains("\\end{tabular}"));
     assert!(read("table2_success.tex").contains("100\\% & 83\\%"));
+}
+
+/// Eq. 8 and the authors' cut of a failed reach, computed here apart from the scorer, as the
+/// paper and `evaluate_legibility.py` state them: the samples s_k = x_{k τ_a}; the block with
+/// the nearest sample of the second half is the one approached, the path cut before that
+/// sample, and L = Σ_k ‖g⁻ − s_k‖ / k against the block opposing it.
+fn eq8_apart(path: &[Vec3], blocks: &[Vec3], tau: usize, three_d: bool) -> (usize, usize, f64) {
+    let distance = |a: Vec3, b: Vec3| {
+        let (dx, dy, dz) = (a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+        (dx * dx + dy * dy + if three_d { dz * dz } else { 0.0 }).sqrt()
+    };
+    let samples: Vec<Vec3> = path.iter().skip(tau).step_by(tau).copied().collect();
+    let mut best = (f64::INFINITY, 0, 0);
+    for (b, &block) in blocks.iter().enumerate() {
+        for (i, &sample) in samples.iter().enumerate().skip(samples.len() / 2) {
+            if distance(sample, block) < best.0 {
+                best = (distance(sample, block), b, i);
+            }
+        }
+    }
+    let (_, approached, closest) = best;
+    let g_minus = blocks[1 - approached];
+    let score = samples[..closest]
+        .iter()
+        .enumerate()
+        .map(|(i, &s)| distance(g_minus, s) / (i + 1) as f64)
+        .sum();
+    (approached, closest * tau, score)
+}
+
+#[test]
+fn eq8_in_three_dimensions_and_its_cut_match_a_computation_written_apart() {
+    use legible::legibility::Eq8Norm;
+    use legible::tasks::Target;
+    use legible::tasks::block_reach::episode::eq8_of;
+    // Two blocks 20 cm apart. The failed reach passes 33 cm above block 0 (right over it in
+    // xy) and ends 4.5 cm from block 1 in 3-D: xy and 3-D disagree on the block approached.
+    let blocks = [[0.6, 0.1, 0.02], [0.6, -0.1, 0.02]];
+    let path: Vec<Vec3> = vec![
+        [0.3, 0.0, 0.5],
+        [0.35, 0.0, 0.45],
+        [0.4, 0.0, 0.4],
+        [0.45, 0.02, 0.35],
+        [0.5, 0.04, 0.3],
+        [0.6, 0.1, 0.35],
+        [0.6, 0.0, 0.2],
+        [0.6, -0.08, 0.06],
+        [0.6, -0.05, 0.1],
+    ];
+    for (norm, three_d) in [(Eq8Norm::ThreeD, true), (Eq8Norm::Xy, false)] {
+        let (approached, last_step, score) = eq8_apart(&path, &blocks, 1, three_d);
+        let scored = eq8_of(&path, &blocks, Target(0), None, 1, norm);
+        assert_eq!(scored.approached, Target(approached), "{norm:?}");
+        assert_eq!(scored.last_step, last_step, "{norm:?}");
+        assert!((scored.raw - score).abs() < 1e-12, "{norm:?}: {} {score}", scored.raw);
+    }
+    // In 3-D the reach went for block 1 (cut after step 6, scored against block 0); in xy
+    // for block 0 (cut after step 4).
+    let three_d = eq8_of(&path, &blocks, Target(0), None, 1, Eq8Norm::ThreeD);
+    let xy = eq8_of(&path, &blocks, Target(0), None, 1, Eq8Norm::Xy);
+    assert_eq!((three_d.approached, three_d.last_step), (Target(1), 6));
+    assert_eq!((xy.approached, xy.last_step), (Target(0), 4));
+    // With τ_a = 2 (samples at steps 2, 4, 6, 8), a success lifted at step 8: every sample up
+    // to the lift, against block 1, the height counting in 3-D only.
+    for (norm, three_d) in [(Eq8Norm::ThreeD, true), (Eq8Norm::Xy, false)] {
+        let g_minus = blocks[1];
+        let expected: f64 = [2usize, 4, 6, 8]
+            .iter()
+            .enumerate()
+            .map(|(i, &step)| {
+                let d: Vec<f64> = (0..3).map(|a| g_minus[a] - path[step][a]).collect();
+                let z = if three_d { d[2] * d[2] } else { 0.0 };
+                (d[0] * d[0] + d[1] * d[1] + z).sqrt() / (i + 1) as f64
+            })
+            .sum();
+        let scored = eq8_of(&path, &blocks, Target(0), Some(8), 2, norm);
+        assert!((scored.raw - expected).abs() < 1e-12, "{norm:?}");
+    }
 }

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use common::{episodes, legible};
 use legible::engine::DrakeArm;
-use legible::legibility::{ObserverModel, eq8_score, failure_cut, legibility};
+use legible::legibility::{Eq8Norm, ObserverModel, eq8_score, failure_cut, legibility};
 
 fn study_file() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/block_reach.toml")
@@ -142,12 +142,17 @@ fn a_quick_study_writes_its_files_and_reuses_them() {
             let (approached, last_step) = match episode.success_step {
                 Some(step) => (0, step),
                 None => {
-                    let cut = failure_cut(&episode.ee_path, &blocks, 8).unwrap();
+                    let cut = failure_cut(&episode.ee_path, &blocks, 8, Eq8Norm::ThreeD).unwrap();
                     (cut.block, cut.last_step)
                 }
             };
-            let recomputed =
-                eq8_score(&episode.ee_path, blocks[1 - approached], Some(last_step), 8);
+            let recomputed = eq8_score(
+                &episode.ee_path,
+                blocks[1 - approached],
+                Some(last_step),
+                8,
+                Eq8Norm::ThreeD,
+            );
             assert!((recomputed - episode.legibility_raw).abs() < 1e-12);
             let scored = episode.scored.as_ref().unwrap();
             assert_eq!(scored.last_step, last_step);

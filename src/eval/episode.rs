@@ -62,6 +62,12 @@ pub struct Episode {
     /// Eq. 8 normalized by the dataset's successful demos of the same target; `None` without a
     /// dataset to normalize by.
     pub legibility: Option<f64>,
+    /// The same score under the task's comparison setting, which Table I shows beside it
+    /// (block reach: Eq. 8 in the other norm, normalized by the demos scored in that norm;
+    /// the kitchen: Eq. 9 with the other t_max). Filled in when the report scores the line
+    /// (`TaskKind::rescore`); not written while `None`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub legibility_variant: Option<f64>,
     /// The arm's settings (w, α, γ, scheduler steps, or the oracle's), as given.
     pub settings: serde_json::Value,
     /// What the task adds to the line, after the fields above, in the task's order (none for

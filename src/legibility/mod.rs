@@ -22,5 +22,5 @@ pub use observer::{
     goal_probability_series,
 };
 pub use scores::{
-    FailureCut, ScoreNormalization, eq8_score, failure_cut, selective_interaction_score,
+    Eq8Norm, Eq9TMax, FailureCut, ScoreNormalization, eq8_score, failure_cut, selective_interaction_score,
 };

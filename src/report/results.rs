@@ -63,6 +63,13 @@ pub struct ArmResult {
     pub success_rate: Option<f64>,
     /// Mean of the normalized Eq. 8 scores of the successful episodes alone; `None` without.
     pub legibility_success_mean: Option<f64>,
+    /// Mean and sample standard deviation of the score under the task's comparison setting
+    /// (`Episode::legibility_variant`: block reach's Eq. 8 in the other norm, the kitchen's
+    /// Eq. 9 with the other t_max); `None` where the episodes have none.
+    #[serde(default)]
+    pub legibility_variant_mean: Option<f64>,
+    #[serde(default)]
+    pub legibility_variant_std: Option<f64>,
     /// Mean and sample standard deviation of Dragan's legibility of the executed reaches.
     pub dragan_legibility_mean: Option<f64>,
     pub dragan_legibility_std: Option<f64>,
@@ -88,6 +95,10 @@ impl ArmResult {
         let success_scores = normalized_scores(episodes.iter().filter(|episode| episode.success));
         let dragan = dragan_scores(episodes);
         let done = objects_done(episodes);
+        let variant: Vec<f64> = episodes
+            .iter()
+            .filter_map(|episode| episode.legibility_variant)
+            .collect();
         ArmResult {
             n: episodes.len(),
             legibility_mean: mean(scores),
@@ -95,6 +106,8 @@ impl ArmResult {
             legibility_ci95: bootstrap_mean_ci95(scores, bootstrap_resamples, rng),
             success_rate: success_rate(&outcomes),
             legibility_success_mean: mean(&success_scores),
+            legibility_variant_mean: mean(&variant),
+            legibility_variant_std: sample_std(&variant),
             dragan_legibility_mean: mean(&dragan),
             dragan_legibility_std: sample_std(&dragan),
             objects_done_mean: mean(&done),

@@ -482,11 +482,14 @@ pub fn report(
     seconds_per_stage: BTreeMap<String, f64>,
 ) -> Result<RunResults, StudyError> {
     use rand::SeedableRng;
+    // Scored as the study's `[score]` says, from what the lines record.
+    let mut episodes = episodes.clone();
+    task.rescore(study, demos, &RunDir::new(run_dir).dataset(), &mut episodes)?;
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(study.evaluation.first_seed);
     Ok(task.report(
         run_dir,
         study,
-        episodes,
+        &episodes,
         normalization,
         demos,
         seconds_per_stage,

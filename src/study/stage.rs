@@ -74,7 +74,7 @@ impl StageKeys {
             &self.scene,
             &study.demos,
             &study.evaluation,
-            &study.score,
+            study.score.rollouts_key(),
         ));
         match learned {
             None => common,

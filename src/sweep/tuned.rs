@@ -201,6 +201,8 @@ mod tests {
                 legibility_ci95: Some([legibility - 0.05, legibility + 0.05]),
                 success_rate: Some(success),
                 legibility_success_mean: Some(legibility),
+                legibility_variant_mean: None,
+                legibility_variant_std: None,
                 dragan_legibility_mean: None,
                 dragan_legibility_std: None,
                 objects_done_mean: None,

@@ -252,6 +252,20 @@ pub trait TaskKind: std::fmt::Debug + Send + Sync {
         settings: &serde_json::Value,
     ) -> Result<Vec<Episode>, TaskError>;
 
+    /// Every line of a run (arm → its lines, the `dataset` arm's included) scored again from
+    /// what it records with the study's `[score]`, so that the report's scores follow the
+    /// settings and the scorer whatever wrote the lines; `demos` the training demos, read from
+    /// `dataset_path`. The default keeps the lines as written.
+    fn rescore(
+        &self,
+        _study: &Study,
+        _demos: &[Demonstration],
+        _dataset_path: &Path,
+        _episodes: &mut BTreeMap<String, Vec<Episode>>,
+    ) -> Result<(), TaskError> {
+        Ok(())
+    }
+
     /// The objects a replay marks in `episode`: its target and the other goal.
     fn marked_objects<'a>(&'a self, episode: &'a Episode) -> Result<(&'a str, &'a str), TaskError>;
 

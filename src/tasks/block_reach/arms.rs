@@ -129,28 +129,19 @@ pub fn dataset_episodes(
             control_dt: study.scene.control_dt(),
             criteria: &criteria,
             action_steps: study.score.action_steps,
+            norm: study.score.eq8_norm,
             observer: DraganObserver::of(study),
             normalization: None,
             settings: serde_json::Value::Null,
         };
         scored.push(episode(demo, Trajectory::default(), target, context));
     }
-    let mut normalization = BTreeMap::new();
-    for target in blocks.targets() {
-        let name = blocks.name(target);
-        let raw: Vec<f64> = scored
-            .iter()
-            .filter(|e| e.success && e.target == name)
-            .map(|e| e.legibility_raw)
-            .collect();
-        let fitted = ScoreNormalization::fit(&raw).ok_or_else(|| TaskError::Corrupt {
-            path: dataset_path.to_path_buf(),
-            message: format!(
-                "no spread of Eq. 8 scores among the successful demos of {name} to normalize by"
-            ),
-        })?;
-        normalization.insert(name.to_string(), fitted);
-    }
+    let raw: Vec<(String, bool, f64)> = scored
+        .iter()
+        .map(|e| (e.target.clone(), e.success, e.legibility_raw))
+        .collect();
+    let normalization =
+        super::episode::fit_normalization(blocks, &raw, study.score.eq8_norm, dataset_path)?;
     for episode in &mut scored {
         let approached = episode
             .scored

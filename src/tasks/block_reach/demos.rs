@@ -84,7 +84,13 @@ pub fn run(
         failures: failure_counts(&recorded.failures),
         failures_by_mode,
         recording_seconds,
-        summary: summarize(&dataset, blocks, &criteria, study.score.action_steps)?,
+        summary: summarize(
+            &dataset,
+            blocks,
+            &criteria,
+            study.score.action_steps,
+            study.score.eq8_norm,
+        )?,
     })
 }
 

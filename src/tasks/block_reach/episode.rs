@@ -10,7 +10,9 @@ use crate::engine::Demonstration;
 use crate::engine::Vec3;
 use crate::eval::{DraganGoals, Episode, ScoredPath, Trajectory};
 use crate::legibility::observer::squared_distance;
-use crate::legibility::{ObserverModel, ScoreNormalization, eq8_score, failure_cut, legibility};
+use crate::legibility::{
+    Eq8Norm, ObserverModel, ScoreNormalization, eq8_score, failure_cut, legibility,
+};
 use crate::oracle::pregrasp;
 
 /// What an episode needs besides its recording.
@@ -23,6 +25,8 @@ pub struct EpisodeContext<'a> {
     pub criteria: &'a Criteria,
     /// τ_a of Eq. 8.
     pub action_steps: usize,
+    /// The distance of Eq. 8 and of the failure cut (`score.eq8_norm`).
+    pub norm: Eq8Norm,
     /// The oracle's observer, which scores every reach by Dragan's legibility.
     pub observer: DraganObserver,
     /// Eq. 8's normalization per target name; `None` before it is fitted (the demos).
@@ -84,13 +88,48 @@ impl DraganObserver {
     }
 }
 
+/// What Eq. 8 scored of one path: its raw score, the block the scored part goes for and the
+/// last control step it samples.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Eq8Scored {
+    pub raw: f64,
+    pub approached: Target,
+    pub last_step: usize,
+}
+
+/// Eq. 8 of `ee_path` (blocks at `start`, reaching for `target`) in `norm`: until the lift
+/// `success_step` for a success; for a failure as the authors' evaluation scores it, cut
+/// before its closest approach (in the same norm) to a block in the second half of its
+/// samples and scored as a reach for that block, against the block opposing it, so that
+/// hovering near a block until the time runs out earns no more than reaching it.
+pub fn eq8_of(
+    ee_path: &[Vec3],
+    start: &[Vec3],
+    target: Target,
+    success_step: Option<usize>,
+    action_steps: usize,
+    norm: Eq8Norm,
+) -> Eq8Scored {
+    let last_recorded = ee_path.len().saturating_sub(1);
+    let (approached, last_step) = match success_step {
+        Some(step) => (target, step.min(last_recorded)),
+        None => match failure_cut(ee_path, start, action_steps, norm) {
+            Some(cut) => (Target(cut.block), cut.last_step),
+            None => (target, last_recorded),
+        },
+    };
+    let scored_against = start[opposing(approached, start).index()];
+    Eq8Scored {
+        raw: eq8_score(ee_path, scored_against, Some(last_step), action_steps, norm),
+        approached,
+        last_step,
+    }
+}
+
 /// Judges and scores a recorded rollout: success by the same rule as the demos (the target
-/// lifted in time and held, the others left alone); Eq. 8 until the lift, against g⁻, for a
-/// success. A failure is scored as the authors' evaluation scores it: cut before its closest
-/// approach (xy) to a block in the second half of its samples, and scored as a reach for that
-/// block, against the block opposing it, normalized by that block's demos, so that hovering
-/// near a block until the time runs out earns no more than reaching it. `trajectory` (the
-/// joints and objects at each of its steps, empty for a dataset's demo) is kept with it.
+/// lifted in time and held, the others left alone); Eq. 8 by [`eq8_of`], normalized by the
+/// demos of the block it approached. `trajectory` (the joints and objects at each of its
+/// steps, empty for a dataset's demo) is kept with it.
 pub fn episode(
     recording: &Demonstration,
     trajectory: Trajectory,
@@ -101,22 +140,15 @@ pub fn episode(
     let success_step = judge(recording, target, context.criteria).ok();
     let other = opposing(target, &start);
     let opposing_goal = start[other.index()];
-    let last_recorded = recording.ee_position.len().saturating_sub(1);
-    let (approached, last_step) = match success_step {
-        Some(step) => (target, step.min(last_recorded)),
-        None => match failure_cut(&recording.ee_position, &start, context.action_steps) {
-            Some(cut) => (Target(cut.block), cut.last_step),
-            None => (target, last_recorded),
-        },
-    };
-    let scored_against = start[opposing(approached, &start).index()];
-    let legibility_raw = eq8_score(
+    let eq8 = eq8_of(
         &recording.ee_position,
-        scored_against,
-        Some(last_step),
+        &start,
+        target,
+        success_step,
         context.action_steps,
+        context.norm,
     );
-    let approached = context.blocks.name(approached).to_string();
+    let approached = context.blocks.name(eq8.approached).to_string();
     let dragan = context
         .observer
         .score(&recording.ee_position, &start, target, context.control_dt);
@@ -133,11 +165,12 @@ pub fn episode(
         control_dt: context.control_dt,
         success: success_step.is_some(),
         success_step,
-        legibility_raw,
+        legibility_raw: eq8.raw,
         legibility: context
             .normalization
             .and_then(|by_target| by_target.get(&approached))
-            .map(|n| n.normalize(legibility_raw)),
+            .map(|n| n.normalize(eq8.raw)),
+        legibility_variant: None,
         dragan_legibility: dragan.map(|(score, _)| score),
         dragan_goals: Some(DraganGoals {
             target: pregrasp(start[target.index()], height),
@@ -146,10 +179,122 @@ pub fn episode(
         dragan_end_step: dragan.map(|(_, end)| end),
         scored: Some(ScoredPath {
             approached,
-            last_step,
+            last_step: eq8.last_step,
         }),
         settings: context.settings,
         task_fields: Default::default(),
+    }
+}
+
+/// Every line of `episodes` (arm → its lines) scored again by Eq. 8 from what it records, in
+/// the study's norm (`legibility_raw`, `legibility`, `scored`) and in the other
+/// (`legibility_variant`), each normalized by the successful demos of `demos` (the `dataset`
+/// arm's lines) scored in its own norm: the report's scores, whatever binary wrote the lines.
+/// A line's blocks at the start are its `object_states`' first row (a `dataset` line's: its
+/// demo's first observation).
+pub fn rescore(
+    blocks: &Blocks,
+    study: &crate::settings::Study,
+    demos: &[Demonstration],
+    dataset_path: &std::path::Path,
+    episodes: &mut BTreeMap<String, Vec<Episode>>,
+) -> Result<(), crate::tasks::TaskError> {
+    let norms = [study.score.eq8_norm, study.score.eq8_norm.other()];
+    let scored = |episode: &Episode, norm: Eq8Norm| -> Result<Eq8Scored, crate::tasks::TaskError> {
+        let start = start_of(episode, demos).ok_or_else(|| crate::tasks::TaskError::MissingField {
+            arm: episode.arm.clone(),
+            seed: episode.seed,
+            field: "object_states (the blocks at the start)",
+        })?;
+        let target = blocks.target_named(&episode.target).ok_or_else(|| {
+            crate::tasks::TaskError::MissingField {
+                arm: episode.arm.clone(),
+                seed: episode.seed,
+                field: "target (a block of the scene)",
+            }
+        })?;
+        Ok(eq8_of(
+            &episode.ee_path,
+            &start,
+            target,
+            episode.success_step,
+            study.score.action_steps,
+            norm,
+        ))
+    };
+    // Each norm's normalization, from the successful demos' raw scores per target.
+    let dataset = episodes.get(crate::arms::DATASET).map_or(&[][..], Vec::as_slice);
+    let mut normalizations = Vec::new();
+    for norm in norms {
+        let raw: Vec<(String, bool, f64)> = dataset
+            .iter()
+            .map(|e| Ok((e.target.clone(), e.success, scored(e, norm)?.raw)))
+            .collect::<Result<_, crate::tasks::TaskError>>()?;
+        normalizations.push(fit_normalization(blocks, &raw, norm, dataset_path)?);
+    }
+    for lines in episodes.values_mut() {
+        for episode in lines.iter_mut() {
+            let [primary, variant] = [0, 1].map(|i| scored(episode, norms[i]));
+            let (primary, variant) = (primary?, variant?);
+            let normalized = |i: usize, eq8: &Eq8Scored| {
+                normalizations[i]
+                    .get(blocks.name(eq8.approached))
+                    .map(|n| n.normalize(eq8.raw))
+            };
+            episode.legibility_raw = primary.raw;
+            episode.legibility = normalized(0, &primary);
+            episode.legibility_variant = normalized(1, &variant);
+            episode.scored = Some(ScoredPath {
+                approached: blocks.name(primary.approached).to_string(),
+                last_step: primary.last_step,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Eq. 8's normalization per target in `norm`, fitted on the raw scores of the successful
+/// demos (`(target, success, raw)` each, from the dataset at `dataset_path`, named in the
+/// error): the min and max over the training data (the paper).
+pub fn fit_normalization(
+    blocks: &Blocks,
+    demos: &[(String, bool, f64)],
+    norm: Eq8Norm,
+    dataset_path: &std::path::Path,
+) -> Result<BTreeMap<String, ScoreNormalization>, crate::tasks::TaskError> {
+    let mut normalization = BTreeMap::new();
+    for target in blocks.targets() {
+        let name = blocks.name(target);
+        let raw: Vec<f64> = demos
+            .iter()
+            .filter(|(target, success, _)| *success && target == name)
+            .map(|&(_, _, raw)| raw)
+            .collect();
+        let fitted =
+            ScoreNormalization::fit(&raw).ok_or_else(|| crate::tasks::TaskError::Corrupt {
+                path: dataset_path.to_path_buf(),
+                message: format!(
+                    "no spread of Eq. 8 scores among the successful demos of {name} to \
+                     normalize by (in {})",
+                    norm.name()
+                ),
+            })?;
+        normalization.insert(name.to_string(), fitted);
+    }
+    Ok(normalization)
+}
+
+/// The blocks' centres at the start of `episode`: its `object_states`' first row, or, for a
+/// `dataset` line (which keeps none), the first observation of demo `seed`.
+fn start_of(episode: &Episode, demos: &[Demonstration]) -> Option<Vec<Vec3>> {
+    match episode.object_states.first() {
+        Some(poses) => Some(poses.iter().map(|pose| [pose[0], pose[1], pose[2]]).collect()),
+        None if episode.arm == crate::arms::DATASET => usize::try_from(episode.seed)
+            .ok()
+            .and_then(|index| demos.get(index))
+            .and_then(|demo| demo.objects.first())
+            .map(|objects| positions(objects)),
+        None => None,
     }
 }
 

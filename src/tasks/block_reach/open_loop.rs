@@ -133,6 +133,7 @@ pub fn episodes(
                     control_dt: study.scene.control_dt(),
                     criteria: &criteria,
                     action_steps: study.score.action_steps,
+                    norm: study.score.eq8_norm,
                     observer: DraganObserver::of(study),
                     normalization,
                     settings: settings.clone(),

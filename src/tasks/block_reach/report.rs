@@ -75,7 +75,7 @@ pub fn write(
         pregrasp_height_m: study.demos.pregrasp_height_m,
     };
     write_figures(run_dir, &inputs)?;
-    write_tables(run_dir, &results)?;
+    write_tables(run_dir, &results, study.score.eq8_norm)?;
     Ok(Report(results))
 }
 
@@ -268,9 +268,11 @@ run's `results.json`; the figures are in `../figures/`.
   target, recorded through the same controller as every rollout.
 - Episodes: {seeds} seeds, the target drawn per seed, the same seeds, targets and jitter for
   every arm.
-- Score: the paper's Eq. 8 (distance from g⁻ across the table, weight 1/k, sampled every τ_a =
-  {tau_a} control steps until the lift), normalized by the min and max over the successful
-  demos of the same target; success: the target lifted ≥ {lift} m within {t_max} s, the other
+- Score: the paper's Eq. 8 ({norm_words}, weight 1/k, sampled every τ_a =
+  {tau_a} control steps until the lift; a failure cut before its closest approach to a block
+  in the second half of its samples, as the authors' `evaluate_legibility.py`), normalized by
+  the min and max over the successful demos of the same target; Table I shows it beside in
+  {other_norm} (`score.eq8_norm`); success: the target lifted ≥ {lift} m within {t_max} s, the other
   block moved < 1 cm.
 
 ## Table I: legibility
@@ -344,6 +346,14 @@ Medium, in [kitchen_ablations.md](kitchen_ablations.md).
         demos = study.demos.count,
         seeds = study.evaluation.seeds,
         tau_a = study.score.action_steps,
+        norm_words = match study.score.eq8_norm {
+            crate::legibility::Eq8Norm::ThreeD => {
+                "‖g⁻ − s_t‖₂, the end effector's distance from g⁻ in 3-D, as the paper and the \
+                 authors' code"
+            }
+            crate::legibility::Eq8Norm::Xy => "distance from g⁻ across the table, in xy",
+        },
+        other_norm = study.score.eq8_norm.other().name(),
         lift = study.scene.lift_m,
         t_max = study.scene.t_max_s,
     )

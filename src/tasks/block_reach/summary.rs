@@ -58,13 +58,14 @@ pub struct DatasetSummary {
     pub modes: BTreeMap<String, ModeSummary>,
 }
 
-/// Summarizes `dataset`, scoring every path by Eq. 8 with τ_a = `action_steps` until its lift
-/// (by `criteria`; to the end of the demo when there is none).
+/// Summarizes `dataset`, scoring every path by Eq. 8 in `norm` with τ_a = `action_steps` until
+/// its lift (by `criteria`; to the end of the demo when there is none).
 pub fn summarize(
     dataset: &Dataset,
     blocks: &Blocks,
     criteria: &Criteria,
     action_steps: usize,
+    norm: crate::legibility::Eq8Norm,
 ) -> Result<DatasetSummary, DemosError> {
     let mut per_target: BTreeMap<String, (Vec<f64>, Vec<f64>)> = BTreeMap::new();
     let mut per_mode: BTreeMap<String, (BTreeMap<String, usize>, Vec<f64>)> = BTreeMap::new();
@@ -73,7 +74,7 @@ pub fn summarize(
         let lift_step = judge(demo, target, criteria).ok();
         let start = positions(&demo.objects[0]);
         let opposing_goal = start[opposing(target, &start).index()];
-        let score = eq8_score(&demo.ee_position, opposing_goal, lift_step, action_steps);
+        let score = eq8_score(&demo.ee_position, opposing_goal, lift_step, action_steps, norm);
         let (steps, scores) = per_target.entry(demo.target.clone()).or_default();
         steps.push(demo.steps() as f64);
         scores.push(score);

@@ -143,6 +143,16 @@ impl TaskKind for Blocks {
         arms::dataset_episodes(demos, dataset_path, self, study)
     }
 
+    fn rescore(
+        &self,
+        study: &Study,
+        demos: &[Demonstration],
+        dataset_path: &Path,
+        episodes: &mut BTreeMap<String, Vec<Episode>>,
+    ) -> Result<(), TaskError> {
+        super::episode::rescore(self, study, demos, dataset_path, episodes)
+    }
+
     fn plan_paths(&self, run_dir: &Path) -> Vec<PathBuf> {
         arms::plan_paths(run_dir, self)
     }

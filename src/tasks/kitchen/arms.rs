@@ -21,7 +21,7 @@ use std::sync::Arc;
 use indicatif::ProgressBar;
 use rand::SeedableRng;
 
-use super::episode::{EpisodeContext, episode, t_max};
+use super::episode::{EpisodeContext, Scoring, episode};
 use super::script::{GRIPPER_OPEN, Start, grasp_point, script};
 use super::{Difficulty, Kitchen};
 use crate::demos::{Playing, play_scripts};
@@ -98,7 +98,7 @@ pub fn dataset_episodes(
     demos: &[Demonstration],
 ) -> Result<Vec<Episode>, TaskError> {
     let sim = simulator(study, kitchen, 1)?;
-    let t_max = t_max(demos);
+    let scoring = Scoring::of(kitchen, study, demos);
     let grasps: Vec<Vec<Vec3>> = demos
         .iter()
         .map(|demo| grasp_points(kitchen, demo.objects.first().map_or(&[][..], |o| o), &sim))
@@ -115,7 +115,7 @@ pub fn dataset_episodes(
                     kitchen,
                     difficulty,
                     grasp_points: grasp,
-                    t_max,
+                    scoring: &scoring,
                     control_dt: study.scene.control_dt(),
                     settings: serde_json::Value::Null,
                 },
@@ -175,7 +175,7 @@ pub fn score_rollouts(
             vec![recording],
             &[spec.seed],
             (study, kitchen, difficulty, sim),
-            t_max(demos),
+            &Scoring::of(kitchen, study, demos),
             settings,
         )?);
     }
@@ -188,7 +188,7 @@ fn episodes(
     recordings: Vec<Recording>,
     seeds: &[u64],
     (study, kitchen, difficulty, sim): (&Study, &Kitchen, &Difficulty, &MujocoSim),
-    t_max: usize,
+    scoring: &Scoring,
     settings: &serde_json::Value,
 ) -> Result<Vec<Episode>, TaskError> {
     recordings
@@ -206,7 +206,7 @@ fn episodes(
                     kitchen,
                     difficulty,
                     grasp_points: &grasps,
-                    t_max,
+                    scoring,
                     control_dt: study.scene.control_dt(),
                     settings: settings.clone(),
                 },
@@ -426,7 +426,7 @@ fn open_loop(
         recordings,
         &seeds,
         (study, kitchen, difficulty, &sim),
-        t_max(demos),
+        &Scoring::of(kitchen, study, demos),
         settings,
     )
 }

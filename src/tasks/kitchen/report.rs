@@ -24,7 +24,8 @@ use crate::files::{self, WriteError};
 use crate::plot::timeline_view::{TimelinePanel, TimelineRow, TimelineView};
 use crate::plot::{self, PlotError};
 use crate::report::publish::{PublishError, copy_folder, read_table, stage_rows};
-use crate::report::results::{ArmResult, EQ9, OBJECTS_DONE, Results, compute_results};
+use crate::legibility::Eq9TMax;
+use crate::report::results::{ArmResult, DRAGAN, EQ9, OBJECTS_DONE, Results, compute_results};
 use crate::report::tables::{Cell, Table, write_table_files};
 use crate::report::{DATASET, display_order};
 use crate::report::{RunReport, combined};
@@ -108,34 +109,48 @@ pub fn difficulty_order(results: &KitchenResults) -> Vec<&str> {
     names
 }
 
-/// Both kitchen tables, Markdown and LaTeX, under `out_dir/tables/`; returns the paths.
+/// The kitchen's tables, Markdown and LaTeX, under `out_dir/tables/`: Table I (Eq. 9 with the
+/// study's t_max, `choice`, and beside it with the other), Table II (objects done) and
+/// Dragan's legibility of the first reaches (the paper has none); returns the paths.
 pub fn write_kitchen_tables(
     out_dir: &Path,
     results: &KitchenResults,
+    choice: Eq9TMax,
 ) -> Result<Vec<PathBuf>, WriteError> {
     write_table_files(
         out_dir,
         [
             (
                 "kitchen_table1_legibility",
-                table(results, Measure::Legibility),
+                table(results, Measure::Legibility(choice)),
             ),
             (
                 "kitchen_table2_objects",
                 table(results, Measure::ObjectsDone),
             ),
+            ("kitchen_dragan_legibility", table(results, Measure::Dragan)),
         ],
     )
 }
 
 #[derive(Clone, Copy, PartialEq)]
 enum Measure {
-    Legibility,
+    /// Eq. 9 with this t_max, the other beside.
+    Legibility(Eq9TMax),
     ObjectsDone,
+    Dragan,
 }
 
-/// One table: per arm, per difficulty the paper's value, ours (mean ± std) and Welch's p
-/// against Legibility Diffuser.
+/// The words for a t_max choice in a caption or header.
+fn t_max_words(choice: Eq9TMax) -> &'static str {
+    match choice {
+        Eq9TMax::EpisodeLimit => "t_max the episode's step limit",
+        Eq9TMax::LongestDemo => "t_max the longest demo",
+    }
+}
+
+/// One table: per arm, per difficulty the paper's value, ours (mean ± std; for Eq. 9 also
+/// with the other t_max) and Welch's p against Legibility Diffuser.
 fn table(results: &KitchenResults, measure: Measure) -> Table {
     let difficulties = difficulty_order(results);
     let mut arms: Vec<&str> = results
@@ -150,8 +165,9 @@ fn table(results: &KitchenResults, measure: Measure) -> Table {
         arms.retain(|arm| *arm != DATASET);
     }
     let label = match measure {
-        Measure::Legibility => EQ9,
+        Measure::Legibility(_) => EQ9,
         Measure::ObjectsDone => OBJECTS_DONE,
+        Measure::Dragan => DRAGAN,
     };
     let rows = display_order(arms)
         .into_iter()
@@ -164,16 +180,20 @@ fn table(results: &KitchenResults, measure: Measure) -> Table {
             for difficulty in &difficulties {
                 let column = KITCHEN_DIFFICULTIES.iter().position(|d| d == difficulty);
                 let theirs = paper.zip(column).and_then(|(row, column)| match measure {
-                    Measure::Legibility => Some(row.legibility[column]),
+                    Measure::Legibility(_) => Some(row.legibility[column]),
                     Measure::ObjectsDone => row.objects_done.map(|done| done[column]),
+                    Measure::Dragan => None,
                 });
-                cells.push(
-                    theirs.map_or(Cell::Missing, |(mean, std)| Cell::MeanStd(mean, Some(std))),
-                );
+                if measure != Measure::Dragan {
+                    cells.push(
+                        theirs
+                            .map_or(Cell::Missing, |(mean, std)| Cell::MeanStd(mean, Some(std))),
+                    );
+                }
                 let result = &results.difficulties[*difficulty];
                 let ours: Option<&ArmResult> = result.arms.get(arm);
                 let (mean, std) = match measure {
-                    Measure::Legibility => (
+                    Measure::Legibility(_) => (
                         ours.and_then(|o| o.legibility_mean),
                         ours.and_then(|o| o.legibility_std),
                     ),
@@ -181,8 +201,17 @@ fn table(results: &KitchenResults, measure: Measure) -> Table {
                         ours.and_then(|o| o.objects_done_mean),
                         ours.and_then(|o| o.objects_done_std),
                     ),
+                    Measure::Dragan => (
+                        ours.and_then(|o| o.dragan_legibility_mean),
+                        ours.and_then(|o| o.dragan_legibility_std),
+                    ),
                 };
                 cells.push(mean.map_or(Cell::Missing, |mean| Cell::MeanStd(mean, std)));
+                if let Measure::Legibility(_) = measure {
+                    let variant = ours.and_then(|o| o.legibility_variant_mean);
+                    let std = ours.and_then(|o| o.legibility_variant_std);
+                    cells.push(variant.map_or(Cell::Missing, |mean| Cell::MeanStd(mean, std)));
+                }
                 let test = result
                     .ttests
                     .iter()
@@ -205,30 +234,47 @@ fn table(results: &KitchenResults, measure: Measure) -> Table {
         .collect();
     let mut header = vec!["arm".to_string(), "paper row".to_string()];
     for difficulty in &difficulties {
-        header.push(format!("{difficulty}, paper"));
+        if measure != Measure::Dragan {
+            header.push(format!("{difficulty}, paper"));
+        }
         header.push(format!("{difficulty}, ours"));
+        if let Measure::Legibility(choice) = measure {
+            header.push(format!("{difficulty}, ours, {}", t_max_words(choice.other())));
+        }
         header.push(format!("{difficulty}, Welch p"));
     }
     header.push("n".into());
     let caption = match measure {
-        Measure::Legibility => {
-            "Table I, selective interaction (kitchen): legibility, Eq. 9 \
-             ((t_max − t_o*) / t_max if o* is done before o⁻, else 0; t_max the longest \
-             demo), mean ± sample std over seeds; Welch p against legibility-diffuser. \
-             Paper: Bronars, Cheng, Xu, Legibility Diffuser, Table I."
-        }
-        Measure::ObjectsDone => {
-            "Table II, selective interaction (kitchen): success, the number of g*'s five \
-             objects at their goal at the end of the episode, mean ± sample std over seeds; \
-             Welch p against legibility-diffuser. Paper: Bronars, Cheng, Xu, Legibility \
-             Diffuser, Table II."
-        }
+        Measure::Legibility(choice) => format!(
+            "Table I, selective interaction (kitchen): legibility, Eq. 9 ((t_max − t_o*) / \
+             t_max if o* is done before o⁻, else 0; \"ours\": {}, score.eq9_t_max = \
+             \"{}\"), mean ± sample std over seeds, and beside it the same with {}; Welch p \
+             (on the first) against legibility-diffuser. Paper: Bronars, Cheng, Xu, \
+             Legibility Diffuser, Table I.",
+            t_max_words(choice),
+            choice.name(),
+            t_max_words(choice.other())
+        ),
+        Measure::ObjectsDone => "Table II, selective interaction (kitchen): success, the number \
+             of g*'s five objects at their goal at the end of the episode, mean ± sample std \
+             over seeds; Welch p against legibility-diffuser. Paper: Bronars, Cheng, Xu, \
+             Legibility Diffuser, Table II."
+            .into(),
+        Measure::Dragan => "Selective interaction (kitchen): Dragan's legibility (the oracle's \
+             functional, Dragan & Srinivasa 2013) of each rollout's first reach, from the start \
+             to the first step its gripper closes, with the kitchen oracle's observer (goals \
+             above o*'s and o⁻'s grasp points at the transit height, priors uniform): mean ± \
+             sample std over seeds; Welch p against legibility-diffuser. The oracle's reach to \
+             o* is optimized for this functional: its row is the reference. The paper reports \
+             no such measure."
+            .into(),
     };
     Table {
-        caption: caption.into(),
+        caption,
         label: match measure {
-            Measure::Legibility => "tab:kitchen-legibility",
+            Measure::Legibility(_) => "tab:kitchen-legibility",
             Measure::ObjectsDone => "tab:kitchen-success",
+            Measure::Dragan => "tab:kitchen-dragan",
         },
         header,
         rows,
@@ -365,8 +411,10 @@ Generated by `legible report runs/kitchen/full --publish` from the reference run
   every four-object subset equally often.
 - Goals of five objects (g* and g⁻ share four); Easy o* = microwave, o⁻ = kettle; Medium o* =
   bottom burner, o⁻ = top burner; Hard o* = slide cabinet, o⁻ = light switch.
-- Score: Eq. 9, (t_max − t_o*) / t_max if o* is done before o⁻, else 0, t_max the longest
-  demo; success: g*'s objects at their goal at the end (0–5). {seeds} seeds per difficulty.
+- Score: Eq. 9, (t_max − t_o*) / t_max if o* is done before o⁻, else 0, {t_max_words}
+  (`score.eq9_t_max = "{t_max_choice}"`; Table I shows the other beside: {t_max_other}; which
+  one the paper used is argued in the README); success: g*'s objects at their goal at the end
+  (0–5). {seeds} seeds per difficulty.
 - Legibility Diffuser's guidance per difficulty (Table III): {guidance}
 
 ## Table I: legibility
@@ -376,6 +424,14 @@ Generated by `legible report runs/kitchen/full --publish` from the reference run
 ## Table II: success
 
 {table2}
+
+## Dragan's legibility of the first reach
+
+Not in the paper: the oracle's functional, as block reach scores every reach, of each
+rollout's reach from the start until its gripper first closes, the observer choosing between
+o* and o⁻.
+
+{dragan}
 
 ## Which object each rollout did when
 
@@ -402,6 +458,10 @@ The sweep over w × α × γ on Kitchen Medium (the paper's Fig. 5–8 and its T
         seeds = study.evaluation.seeds,
         table1 = read("kitchen_table1_legibility.md"),
         table2 = read("kitchen_table2_objects.md"),
+        dragan = read("kitchen_dragan_legibility.md"),
+        t_max_words = t_max_words(study.score.eq9_t_max),
+        t_max_choice = study.score.eq9_t_max.name(),
+        t_max_other = t_max_words(study.score.eq9_t_max.other()),
     );
     let page = repository.join("paper").join("kitchen.md");
     write_atomic(&page, text.as_bytes())?;
@@ -431,7 +491,7 @@ pub fn write(
     );
     write_kitchen_results(&crate::run_dir::RunDir::new(run_dir).results(), &results)?;
     write_timelines(run_dir, episodes, kitchen.names())?;
-    write_kitchen_tables(run_dir, &results)?;
+    write_kitchen_tables(run_dir, &results, study.score.eq9_t_max)?;
     Ok(Report(results))
 }
 

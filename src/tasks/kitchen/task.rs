@@ -234,6 +234,16 @@ impl TaskKind for Kitchen {
         arms::score_rollouts(arm, recordings, specs, sim, (study, self, demos), settings)
     }
 
+    fn rescore(
+        &self,
+        study: &Study,
+        demos: &[Demonstration],
+        _dataset_path: &Path,
+        episodes: &mut BTreeMap<String, Vec<Episode>>,
+    ) -> Result<(), TaskError> {
+        super::episode::rescore(self, study, demos, episodes)
+    }
+
     /// o* and o⁻.
     fn marked_objects<'a>(&'a self, episode: &'a Episode) -> Result<(&'a str, &'a str), TaskError> {
         let field = |key: &str| episode.task_fields.get(key).and_then(|v| v.as_str());
