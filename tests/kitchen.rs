@@ -430,7 +430,10 @@ fn a_quick_kitchen_study_scores_every_arm_by_eq9_on_every_difficulty() {
                 let end = closes.unwrap_or(last).clamp(1, last);
                 assert_eq!(line["dragan_end_step"], end, "{arm} {difficulty}");
                 let dragan = line["dragan_legibility"].as_f64().unwrap();
-                assert!((0.0..=1.0).contains(&dragan), "{arm} {difficulty}: {dragan}");
+                assert!(
+                    (0.0..=1.0).contains(&dragan),
+                    "{arm} {difficulty}: {dragan}"
+                );
                 dragans.push(dragan);
                 assert_eq!(line["objects_done"], count, "{arm} {difficulty}");
                 assert_eq!(line["success"], count == 5);

@@ -530,8 +530,12 @@ fn every_figure_is_written_as_png_and_svg() {
 fn tables_put_our_numbers_beside_the_papers() {
     let folder = tempfile::tempdir().unwrap();
     let results = results(&arms(), 3);
-    let written =
-        write_tables(folder.path(), &results, legible::legibility::Eq8Norm::ThreeD).unwrap();
+    let written = write_tables(
+        folder.path(),
+        &results,
+        legible::legibility::Eq8Norm::ThreeD,
+    )
+    .unwrap();
     assert_eq!(written.len(), 4);
     let read =
         |name: &str| std::fs::read_to_string(folder.path().join("tables").join(name)).unwrap();
@@ -635,7 +639,11 @@ fn eq8_in_three_dimensions_and_its_cut_match_a_computation_written_apart() {
         let scored = eq8_of(&path, &blocks, Target(0), None, 1, norm);
         assert_eq!(scored.approached, Target(approached), "{norm:?}");
         assert_eq!(scored.last_step, last_step, "{norm:?}");
-        assert!((scored.raw - score).abs() < 1e-12, "{norm:?}: {} {score}", scored.raw);
+        assert!(
+            (scored.raw - score).abs() < 1e-12,
+            "{norm:?}: {} {score}",
+            scored.raw
+        );
     }
     // In 3-D the reach went for block 1 (cut after step 6, scored against block 0); in xy
     // for block 0 (cut after step 4).

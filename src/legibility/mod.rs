@@ -22,5 +22,6 @@ pub use observer::{
     goal_probability_series,
 };
 pub use scores::{
-    Eq8Norm, Eq9TMax, FailureCut, ScoreNormalization, eq8_score, failure_cut, selective_interaction_score,
+    Eq8Norm, Eq9TMax, FailureCut, ScoreNormalization, eq8_score, failure_cut,
+    selective_interaction_score,
 };

@@ -74,9 +74,7 @@ pub fn eq8_score(
     };
     let last_step = lift_step.map_or(last_recorded, |lift| lift.min(last_recorded));
     (1..=last_step / action_steps)
-        .map(|k| {
-            norm.distance(opposing_goal, ee_path[k * action_steps]) / k as f64
-        })
+        .map(|k| norm.distance(opposing_goal, ee_path[k * action_steps]) / k as f64)
         .sum()
 }
 
@@ -331,7 +329,10 @@ mod tests {
         assert_eq!((cut(XY), cut(Eq8Norm::ThreeD)), (5, 4));
         assert_eq!(Eq8Norm::ThreeD.other(), XY);
         assert_eq!(XY.distance([0.0, 0.0, 0.0], [3.0, 4.0, 12.0]), 5.0);
-        assert_eq!(Eq8Norm::ThreeD.distance([0.0, 0.0, 0.0], [3.0, 4.0, 12.0]), 13.0);
+        assert_eq!(
+            Eq8Norm::ThreeD.distance([0.0, 0.0, 0.0], [3.0, 4.0, 12.0]),
+            13.0
+        );
     }
 
     #[test]

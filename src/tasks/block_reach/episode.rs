@@ -201,11 +201,12 @@ pub fn rescore(
 ) -> Result<(), crate::tasks::TaskError> {
     let norms = [study.score.eq8_norm, study.score.eq8_norm.other()];
     let scored = |episode: &Episode, norm: Eq8Norm| -> Result<Eq8Scored, crate::tasks::TaskError> {
-        let start = start_of(episode, demos).ok_or_else(|| crate::tasks::TaskError::MissingField {
-            arm: episode.arm.clone(),
-            seed: episode.seed,
-            field: "object_states (the blocks at the start)",
-        })?;
+        let start =
+            start_of(episode, demos).ok_or_else(|| crate::tasks::TaskError::MissingField {
+                arm: episode.arm.clone(),
+                seed: episode.seed,
+                field: "object_states (the blocks at the start)",
+            })?;
         let target = blocks.target_named(&episode.target).ok_or_else(|| {
             crate::tasks::TaskError::MissingField {
                 arm: episode.arm.clone(),
@@ -223,7 +224,9 @@ pub fn rescore(
         ))
     };
     // Each norm's normalization, from the successful demos' raw scores per target.
-    let dataset = episodes.get(crate::arms::DATASET).map_or(&[][..], Vec::as_slice);
+    let dataset = episodes
+        .get(crate::arms::DATASET)
+        .map_or(&[][..], Vec::as_slice);
     let mut normalizations = Vec::new();
     for norm in norms {
         let raw: Vec<(String, bool, f64)> = dataset
@@ -288,7 +291,12 @@ pub fn fit_normalization(
 /// `dataset` line (which keeps none), the first observation of demo `seed`.
 fn start_of(episode: &Episode, demos: &[Demonstration]) -> Option<Vec<Vec3>> {
     match episode.object_states.first() {
-        Some(poses) => Some(poses.iter().map(|pose| [pose[0], pose[1], pose[2]]).collect()),
+        Some(poses) => Some(
+            poses
+                .iter()
+                .map(|pose| [pose[0], pose[1], pose[2]])
+                .collect(),
+        ),
         None if episode.arm == crate::arms::DATASET => usize::try_from(episode.seed)
             .ok()
             .and_then(|index| demos.get(index))

@@ -74,7 +74,13 @@ pub fn summarize(
         let lift_step = judge(demo, target, criteria).ok();
         let start = positions(&demo.objects[0]);
         let opposing_goal = start[opposing(target, &start).index()];
-        let score = eq8_score(&demo.ee_position, opposing_goal, lift_step, action_steps, norm);
+        let score = eq8_score(
+            &demo.ee_position,
+            opposing_goal,
+            lift_step,
+            action_steps,
+            norm,
+        );
         let (steps, scores) = per_target.entry(demo.target.clone()).or_default();
         steps.push(demo.steps() as f64);
         scores.push(score);

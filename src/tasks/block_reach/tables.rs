@@ -92,7 +92,8 @@ fn legibility_table(results: &Results, norm: Eq8Norm) -> Table {
              Paper: Bronars, Cheng, Xu, Legibility Diffuser, Table I.",
             norm_words(norm),
             match norm {
-                Eq8Norm::ThreeD => "‖g⁻ − s_t‖₂ over x, y, z, as the paper's Eq. 8 and the \
+                Eq8Norm::ThreeD =>
+                    "‖g⁻ − s_t‖₂ over x, y, z, as the paper's Eq. 8 and the \
                                     authors' code",
                 Eq8Norm::Xy => "across the table, score.eq8_norm = \"xy\"",
             },

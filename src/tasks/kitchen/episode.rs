@@ -52,7 +52,13 @@ pub fn episode(
             objects_done: 0,
         }
     } else {
-        score(kitchen, difficulty, &completions, last, context.scoring.t_max)
+        score(
+            kitchen,
+            difficulty,
+            &completions,
+            last,
+            context.scoring.t_max,
+        )
     };
     let success = scored.objects_done == difficulty.g_star.len();
     let success_step = success
@@ -69,7 +75,11 @@ pub fn episode(
     let gripper: Vec<f64> = if trajectory.joint_path.is_empty() {
         recording.gripper_opening.clone()
     } else {
-        trajectory.joint_path.iter().map(|joints| joints[7]).collect()
+        trajectory
+            .joint_path
+            .iter()
+            .map(|joints| joints[7])
+            .collect()
     };
     let mut line = Episode {
         arm: context.arm.to_string(),
@@ -202,8 +212,15 @@ impl Scoring {
             rationality: self.rationality,
             priors: vec![1.0; goals.len()],
         };
-        episode.dragan_legibility = reach
-            .map(|end| legibility(&model, &goals, 0, &episode.ee_path[..=end], episode.control_dt));
+        episode.dragan_legibility = reach.map(|end| {
+            legibility(
+                &model,
+                &goals,
+                0,
+                &episode.ee_path[..=end],
+                episode.control_dt,
+            )
+        });
         episode.dragan_end_step = reach;
         episode.dragan_goals = Some(DraganGoals {
             target: goals[0],
@@ -256,7 +273,10 @@ fn gripper_of(episode: &Episode, demos: &[Demonstration]) -> Option<Vec<f64>> {
 pub fn first_reach(gripper: &[f64], steps: usize) -> Option<usize> {
     let last = steps.checked_sub(1).filter(|&last| last >= 1)?;
     let open = *gripper.first()?;
-    let closes = gripper.iter().take(steps).position(|&opening| opening < open / 2.0);
+    let closes = gripper
+        .iter()
+        .take(steps)
+        .position(|&opening| opening < open / 2.0);
     Some(closes.unwrap_or(last).clamp(1, last))
 }
 
@@ -281,10 +301,14 @@ mod tests {
     fn a_line_is_scored_with_both_t_max_and_dragan_up_to_its_first_grasp() {
         let outcome = KitchenOutcome {
             difficulty: "easy".into(),
-            completions: [("microwave", Some(50)), ("kettle", Some(120)), ("light", None)]
-                .into_iter()
-                .map(|(name, step)| (name.to_string(), step))
-                .collect(),
+            completions: [
+                ("microwave", Some(50)),
+                ("kettle", Some(120)),
+                ("light", None),
+            ]
+            .into_iter()
+            .map(|(name, step)| (name.to_string(), step))
+            .collect(),
             t_max: 0,
             o_star: "microwave".into(),
             o_minus: "kettle".into(),

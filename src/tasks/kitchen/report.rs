@@ -21,10 +21,10 @@ use super::paper::{KITCHEN_DIFFICULTIES, kitchen_paper_row};
 use crate::eval::Episode;
 use crate::files::write_atomic;
 use crate::files::{self, WriteError};
+use crate::legibility::Eq9TMax;
 use crate::plot::timeline_view::{TimelinePanel, TimelineRow, TimelineView};
 use crate::plot::{self, PlotError};
 use crate::report::publish::{PublishError, copy_folder, read_table, stage_rows};
-use crate::legibility::Eq9TMax;
 use crate::report::results::{ArmResult, DRAGAN, EQ9, OBJECTS_DONE, Results, compute_results};
 use crate::report::tables::{Cell, Table, write_table_files};
 use crate::report::{DATASET, display_order};
@@ -186,8 +186,7 @@ fn table(results: &KitchenResults, measure: Measure) -> Table {
                 });
                 if measure != Measure::Dragan {
                     cells.push(
-                        theirs
-                            .map_or(Cell::Missing, |(mean, std)| Cell::MeanStd(mean, Some(std))),
+                        theirs.map_or(Cell::Missing, |(mean, std)| Cell::MeanStd(mean, Some(std))),
                     );
                 }
                 let result = &results.difficulties[*difficulty];
@@ -239,7 +238,10 @@ fn table(results: &KitchenResults, measure: Measure) -> Table {
         }
         header.push(format!("{difficulty}, ours"));
         if let Measure::Legibility(choice) = measure {
-            header.push(format!("{difficulty}, ours, {}", t_max_words(choice.other())));
+            header.push(format!(
+                "{difficulty}, ours, {}",
+                t_max_words(choice.other())
+            ));
         }
         header.push(format!("{difficulty}, Welch p"));
     }
