@@ -31,9 +31,9 @@ use crate::tasks::{Normalization, TaskError, TaskKind};
 /// differences from the paper.
 const EXPERIMENTS: &str = "experiments.md";
 
-/// Block reach's [`RunReport`]: its `results.json`.
+/// Block reach's [`RunReport`]: its `results.json`, and the norm its Eq. 8 was computed in.
 #[derive(Debug, Clone)]
-pub struct Report(pub Results);
+pub struct Report(pub Results, pub crate::legibility::Eq8Norm);
 
 /// The report stage of a block-reach run: `results.json` (normalized Eq. 8), its figures and
 /// tables. The bootstrap draws from `rng`.
@@ -76,7 +76,7 @@ pub fn write(
     };
     write_figures(run_dir, &inputs)?;
     write_tables(run_dir, &results, study.score.eq8_norm)?;
-    Ok(Report(results))
+    Ok(Report(results, study.score.eq8_norm))
 }
 
 impl RunReport for Report {
@@ -151,10 +151,15 @@ impl RunReport for Report {
             arms: self.0.arms.keys().cloned().collect(),
             columns,
             caption: match measure {
-                Measure::Legibility => "block reach: the normalized Eq. 8",
-                Measure::Success => "block reach: the rate of seeds whose target was lifted",
-            }
-            .into(),
+                Measure::Legibility => format!(
+                    "block reach: the normalized Eq. 8 in {}",
+                    match self.1 {
+                        crate::legibility::Eq8Norm::ThreeD => "3-D",
+                        crate::legibility::Eq8Norm::Xy => "xy",
+                    }
+                ),
+                Measure::Success => "block reach: the rate of seeds whose target was lifted".into(),
+            },
             oracle: Some("block reach's dataset-best".into()),
         }
     }

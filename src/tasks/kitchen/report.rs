@@ -471,9 +471,10 @@ The sweep over w × α × γ on Kitchen Medium (the paper's Fig. 5–8 and its T
     Ok(written)
 }
 
-/// The kitchen's [`RunReport`]: its `results.json`, by difficulty.
+/// The kitchen's [`RunReport`]: its `results.json`, by difficulty, and the t_max its Eq. 9
+/// divides by.
 #[derive(Debug, Clone)]
-pub struct Report(pub KitchenResults);
+pub struct Report(pub KitchenResults, pub Eq9TMax);
 
 /// The report stage of a kitchen run: `results.json` by difficulty (Eq. 9, objects done), its
 /// tables and a timeline per difficulty. The bootstrap draws from `rng`.
@@ -494,7 +495,7 @@ pub fn write(
     write_kitchen_results(&crate::run_dir::RunDir::new(run_dir).results(), &results)?;
     write_timelines(run_dir, episodes, kitchen.names())?;
     write_kitchen_tables(run_dir, &results, study.score.eq9_t_max)?;
-    Ok(Report(results))
+    Ok(Report(results, study.score.eq9_t_max))
 }
 
 impl RunReport for Report {
@@ -569,12 +570,14 @@ impl RunReport for Report {
                 .collect(),
             columns,
             caption: match measure {
-                combined::Measure::Legibility => "the kitchen (selective interaction): Eq. 9",
+                combined::Measure::Legibility => format!(
+                    "the kitchen (selective interaction): Eq. 9, {}",
+                    t_max_words(self.1)
+                ),
                 combined::Measure::Success => {
-                    "the kitchen: the number of g*'s five objects done, mean ± sample std"
+                    "the kitchen: the number of g*'s five objects done, mean ± sample std".into()
                 }
-            }
-            .into(),
+            },
             oracle: Some("the kitchen's oracle".into()),
         }
     }
