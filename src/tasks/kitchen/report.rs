@@ -5,9 +5,12 @@
 //! - `results.json`: `{"difficulties": {"easy": <results>, ...}, "seconds_per_stage": ...}`,
 //!   each difficulty's results as block reach's ([`Results`]) over that difficulty's episodes:
 //!   `legibility_*` is Eq. 9, `objects_done_mean` / `_std` the count of g*'s objects done
-//!   (Table II), `success_rate` the fraction with all of them; Welch's tests of Legibility
-//!   Diffuser against every other arm on Eq. 9 (`eq9`) and on the count (`objects_done`).
-//! - `tables/kitchen_table1_legibility.{md,tex}`, `tables/kitchen_table2_objects.{md,tex}`.
+//!   (Table II), `success_rate` the fraction with all of them, `legibility_variant_*` Eq. 9
+//!   with the other t_max, `dragan_legibility_*` Dragan's legibility of the first reach;
+//!   Welch's tests of Legibility Diffuser against every other arm on Eq. 9 (`eq9`), on
+//!   Dragan's legibility (`dragan`) and on the count (`objects_done`).
+//! - `tables/kitchen_table1_legibility.{md,tex}` (Eq. 9 under both t_max),
+//!   `tables/kitchen_table2_objects.{md,tex}`, `tables/kitchen_dragan_legibility.{md,tex}`.
 //! - `figures/kitchen_timeline_<difficulty>.{png,svg}` ([`crate::plot::timeline_view`]).
 
 use std::collections::BTreeMap;
