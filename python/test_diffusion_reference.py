@@ -192,11 +192,22 @@ def independent_ddpm_step(x, eps, k, noise):
     return mean + (np.sqrt(variance[k]) * noise if k > 0 else 0)
 
 
-def independent_ddim_step(x, eps, k, previous):
+def independent_ddim_step(x, eps, k, previous, eta=0.0, clip="raw-epsilon", noise=None):
+    # Song et al. (2021), Eq. 12, as diffusers' DDIMScheduler.step writes it: σ from η and
+    # `_get_variance`, x̂_0 clipped unless `clip` is "off", and with "rederived-epsilon" the
+    # direction's ε re-derived from the clipped x̂_0 (`use_clipped_model_output=True`).
     _, ac, _, _ = independent_schedule()
+    a_t = ac[k]
     a_prev = ac[previous] if previous is not None else 1.0
-    x0 = np.clip((x - np.sqrt(1 - ac[k]) * eps) / np.sqrt(ac[k]), -1, 1)
-    return np.sqrt(a_prev) * x0 + np.sqrt(1 - a_prev) * eps
+    x0 = (x - np.sqrt(1 - a_t) * eps) / np.sqrt(a_t)
+    if clip != "off":
+        x0 = np.clip(x0, -1, 1)
+    if clip == "rederived-epsilon":
+        eps = (x - np.sqrt(a_t) * x0) / np.sqrt(1 - a_t)
+    variance = (1 - a_prev) / (1 - a_t) * (1 - a_t / a_prev)
+    sigma = eta * np.sqrt(variance)
+    stepped = np.sqrt(a_prev) * x0 + np.sqrt(1 - a_prev - sigma ** 2) * eps
+    return stepped + (sigma * noise if eta > 0 else 0)
 
 
 def scheduler_golden_tensors() -> dict:
@@ -213,6 +224,14 @@ def scheduler_golden_tensors() -> dict:
     # DDIM with 10 steps visits 90, 80, ..., 0.
     tensors["ddim10.90"] = independent_ddim_step(x, eps, 90, 80)
     tensors["ddim10.0"] = independent_ddim_step(x, eps, 0, None)
+    # The variants of the kitchen's sampler experiment (issue #31): each clipping, and η.
+    for clip in ("rederived-epsilon", "off"):
+        tensors[f"ddim10.90.{clip}"] = independent_ddim_step(x, eps, 90, 80, clip=clip)
+    tensors["ddim10.90.eta0.5"] = independent_ddim_step(x, eps, 90, 80, eta=0.5, noise=noise)
+    tensors["ddim10.90.eta1.rederived-epsilon"] = independent_ddim_step(
+        x, eps, 90, 80, eta=1.0, clip="rederived-epsilon", noise=noise)
+    # Past step 0 σ is 0 whatever η.
+    tensors["ddim10.0.eta1"] = independent_ddim_step(x, eps, 0, None, eta=1.0, noise=noise)
     return tensors
 
 

@@ -272,6 +272,33 @@ fn evaluate_refuses_out_of_range_flags_naming_them() {
         error.contains("--seeds 0: must be at least 1 episode"),
         "{error}"
     );
+    let error = evaluate(&["--ddim-eta", "1.5"]);
+    assert!(
+        error.contains("--ddim-eta: must lie in [0, 1], got 1.5"),
+        "{error}"
+    );
+    let error = evaluate(&["--group", "medium"]);
+    assert!(
+        error.contains("--group medium: this study's task has one unnamed rollout group"),
+        "{error}"
+    );
+    // A setting's name that is not one: clap's usage error (exit 2) lists the names.
+    let output = legible()
+        .args([
+            "evaluate",
+            "studies/block_reach.toml",
+            "--arm",
+            "legibility-diffuser",
+        ])
+        .args(["--checkpoint", "x", "--out", "y", "--null", "empty"])
+        .output()
+        .unwrap();
+    let error = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2));
+    assert!(
+        error.contains("unknown variant `empty`, expected `training` or `raw-zeros`"),
+        "{error}"
+    );
     // In range, the data are next: the missing dataset beside the checkpoint is named.
     let error = evaluate(&["--ddim-steps", "100", "--seeds", "2"]);
     assert!(error.contains("/no/such/dataset.hdf5"), "{error}");

@@ -7,10 +7,10 @@ use std::cell::RefCell;
 use std::path::{Path, PathBuf};
 
 use indicatif::ProgressBar;
-use legible::diffusion::schedule::{NoiseSchedule, Sampler};
+use legible::diffusion::schedule::{DdimClip, NoiseSchedule, Sampler};
 use legible::diffusion::{
-    Conditioning, Guidance, Network, Noise, NoisePredictor, TrainedModel, UnetConfig, guided_noise,
-    sample_chunk, train,
+    Conditioning, Guidance, Network, Noise, NoisePredictor, NullGoal, TrainedModel, UnetConfig,
+    guided_noise, sample_chunk, train,
 };
 use legible::engine::dataset::{self, Dataset, Demonstration};
 use legible::learning::{LearningError, TensorFile, TrainOptions};
@@ -237,17 +237,100 @@ fn the_schedule_and_the_reverse_steps_match_the_formulas() {
         let name = format!("ddpm.{k}");
         assert_within(&name, &stepped, file.tensor(&name).unwrap(), steps_bound);
     }
-    let ddim = Sampler::Ddim { steps: 10 };
+    let ddim = Sampler::ddim(10);
     let timesteps = ddim.timesteps(&schedule);
     assert_eq!(timesteps.first(), Some(&(90, Some(80))));
     assert_eq!(timesteps.last(), Some(&(0, None)));
     assert_eq!(timesteps.len(), 10);
-    for (k, previous, name) in [(90, Some(80), "ddim10.90"), (0, None, "ddim10.0")] {
-        let stepped = schedule.ddim_step(x, epsilon, k, previous);
-        assert_within(name, &stepped, file.tensor(name).unwrap(), steps_bound);
+    use DdimClip::{Off, RawEpsilon, RederivedEpsilon};
+    for (k, previous, eta, clip, name) in [
+        (90, Some(80), 0.0, RawEpsilon, "ddim10.90"),
+        (0, None, 0.0, RawEpsilon, "ddim10.0"),
+        (
+            90,
+            Some(80),
+            0.0,
+            RederivedEpsilon,
+            "ddim10.90.rederived-epsilon",
+        ),
+        (90, Some(80), 0.0, Off, "ddim10.90.off"),
+        (90, Some(80), 0.5, RawEpsilon, "ddim10.90.eta0.5"),
+        (
+            90,
+            Some(80),
+            1.0,
+            RederivedEpsilon,
+            "ddim10.90.eta1.rederived-epsilon",
+        ),
+        (0, None, 1.0, RawEpsilon, "ddim10.0.eta1"),
+    ] {
+        let stepped = schedule.ddim_step(x, epsilon, (k, previous), (eta, clip), Some(noise));
+        let theirs = file.tensor(name).unwrap();
+        // The DDIM variants' own scale: their steps are of the size of x.
+        let bound = steps_bound.max(float64_bound(SCHEDULE_TERMS, family_scale([theirs])));
+        assert_within(name, &stepped, theirs, bound);
     }
+    // The clipping matters here (some x̂_0 leave [−1, 1]), and η draws on the noise.
+    let at = |eta, clip| schedule.ddim_step(x, epsilon, (90, Some(80)), (eta, clip), Some(noise));
+    assert!(max_difference_of(&at(0.0, RawEpsilon), &at(0.0, Off)) > 1e-3);
+    assert!(max_difference_of(&at(0.0, RawEpsilon), &at(0.0, RederivedEpsilon)) > 1e-3);
+    assert!(max_difference_of(&at(0.0, RawEpsilon), &at(0.5, RawEpsilon)) > 1e-3);
     assert_eq!(Sampler::Ddpm.timesteps(&schedule).len(), 100);
     assert_eq!(Sampler::Ddpm.timesteps(&schedule)[0], (99, Some(98)));
+}
+
+fn max_difference_of(a: &Tensor, b: &Tensor) -> f64 {
+    max_difference(&values(a), &values(b))
+}
+
+#[test]
+fn ddim_with_eta_one_and_the_epsilon_of_the_clipped_estimate_over_every_step_is_ddpm() {
+    // Song et al. (2021): with η = 1 and consecutive steps, σ² is DDPM's posterior variance,
+    // and a DDIM step whose ε agrees with x̂_0 is the posterior mean μ̃(x_k, x̂_0) plus σ z. So
+    // DDIM over all K steps with the re-derived ε is DDPM, step for step; with the raw ε it is
+    // not where x̂_0 was clipped (the golden file's x clips some).
+    let file = TensorFile::open(&data("scheduler_golden.safetensors")).unwrap();
+    let (x, epsilon, noise) = (
+        file.tensor("x").unwrap(),
+        file.tensor("epsilon").unwrap(),
+        file.tensor("noise").unwrap(),
+    );
+    let schedule = NoiseSchedule::squaredcos_cap_v2(100);
+    let full = Sampler::Ddim {
+        steps: 100,
+        eta: 1.0,
+        clip: DdimClip::RederivedEpsilon,
+    };
+    assert_eq!(
+        full.timesteps(&schedule),
+        Sampler::Ddpm.timesteps(&schedule)
+    );
+    for (k, previous) in [(99, Some(98)), (50, Some(49)), (1, Some(0)), (0, None)] {
+        let ddpm = Sampler::Ddpm.step(&schedule, x, epsilon, (k, previous), || noise.copy());
+        let ddim = full.step(&schedule, x, epsilon, (k, previous), || noise.copy());
+        let difference = max_difference_of(&ddpm, &ddim);
+        assert!(difference < 1e-12, "k {k}: {difference:e}");
+        let raw = Sampler::Ddim {
+            steps: 100,
+            eta: 1.0,
+            clip: DdimClip::RawEpsilon,
+        };
+        let raw = raw.step(&schedule, x, epsilon, (k, previous), || noise.copy());
+        // Past step 0 (ᾱ_prev = 1) the direction's weight is 0: both are x̂_0.
+        assert_eq!(max_difference_of(&ddpm, &raw) > 1e-3, k > 0, "k {k}");
+    }
+    // η = 0 draws no noise; η > 0 draws it for every step but the last.
+    let draws = |sampler: Sampler, previous| {
+        let mut drawn = 0;
+        let _ = sampler.step(&schedule, x, epsilon, (10, previous), || {
+            drawn += 1;
+            noise.copy()
+        });
+        drawn
+    };
+    assert_eq!(draws(Sampler::ddim(10), Some(0)), 0);
+    assert_eq!(draws(full, Some(9)), 1);
+    assert_eq!(draws(full, None), 0);
 }
 
 // --- Guidance (Eq. 6) with a stub network ---------------------------------------------------
@@ -310,12 +393,17 @@ fn guidance_combines_the_three_predictions_as_eq_6_in_one_batched_pass() {
         observations: &observations,
         target: &target,
         opposing: Some(&opposing),
+        null: None,
     };
     let sample = Tensor::zeros([5, 4, 3], (Kind::Double, Device::Cpu));
     let [a, b, c] = stub.values;
     for (weight, alpha) in [(2.5, 0.8), (1.0, 0.0), (0.7, 1.0), (-0.5, 0.25)] {
         stub.calls.borrow_mut().clear();
-        let guidance = Guidance { weight, alpha };
+        let guidance = Guidance {
+            weight,
+            alpha,
+            null: NullGoal::Training,
+        };
         let epsilon = guided_noise(&stub, &sample, 42, &conditioning, guidance).unwrap();
         let expected = (1.0 + weight) * a - alpha * weight * b - (1.0 - alpha) * weight * c;
         for value in values(&epsilon) {
@@ -339,6 +427,7 @@ fn without_guidance_one_pass_of_b_rows_gives_the_target_prediction() {
         observations: &observations,
         target: &target,
         opposing: None,
+        null: None,
     };
     let sample = Tensor::zeros([4, 4, 3], (Kind::Double, Device::Cpu));
     let epsilon = guided_noise(&stub, &sample, 7, &conditioning, Guidance::NONE).unwrap();
@@ -352,7 +441,7 @@ fn without_guidance_one_pass_of_b_rows_gives_the_target_prediction() {
     let chunk = sample_chunk(
         &stub,
         &schedule,
-        Sampler::Ddim { steps: 10 },
+        Sampler::ddim(10),
         4,
         &conditioning,
         Guidance::NONE,
@@ -365,10 +454,63 @@ fn without_guidance_one_pass_of_b_rows_gives_the_target_prediction() {
     let guidance = Guidance {
         weight: 1.0,
         alpha: 0.5,
+        null: NullGoal::Training,
     };
     let error = guided_noise(&stub, &sample, 7, &conditioning, guidance).unwrap_err();
     assert!(
         error.to_string().contains("needs the opposing goals"),
+        "{error}"
+    );
+}
+
+#[test]
+fn the_raw_zeros_null_conditions_eps_null_on_the_goals_given_for_it() {
+    let stub = Stub::new();
+    let (observations, target, opposing) = stub_conditioning(3);
+    // A null goal the stub reads as g* (its goal part > 0.5): ε(∅) becomes the stub's g* value.
+    let null = Tensor::full([3, GOAL_DIM], 2.0, (Kind::Double, Device::Cpu));
+    let sample = Tensor::zeros([3, 4, 3], (Kind::Double, Device::Cpu));
+    let [a, b, c] = stub.values;
+    let (weight, alpha) = (2.0, 0.25);
+    for (null_goal, given, expected_null) in [
+        (NullGoal::Training, Some(&null), c),
+        (NullGoal::RawZeros, Some(&null), a),
+    ] {
+        let conditioning = Conditioning {
+            observations: &observations,
+            target: &target,
+            opposing: Some(&opposing),
+            null: given,
+        };
+        let guidance = Guidance {
+            weight,
+            alpha,
+            null: null_goal,
+        };
+        let epsilon = guided_noise(&stub, &sample, 3, &conditioning, guidance).unwrap();
+        let expected =
+            (1.0 + weight) * a - alpha * weight * b - (1.0 - alpha) * weight * expected_null;
+        assert!(
+            values(&epsilon)
+                .iter()
+                .all(|v| (v - expected).abs() < 1e-12),
+            "{null_goal:?}"
+        );
+    }
+    let conditioning = Conditioning {
+        observations: &observations,
+        target: &target,
+        opposing: Some(&opposing),
+        null: None,
+    };
+    let guidance = Guidance {
+        weight,
+        alpha,
+        null: NullGoal::RawZeros,
+    };
+    let error = guided_noise(&stub, &sample, 3, &conditioning, guidance).unwrap_err();
+    assert!(
+        error.to_string().contains("raw-zeros null needs its goals"),
         "{error}"
     );
 }
@@ -526,7 +668,7 @@ fn a_tiny_run_overfits_four_demos() {
             &goal,
             None,
             Guidance::NONE,
-            Sampler::Ddim { steps: 10 },
+            Sampler::ddim(10),
             Noise::Shared(&mut rng),
         )
         .unwrap();
@@ -785,7 +927,7 @@ fn sampling_refuses_arrays_of_the_wrong_size() {
     let mut rng = ChaCha8Rng::seed_from_u64(0);
     let observations = vec![0.0; 3 * 2 * 10];
     let goals = vec![0.0; 3 * 10];
-    let ddim = Sampler::Ddim { steps: 2 };
+    let ddim = Sampler::ddim(2);
     let error = model
         .sample(
             &observations[..25],
@@ -816,6 +958,7 @@ fn sampling_refuses_arrays_of_the_wrong_size() {
     let guided = Guidance {
         weight: 2.0,
         alpha: 1.0,
+        null: NullGoal::Training,
     };
     let chunk = model
         .sample(
@@ -857,6 +1000,38 @@ fn sampling_refuses_arrays_of_the_wrong_size() {
     for (a, b) in together.values[2 * 64..].iter().zip(&alone.values) {
         assert!((a - b).abs() < 1e-5, "{a} vs {b}");
     }
+
+    // The raw-zeros ∅ with α = 0 is g⁻ = raw zeros with α = 1: (1 + w) ε(g*) − w ε(0).
+    let zeros = vec![0.0; goals.len()];
+    let with = |null, alpha, opposing: &[f64]| {
+        let guidance = Guidance {
+            weight: 2.0,
+            alpha,
+            null,
+        };
+        model
+            .sample(
+                &observations,
+                &goals,
+                Some(opposing),
+                guidance,
+                ddim,
+                Noise::PerRow(&mut generators()),
+            )
+            .unwrap()
+            .values
+    };
+    let raw_null = with(NullGoal::RawZeros, 0.0, &goals);
+    let zero_opposing = with(NullGoal::Training, 1.0, &zeros);
+    let training_null = with(NullGoal::Training, 0.0, &goals);
+    let largest = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max)
+    };
+    assert!(largest(&raw_null, &zero_opposing) < 1e-5);
+    assert!(largest(&raw_null, &training_null) > 1e-3);
     let error = model
         .sample(
             &observations,

@@ -604,6 +604,57 @@ fn commands_on_the_kitchen_run(dir: &Path, out: &Path, study_path: &Path, study:
         "{text}"
     );
 
+    // One difficulty with `--group`, sampled with the authors' null and a DDIM variant: the
+    // lines say so, and no other difficulty is written.
+    let variant = dir.join("variant");
+    let evaluate_medium = |group: &str| {
+        legible()
+            .args([
+                "evaluate",
+                "--quiet",
+                "--json",
+                "--seeds",
+                "1",
+                "--ddim-steps",
+                "10",
+            ])
+            .args([
+                "--null",
+                "raw-zeros",
+                "--ddim-eta",
+                "0.5",
+                "--ddim-clip",
+                "rederived-epsilon",
+            ])
+            .args(["--arm", "legibility-diffuser", "--group", group])
+            .arg("--checkpoint")
+            .arg(out.join("checkpoint.safetensors"))
+            .arg("--out")
+            .arg(&variant)
+            .arg(study_path)
+            .output()
+            .unwrap()
+    };
+    let printed = json_of(evaluate_medium("medium"));
+    assert_eq!(printed["groups"].as_array().unwrap().len(), 1);
+    assert_eq!(printed["groups"][0]["group"], "medium");
+    assert_eq!(printed["groups"][0]["schedule"]["null"], "raw-zeros");
+    let lines =
+        std::fs::read_to_string(variant.join("rollouts/medium/legibility-diffuser.jsonl")).unwrap();
+    let line: serde_json::Value = serde_json::from_str(lines.lines().next().unwrap()).unwrap();
+    assert_eq!(line["settings"]["null"], "raw-zeros");
+    assert_eq!(line["settings"]["scheduler"]["eta"], 0.5);
+    assert_eq!(line["settings"]["scheduler"]["clip"], "rederived-epsilon");
+    assert!(!variant.join("rollouts/easy").exists());
+    let unknown = evaluate_medium("nightmare");
+    assert!(
+        String::from_utf8_lossy(&unknown.stderr).contains(&format!(
+            "--group nightmare: not a rollout group of this study; its groups are {listed}"
+        )),
+        "{}",
+        String::from_utf8_lossy(&unknown.stderr)
+    );
+
     // A replay names the difficulties when none is chosen, and marks o* and o⁻ of the one
     // that is.
     let page = dir.join("medium.html");

@@ -111,6 +111,46 @@ fn ddim_steps_beyond_the_networks_steps_are_refused() {
 }
 
 #[test]
+fn the_samplers_variants_and_the_null_are_checked_and_left_out_of_keys_at_their_defaults() {
+    let error = error_of("[guidance]\nddim_eta = -0.5\n");
+    assert!(
+        error.starts_with("/studies/x.toml:2: guidance.ddim_eta: must lie in [0, 1], got -0.5"),
+        "{error}"
+    );
+    let error = match legible::tasks::registry::parse_study(
+        "[guidance]\nnull = \"empty\"\n",
+        Path::new("/studies/x.toml"),
+    ) {
+        Err(error) => error.to_string(),
+        Ok(_) => panic!("an unknown null was accepted"),
+    };
+    assert!(
+        error.contains("unknown variant `empty`, expected `training` or `raw-zeros`"),
+        "{error}"
+    );
+    // At their defaults they are not serialized, so the stage keys of older runs stay valid;
+    // set, they are.
+    let defaults = toml::to_string(&Study::default().guidance).unwrap();
+    assert!(
+        !defaults.contains("ddim_eta") && !defaults.contains("null"),
+        "{defaults}"
+    );
+    let study = legible::tasks::registry::parse_study(
+        "[guidance]\nddim_eta = 0.5\nddim_clip = \"off\"\nnull = \"raw-zeros\"\n",
+        Path::new("/studies/x.toml"),
+    )
+    .unwrap();
+    let set = toml::to_string(&study.guidance).unwrap();
+    for key in [
+        "ddim_eta = 0.5",
+        "ddim_clip = \"off\"",
+        "null = \"raw-zeros\"",
+    ] {
+        assert!(set.contains(key), "{set}");
+    }
+}
+
+#[test]
 fn a_bad_list_entry_is_reported_at_its_lists_line() {
     let error = error_of("[sweep]\nseeds = 4\nw = [0.0, -1.0]\n");
     assert!(

@@ -26,7 +26,8 @@ use tch::{Device, Kind, Reduction, Tensor};
 
 use crate::diffusion::train::network_config;
 use crate::diffusion::{
-    Conditioning, Guidance, Network, Noise, NoiseSchedule, Sampler, UnetConfig, sample_chunk,
+    Conditioning, Guidance, Network, Noise, NoiseSchedule, NullGoal, Sampler, UnetConfig,
+    sample_chunk,
 };
 use crate::engine::interpreter::{import, with_python};
 use crate::learning::LearningError;
@@ -161,11 +162,16 @@ pub fn bench_diffusion(
         observations: &observations,
         target: &target,
         opposing: Some(&opposing),
+        null: None,
     };
     let mut network = network;
     network.freeze();
     let chunk = |alpha: f64| -> Result<ChunkBench, LearningError> {
-        let guidance = Guidance { weight: 1.0, alpha };
+        let guidance = Guidance {
+            weight: 1.0,
+            alpha,
+            null: NullGoal::Training,
+        };
         let pytorch = pytorch_chunk(&config, settings, observation_dim, environments, guidance)?;
         let [batched, separate, pytorch] = in_turn(
             repeats,

@@ -85,6 +85,18 @@ pub enum Command {
         /// DDIM steps, 0 for DDPM (default: the study's guidance.ddim_steps).
         #[arg(long)]
         ddim_steps: Option<usize>,
+        /// DDIM's η in [0, 1] (default: the study's guidance.ddim_eta).
+        #[arg(long)]
+        ddim_eta: Option<f64>,
+        /// DDIM's x̂₀ clipping (default: the study's guidance.ddim_clip).
+        #[arg(long, value_parser = kebab_value::<crate::diffusion::DdimClip>)]
+        ddim_clip: Option<crate::diffusion::DdimClip>,
+        /// The goal of ε(∅) (default: the study's guidance.null).
+        #[arg(long, value_parser = kebab_value::<crate::diffusion::NullGoal>)]
+        null: Option<crate::diffusion::NullGoal>,
+        /// Only this rollout group (the kitchen: a difficulty); repeat for several.
+        #[arg(long = "group")]
+        groups: Vec<String>,
         /// Episodes (default: the study's evaluation.seeds).
         #[arg(long)]
         seeds: Option<usize>,
@@ -303,6 +315,14 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Scene(SceneCommand::Check {
             file,
             configurations,
+/// A setting flag spelt as in a study file (`raw-zeros`, `rederived-epsilon`).
+fn kebab_value<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, String> {
+    use serde::de::IntoDeserializer;
+    let text: serde::de::value::StrDeserializer<'_, serde::de::value::Error> =
+        text.into_deserializer();
+    T::deserialize(text).map_err(|error| error.to_string())
+}
+
             seed,
             tolerance,
         }) => scene::check(&file, configurations, seed, tolerance, cli.json),
@@ -346,6 +366,10 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                     gamma,
                     ddim_steps,
                 },
+            ddim_eta,
+            ddim_clip,
+            null,
+            groups,
                 seeds,
                 out: &out,
             },
@@ -360,7 +384,11 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             out,
         } => sweep::run(&study, run, quick, shard, out, cli.quiet, cli.json),
         Command::Replay {
+                    ddim_eta,
+                    ddim_clip,
+                    null,
             run,
+                groups: &groups,
             arm,
             seeds,
             group,

@@ -9,6 +9,10 @@
 //! ([g* rows; g⁻ rows; ∅ rows], 3B when w ≠ 0 and 0 < α < 1); with w = 0 only ε(g*) is computed
 //! (B rows): that is Diffusion Policy. w is constant over the denoising steps of a chunk; its
 //! decay w ← γ w after each executed chunk (Eq. 7) belongs to the caller.
+//!
+//! ∅ is the null the network was trained with (the goal part of the condition zero in
+//! normalized space, `NullGoal::Training`), or, as the authors' kitchen runner passes it
+//! (`torch.zeros_like(goal)` through the normalizer), a goal of raw zeros (`NullGoal::RawZeros`).
 
 use rand_chacha::ChaCha8Rng;
 use tch::{Kind, Tensor};
@@ -37,13 +41,41 @@ impl NoisePredictor for Network {
     }
 }
 
-/// w and α of Eq. 6 for one chunk.
+/// w, α and ∅ of Eq. 6 for one chunk.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Guidance {
     /// w_t, the guidance weight of this chunk.
     pub weight: f64,
     /// α, the share of the negative guidance that goes to g⁻ rather than ∅.
     pub alpha: f64,
+    /// What ε(∅) is conditioned on.
+    pub null: NullGoal,
+}
+
+/// The goal of Eq. 6's ε(∅) (`guidance.null = "training" | "raw-zeros"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum NullGoal {
+    /// The null token of training: the condition's goal part zero in normalized space.
+    #[default]
+    Training,
+    /// A goal of zeros in raw units, normalized like any goal (the authors' kitchen runner's
+    /// `torch.zeros_like(goal)`): an "empty goal" the network never saw as ∅.
+    RawZeros,
+}
+
+impl NullGoal {
+    pub fn is_default(&self) -> bool {
+        *self == NullGoal::default()
+    }
+
+    /// The setting's name in a study file.
+    pub fn name(&self) -> &'static str {
+        match self {
+            NullGoal::Training => "training",
+            NullGoal::RawZeros => "raw-zeros",
+        }
+    }
 }
 
 impl Guidance {
@@ -51,6 +83,7 @@ impl Guidance {
     pub const NONE: Guidance = Guidance {
         weight: 0.0,
         alpha: 1.0,
+        null: NullGoal::Training,
     };
 
     /// The coefficients of ε(g*), ε(g⁻), ε(∅).
@@ -94,6 +127,9 @@ pub struct Conditioning<'a> {
     pub target: &'a Tensor,
     /// (B, D_o) normalized opposing goals g⁻; needed when α w ≠ 0.
     pub opposing: Option<&'a Tensor>,
+    /// (B, D_o) the normalized goals of ε(∅) under [`NullGoal::RawZeros`]; needed when
+    /// (1 − α) w ≠ 0 there.
+    pub null: Option<&'a Tensor>,
 }
 
 impl Conditioning<'_> {
@@ -114,7 +150,15 @@ impl Conditioning<'_> {
                         guidance.weight, guidance.alpha
                     ))
                 })?),
-                Term::Null => None,
+                Term::Null => match guidance.null {
+                    NullGoal::Training => None,
+                    NullGoal::RawZeros => Some(self.null.ok_or_else(|| {
+                        LearningError::Input(format!(
+                            "guidance w = {}, α = {} with the raw-zeros null needs its goals",
+                            guidance.weight, guidance.alpha
+                        ))
+                    })?),
+                },
             };
             conditions.push(global_condition(self.observations, goals));
             coefficients.push(coefficient);

@@ -34,10 +34,10 @@ pub mod unet;
 
 pub use checkpoint::CheckpointMeta;
 pub use guidance::{
-    Conditioning, Guidance, Noise, NoisePredictor, Term, guided_noise, sample_chunk,
+    Conditioning, Guidance, Noise, NoisePredictor, NullGoal, Term, guided_noise, sample_chunk,
 };
 pub use model::{ActionChunk, TrainedModel};
 pub use network::Network;
-pub use schedule::{NoiseSchedule, Sampler};
+pub use schedule::{DdimClip, NoiseSchedule, Sampler};
 pub use train::train;
 pub use unet::{ConditionalUnet1D, UnetConfig};

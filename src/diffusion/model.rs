@@ -8,7 +8,7 @@ use rand_chacha::ChaCha8Rng;
 use tch::{Device, Kind, Tensor};
 
 use super::checkpoint::CheckpointMeta;
-use super::guidance::{Conditioning, Guidance, Noise, sample_chunk};
+use super::guidance::{Conditioning, Guidance, Noise, NullGoal, sample_chunk};
 use super::network::Network;
 use super::schedule::{NoiseSchedule, Sampler};
 use crate::learning::TensorFile;
@@ -111,7 +111,7 @@ impl TrainedModel {
     ///
     /// - `observations`: (B, τ_s, D_o) row-major, raw units, oldest first;
     /// - `target_goals`: (B, D_o) g*, raw; `opposing_goals`: (B, D_o) g⁻, needed when α w ≠ 0;
-    /// - `guidance`: w and α of this chunk (w = 0: Diffusion Policy);
+    /// - `guidance`: w, α and ∅ of this chunk (w = 0: Diffusion Policy);
     /// - `noise`: the generator(s) of the initial and per-step noise: one for the batch
     ///   (`Noise::Shared`), or one per environment (`Noise::PerRow`, B generators), so that an
     ///   environment's chunk does not depend on which others share the batch.
@@ -145,6 +145,10 @@ impl TrainedModel {
         let opposing = opposing_goals
             .map(|values| goals(values, "opposing goals"))
             .transpose()?;
+        let null = match guidance.null {
+            NullGoal::Training => None,
+            NullGoal::RawZeros => Some(goals(&vec![0.0; batch * dim], "null goals")?),
+        };
         let observations = self.to_model(
             &self.normalizer.observation,
             observations,
@@ -154,6 +158,7 @@ impl TrainedModel {
             observations: &observations,
             target: &target,
             opposing: opposing.as_ref(),
+            null: null.as_ref(),
         };
         let chunk = sample_chunk(
             &self.network,

@@ -8,7 +8,11 @@
 //! x̂_0 = clip((x_k − √(1 − ᾱ_k) ε̂) / √ᾱ_k, −1, 1)
 //! DDPM:      x_{k−1} = √ᾱ_{k−1} β_k / (1 − ᾱ_k) · x̂_0 + √(1 − β_k) (1 − ᾱ_{k−1}) / (1 − ᾱ_k) · x_k + σ_k z,
 //!            σ_k² = max((1 − ᾱ_{k−1}) / (1 − ᾱ_k) · β_k, 1e−20), no noise at k = 0, ᾱ_{−1} = 1
-//! DDIM (η = 0): x_prev = √ᾱ_prev x̂_0 + √(1 − ᾱ_prev) ε̂, steps k = i·⌊K/n⌋ descending, ᾱ_prev = 1 past 0
+//! DDIM:      x_prev = √ᾱ_prev x̂_0 + √(1 − ᾱ_prev − σ²) ε + σ z,  σ = η √((1 − ᾱ_prev)/(1 − ᾱ_k) · (1 − ᾱ_k/ᾱ_prev)),
+//!            steps k = i·⌊K/n⌋ descending, ᾱ_prev = 1 past 0 (`set_alpha_to_one`);
+//!            ε the network's ε̂ (diffusers' `use_clipped_model_output=False`, the default), or
+//!            re-derived from the clipped x̂_0, ε = (x_k − √ᾱ_k x̂_0)/√(1 − ᾱ_k) (Glide; `True`),
+//!            or x̂_0 not clipped at all ([`DdimClip`])
 //! ```
 //!
 //! The tables are computed in f64; tensors keep their own kind.
@@ -98,10 +102,15 @@ impl NoiseSchedule {
         per_sample(&|a| a.sqrt()) * x0 + per_sample(&|a| (1.0 - a).sqrt()) * noise
     }
 
+    /// x̂_0 from x_k and the predicted noise, not clipped.
+    fn unclipped_original(&self, x_t: &Tensor, epsilon: &Tensor, k: usize) -> Tensor {
+        let a_t = self.alphas_cumprod[k];
+        (x_t - epsilon * (1.0 - a_t).sqrt()) / a_t.sqrt()
+    }
+
     /// x̂_0 from x_k and the predicted noise, clipped to [−1, 1].
     fn predicted_original(&self, x_t: &Tensor, epsilon: &Tensor, k: usize) -> Tensor {
-        let a_t = self.alphas_cumprod[k];
-        ((x_t - epsilon * (1.0 - a_t).sqrt()) / a_t.sqrt()).clamp(-1.0, 1.0)
+        self.unclipped_original(x_t, epsilon, k).clamp(-1.0, 1.0)
     }
 
     /// One reverse DDPM step x_k → x_{k−1}; `noise` (the shape of x_k, standard normal) is
@@ -122,36 +131,115 @@ impl NoiseSchedule {
         }
     }
 
-    /// One deterministic DDIM step (η = 0) from k to `previous` (`None`: past step 0, ᾱ = 1).
+    /// σ² of a DDIM step from k to `previous` at η = 1: (1 − ᾱ_prev)/(1 − ᾱ_k) · (1 − ᾱ_k/ᾱ_prev)
+    /// (0 past step 0, where ᾱ_prev = 1).
+    pub fn ddim_variance(&self, k: usize, previous: Option<usize>) -> f64 {
+        let a_t = self.alphas_cumprod[k];
+        let a_prev = previous.map_or(1.0, |p| self.alphas_cumprod[p]);
+        (1.0 - a_prev) / (1.0 - a_t) * (1.0 - a_t / a_prev)
+    }
+
+    /// One DDIM step from k to `previous` (`None`: past step 0, ᾱ = 1) with stochasticity η and
+    /// the clipping `clip`; `noise` (standard normal, the shape of x_k) is used only where
+    /// σ = η √[`Self::ddim_variance`] is not zero.
     pub fn ddim_step(
         &self,
         x_t: &Tensor,
         epsilon: &Tensor,
-        k: usize,
-        previous: Option<usize>,
+        (k, previous): (usize, Option<usize>),
+        (eta, clip): (f64, DdimClip),
+        noise: Option<&Tensor>,
     ) -> Tensor {
+        let a_t = self.alphas_cumprod[k];
         let a_prev = previous.map_or(1.0, |p| self.alphas_cumprod[p]);
-        let x0 = self.predicted_original(x_t, epsilon, k);
-        x0 * a_prev.sqrt() + epsilon * (1.0 - a_prev).sqrt()
+        let (x0, direction) = match clip {
+            DdimClip::RawEpsilon => (
+                self.predicted_original(x_t, epsilon, k),
+                epsilon.shallow_clone(),
+            ),
+            DdimClip::RederivedEpsilon => {
+                let x0 = self.predicted_original(x_t, epsilon, k);
+                let rederived = (x_t - &x0 * a_t.sqrt()) / (1.0 - a_t).sqrt();
+                (x0, rederived)
+            }
+            DdimClip::Off => (
+                self.unclipped_original(x_t, epsilon, k),
+                epsilon.shallow_clone(),
+            ),
+        };
+        let sigma = if eta > 0.0 {
+            eta * self.ddim_variance(k, previous).sqrt()
+        } else {
+            0.0
+        };
+        let deterministic = x0 * a_prev.sqrt() + direction * (1.0 - a_prev - sigma * sigma).sqrt();
+        match noise {
+            Some(noise) if sigma > 0.0 => deterministic + noise * sigma,
+            _ => deterministic,
+        }
+    }
+}
+
+/// What a DDIM step does with the clipping of x̂_0 (`guidance.ddim_clip`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DdimClip {
+    /// Clip x̂_0 to [−1, 1], keep the network's ε̂ for the step's direction: diffusers' DDIM
+    /// with `clip_sample` (`use_clipped_model_output=False`), as Diffusion Policy samples.
+    #[default]
+    RawEpsilon,
+    /// Clip x̂_0 and re-derive ε from it, so that x̂_0 and ε describe the same x_k (Glide;
+    /// diffusers' `use_clipped_model_output=True`).
+    RederivedEpsilon,
+    /// No clipping: x̂_0 and ε̂ as the network predicts them.
+    Off,
+}
+
+impl DdimClip {
+    pub fn is_default(&self) -> bool {
+        *self == DdimClip::default()
+    }
+
+    /// The setting's name in a study file.
+    pub fn name(&self) -> &'static str {
+        match self {
+            DdimClip::RawEpsilon => "raw-epsilon",
+            DdimClip::RederivedEpsilon => "rederived-epsilon",
+            DdimClip::Off => "off",
+        }
     }
 }
 
 /// Which reverse process samples an action chunk.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case", tag = "kind")]
 pub enum Sampler {
     /// Every one of the K training steps, stochastic (Diffusion Policy's choice).
     Ddpm,
-    /// `steps` deterministic DDIM steps (η = 0), k = i·⌊K/steps⌋.
-    Ddim { steps: usize },
+    /// `steps` DDIM steps, k = i·⌊K/steps⌋, with stochasticity η ∈ [0, 1] (0: deterministic)
+    /// and the clipping `clip`.
+    Ddim {
+        steps: usize,
+        eta: f64,
+        clip: DdimClip,
+    },
 }
 
 impl Sampler {
+    /// Diffusion Policy's DDIM: `steps` deterministic steps (η = 0), x̂_0 clipped, ε̂ raw.
+    pub fn ddim(steps: usize) -> Self {
+        Sampler::Ddim {
+            steps,
+            eta: 0.0,
+            clip: DdimClip::RawEpsilon,
+        }
+    }
+
     /// The diffusion steps visited, from the noisiest down, each with the step that follows it.
     pub fn timesteps(&self, schedule: &NoiseSchedule) -> Vec<(usize, Option<usize>)> {
         let (count, stride) = match *self {
             Sampler::Ddpm => (schedule.steps(), 1),
-            Sampler::Ddim { steps } => {
+            Sampler::Ddim { steps, .. } => {
                 let count = steps.clamp(1, schedule.steps());
                 (count, schedule.steps() / count)
             }
@@ -162,7 +250,8 @@ impl Sampler {
             .collect()
     }
 
-    /// One reverse step from k; `noise` is drawn only for a stochastic step with k > 0.
+    /// One reverse step from k; `noise` is drawn only for a stochastic step: DDPM's with k > 0,
+    /// DDIM's with η > 0 and a step after it.
     pub fn step(
         &self,
         schedule: &NoiseSchedule,
@@ -171,10 +260,13 @@ impl Sampler {
         (k, previous): (usize, Option<usize>),
         noise: impl FnOnce() -> Tensor,
     ) -> Tensor {
-        match self {
+        match *self {
             Sampler::Ddpm if k > 0 => schedule.ddpm_step(x_t, epsilon, k, &noise()),
             Sampler::Ddpm => schedule.ddpm_step(x_t, epsilon, k, &x_t.zeros_like()),
-            Sampler::Ddim { .. } => schedule.ddim_step(x_t, epsilon, k, previous),
+            Sampler::Ddim { eta, clip, .. } => {
+                let noise = (eta > 0.0 && previous.is_some()).then(noise);
+                schedule.ddim_step(x_t, epsilon, (k, previous), (eta, clip), noise.as_ref())
+            }
         }
     }
 }

@@ -16,17 +16,19 @@ use super::method::{
 use super::{Goals, Policy, PolicyError};
 use crate::arms::{Arm, DIFFUSION_POLICY, LEGIBILITY_DIFFUSER};
 use crate::diffusion::guidance::Noise;
-use crate::diffusion::{Guidance, Sampler, TrainedModel};
+use crate::diffusion::{DdimClip, Guidance, NullGoal, Sampler, TrainedModel};
 use crate::engine::{Action, Dataset};
 use crate::learning::{TrainOptions, TrainingReport};
 use crate::settings::Study;
 
-/// w, α, γ of the paper (Eq. 6, 7).
+/// w, α, γ of the paper (Eq. 6, 7), and the goal of its ε(∅).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct GuidanceSchedule {
     pub w: f64,
     pub alpha: f64,
     pub gamma: f64,
+    #[serde(skip_serializing_if = "NullGoal::is_default")]
+    pub null: NullGoal,
 }
 
 /// A trained model sampled with guidance; the weight decays chunk by chunk.
@@ -81,6 +83,7 @@ impl Policy for GuidedDiffusion<'_> {
         let guidance = Guidance {
             weight: self.weight,
             alpha: self.schedule.alpha,
+            null: self.schedule.null,
         };
         let chunk = self.model.sample(
             &flat,
@@ -105,17 +108,32 @@ impl Policy for GuidedDiffusion<'_> {
     }
 
     fn settings(&self) -> serde_json::Value {
+        // Keys at their defaults (η 0, raw ε, the training null) are left out, as runs made
+        // before they existed wrote these settings.
         let sampler = match self.sampler {
             Sampler::Ddpm => serde_json::json!({ "sampler": "ddpm" }),
-            Sampler::Ddim { steps } => serde_json::json!({ "sampler": "ddim", "steps": steps }),
+            Sampler::Ddim { steps, eta, clip } => {
+                let mut sampler = serde_json::json!({ "sampler": "ddim", "steps": steps });
+                if eta != 0.0 {
+                    sampler["eta"] = eta.into();
+                }
+                if !clip.is_default() {
+                    sampler["clip"] = clip.name().into();
+                }
+                sampler
+            }
         };
-        serde_json::json!({
+        let mut settings = serde_json::json!({
             "w": self.schedule.w,
             "alpha": self.schedule.alpha,
             "gamma": self.schedule.gamma,
             "scheduler": sampler,
             "diffusion_steps": self.model.meta().training.diffusion_steps,
-        })
+        });
+        if !self.schedule.null.is_default() {
+            settings["null"] = self.schedule.null.name().into();
+        }
+        settings
     }
 }
 
@@ -139,27 +157,30 @@ impl<'a> LearnedArm<'a> {
                 w: guidance.w,
                 alpha: guidance.alpha,
                 gamma: guidance.gamma,
+                null: guidance.null,
             }
         } else {
             GuidanceSchedule {
                 w: 0.0,
                 alpha: guidance.alpha,
                 gamma: 1.0,
+                null: guidance.null,
             }
         };
         Self {
             name: arm.name,
             schedule,
-            sampler: sampler_of(guidance.ddim_steps),
+            sampler: sampler_of(guidance.ddim_steps, guidance.ddim_eta, guidance.ddim_clip),
         }
     }
 }
 
-/// The sampler of `ddim_steps` (0: DDPM over every training step; k: DDIM with k steps).
-pub fn sampler_of(ddim_steps: usize) -> Sampler {
+/// The sampler of `ddim_steps` (0: DDPM over every training step; k: DDIM with k steps, η
+/// `eta` and the clipping `clip`).
+pub fn sampler_of(ddim_steps: usize, eta: f64, clip: DdimClip) -> Sampler {
     match ddim_steps {
         0 => Sampler::Ddpm,
-        steps => Sampler::Ddim { steps },
+        steps => Sampler::Ddim { steps, eta, clip },
     }
 }
 

@@ -1,6 +1,7 @@
 //! `[guidance]`: how Legibility Diffuser samples (the paper's Eq. 6 and 7).
 
 use super::Problems;
+use crate::diffusion::{DdimClip, NullGoal};
 
 /// w, α, γ and the sampler of the `legibility-diffuser` arm; `diffusion-policy` is the same
 /// network with w = 0.
@@ -15,6 +16,23 @@ pub struct GuidanceSettings {
     pub gamma: f64,
     /// 0: DDPM over all the training steps; otherwise DDIM with this many steps.
     pub ddim_steps: usize,
+    /// DDIM's η ∈ [0, 1]: 0 deterministic (Diffusion Policy's), 1 DDPM's variance.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub ddim_eta: f64,
+    /// DDIM's x̂_0 clipping: `"raw-epsilon"` (diffusers', Diffusion Policy's),
+    /// `"rederived-epsilon"` (ε re-derived from the clipped x̂_0) or `"off"`.
+    #[serde(skip_serializing_if = "DdimClip::is_default")]
+    pub ddim_clip: DdimClip,
+    /// The goal of ε(∅): `"training"` (the null token the network was trained with) or
+    /// `"raw-zeros"` (the authors' kitchen runner: raw zeros through the normalizer).
+    #[serde(skip_serializing_if = "NullGoal::is_default")]
+    pub null: NullGoal,
+}
+
+/// The three keys after `ddim_steps` are left out of the serialized settings at their
+/// defaults, so that the stage keys of runs made before they existed stay valid.
+fn is_zero(value: &f64) -> bool {
+    *value == 0.0
 }
 
 impl Default for GuidanceSettings {
@@ -24,6 +42,9 @@ impl Default for GuidanceSettings {
             alpha: 1.0,
             gamma: 0.5,
             ddim_steps: 0,
+            ddim_eta: 0.0,
+            ddim_clip: DdimClip::RawEpsilon,
+            null: NullGoal::Training,
         }
     }
 }
@@ -35,6 +56,12 @@ impl GuidanceSettings {
         check_alpha(problems, "alpha", self.alpha);
         check_gamma(problems, "gamma", self.gamma);
         check_ddim_steps(problems, "ddim_steps", self.ddim_steps, diffusion_steps);
+        if !(0.0..=1.0).contains(&self.ddim_eta) {
+            problems.invalid(
+                "ddim_eta",
+                format!("must lie in [0, 1], got {}", self.ddim_eta),
+            );
+        }
     }
 }
 

@@ -1,14 +1,15 @@
 //! `legible evaluate`: one learned arm of a study from a checkpoint, over every rollout group
 //! of the study's task (`tasks::RolloutGroup`: block reach's one, each kitchen difficulty with
 //! its own `[guidance]`), into `<out>/rollouts/<arm>.jsonl` or
-//! `<out>/rollouts/<group>/<arm>.jsonl` as a study writes them. Flags given for the guidance
-//! replace that key in every group's.
+//! `<out>/rollouts/<group>/<arm>.jsonl` as a study writes them (`--group`: only those).
+//! Flags given for the guidance replace that key in every group's.
 
 use std::path::{Path, PathBuf};
 
 use indicatif::ProgressBar;
 
 use super::{StudyError, load_study};
+use crate::diffusion::{DdimClip, NullGoal};
 use crate::eval::schedule::episode_rngs;
 use crate::eval::{Episode, write_episodes};
 use crate::policy::{GuidanceSchedule, LearnedArm, method_of};
@@ -23,6 +24,9 @@ pub struct GuidanceFlags {
     pub alpha: Option<f64>,
     pub gamma: Option<f64>,
     pub ddim_steps: Option<usize>,
+    pub ddim_eta: Option<f64>,
+    pub ddim_clip: Option<DdimClip>,
+    pub null: Option<NullGoal>,
 }
 
 impl GuidanceFlags {
@@ -31,6 +35,9 @@ impl GuidanceFlags {
             || self.alpha.is_some()
             || self.gamma.is_some()
             || self.ddim_steps.is_some()
+            || self.ddim_eta.is_some()
+            || self.ddim_clip.is_some()
+            || self.null.is_some()
     }
 }
 
@@ -44,6 +51,8 @@ pub struct EvaluateRequest<'a> {
     /// A learned arm of the registry.
     pub arm: &'a str,
     pub flags: GuidanceFlags,
+    /// The rollout groups to evaluate, by name (empty: all of them).
+    pub groups: &'a [String],
     /// Episodes (default: the study's `evaluation.seeds`).
     pub seeds: Option<usize>,
     pub out: &'a Path,
@@ -104,8 +113,8 @@ pub fn evaluate(
     let flags = request.flags;
     if guided.is_none() && flags.any() {
         return Err(refused(format!(
-            "--arm {arm_name} is not a diffusion arm: --w, --alpha, --gamma and --ddim-steps \
-             apply to the diffusion arms only"
+            "--arm {arm_name} is not a diffusion arm: --w, --alpha, --gamma, --ddim-steps, \
+             --ddim-eta, --ddim-clip and --null apply to the diffusion arms only"
         )));
     }
     if guided == Some(false) && flags.w.is_some_and(|w| w != 0.0) {
@@ -120,9 +129,30 @@ pub fn evaluate(
     }
     // The study's graph in `out`: its groups, and where each group's file of the arm goes.
     let graph = super::graph::StudyGraph::of(&study, &task, request.out)?;
+    let names: Vec<String> = graph
+        .groups
+        .iter()
+        .filter_map(|group| group.name.clone())
+        .collect();
+    if let Some(unknown) = request.groups.iter().find(|name| !names.contains(name)) {
+        return Err(refused(match names.is_empty() {
+            true => format!("--group {unknown}: this study's task has one unnamed rollout group"),
+            false => format!(
+                "--group {unknown}: not a rollout group of this study; its groups are {}",
+                names.join(", ")
+            ),
+        }));
+    }
     let groups: Vec<(&RolloutGroup, Study)> = graph
         .groups
         .iter()
+        .filter(|group| {
+            request.groups.is_empty()
+                || group
+                    .name
+                    .as_ref()
+                    .is_some_and(|name| request.groups.contains(name))
+        })
         .map(|group| {
             let group_study = with_flags(group.study.clone(), flags)?;
             Ok((group, group_study))
@@ -190,6 +220,9 @@ fn with_flags(mut study: Study, flags: GuidanceFlags) -> Result<Study, StudyErro
     guidance.alpha = flags.alpha.unwrap_or(guidance.alpha);
     guidance.gamma = flags.gamma.unwrap_or(guidance.gamma);
     guidance.ddim_steps = flags.ddim_steps.unwrap_or(guidance.ddim_steps);
+    guidance.ddim_eta = flags.ddim_eta.unwrap_or(guidance.ddim_eta);
+    guidance.ddim_clip = flags.ddim_clip.unwrap_or(guidance.ddim_clip);
+    guidance.null = flags.null.unwrap_or(guidance.null);
     let mut problems = Vec::new();
     guidance.validate(
         study.training.diffusion_steps,

@@ -4,7 +4,7 @@
 use crate::diffusion::Sampler;
 use crate::policy::GuidanceSchedule;
 use crate::policy::sampler_of;
-use crate::settings::Study;
+use crate::settings::{GuidanceSettings, Study};
 
 /// One point of the grid: Eq. 6's w and α, Eq. 7's γ, and the sampler.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -29,16 +29,19 @@ impl GridPoint {
         format!("w{}-a{}-g{}-{sampler}", self.w, self.alpha, self.gamma)
     }
 
-    pub fn schedule(&self) -> GuidanceSchedule {
+    /// Its w, α, γ with `guidance`'s ∅.
+    pub fn schedule(&self, guidance: &GuidanceSettings) -> GuidanceSchedule {
         GuidanceSchedule {
             w: self.w,
             alpha: self.alpha,
             gamma: self.gamma,
+            null: guidance.null,
         }
     }
 
-    pub fn sampler(&self) -> Sampler {
-        sampler_of(self.ddim_steps)
+    /// Its steps with `guidance`'s DDIM η and clipping.
+    pub fn sampler(&self, guidance: &GuidanceSettings) -> Sampler {
+        sampler_of(self.ddim_steps, guidance.ddim_eta, guidance.ddim_clip)
     }
 
     fn same_setting(&self, other: &GridPoint) -> bool {

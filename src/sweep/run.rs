@@ -193,8 +193,8 @@ pub fn run_shard(path: &Path, options: &SweepOptions) -> Result<ShardRun, SweepE
             let mut policy = GuidedDiffusion::new(
                 crate::arms::LEGIBILITY_DIFFUSER,
                 &model,
-                point.schedule(),
-                point.sampler(),
+                point.schedule(&study.guidance),
+                point.sampler(&study.guidance),
                 episode_rngs(&specs),
             );
             let episodes = task.policy_rollouts(

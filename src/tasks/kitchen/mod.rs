@@ -77,8 +77,8 @@ pub struct Difficulty {
     pub g_minus: Vec<usize>,
     pub o_star: usize,
     pub o_minus: usize,
-    /// Legibility Diffuser's w, α, γ for this difficulty (Table III); the sampler's steps
-    /// from `[guidance]`.
+    /// Legibility Diffuser's w, α, γ for this difficulty (Table III); the sampler and ∅ from
+    /// `[guidance]`.
     pub guidance: GuidanceSettings,
 }
 
@@ -212,7 +212,7 @@ impl Kitchen {
                     w: d.w,
                     alpha: d.alpha,
                     gamma: d.gamma,
-                    ddim_steps: study.guidance.ddim_steps,
+                    ..study.guidance.clone()
                 },
             })
             .collect();
