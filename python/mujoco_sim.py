@@ -51,6 +51,24 @@ def free_bodies(mjcf_path: str) -> list[str]:
             if _first_joint_type(m, b) == mujoco.mjtJoint.mjJNT_FREE]
 
 
+def _object_root(m: mujoco.MjModel, body: int, objects: dict) -> str:
+    """What a body belongs to: the task object whose subtree holds it (by name), "the arm"
+    (link0's subtree), "body <name>" (another top-level body), or "the world" (worldbody
+    geoms)."""
+    arm = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "link0")
+    while body > 0:
+        name = m.body(body).name
+        if name in objects:
+            return name
+        if body == arm:
+            return "the arm"
+        parent = int(m.body_parentid[body])
+        if parent == 0:
+            return f"body {name or body}"
+        body = parent
+    return "the world"
+
+
 class SceneSim:
     """n_envs copies of an MJCF scene.
 
@@ -384,3 +402,105 @@ class SceneSim:
                 if np.abs(dq).max() < tol:
                     break
         return q
+
+    def task_facts(self, objects_json: str, settle_s: float = 0.5) -> str:
+        """What a task needs of its scene, as MuJoCo compiles it, everything at the home
+        keyframe; the rules that judge the facts are the caller's (crate::scene::fitness).
+
+        objects_json: a JSON list of {"name": body, "point": geom or null, "goal": [..] or
+        null}, the task's objects in order: the point is the geom the robot goes for (a
+        handle; null: the body's origin), the goal the object's goal state (a hinge's or
+        slide's position, a free body's position). Returns JSON:
+          {"objects": [{"name", "joint": "free" | "hinge" | "slide" | "ball" | "none",
+                        "limited": whether MuJoCo enforces its range, "range": [lo, hi],
+                        "initial": its state at home, "point": its point at home,
+                        "goal_point": its point at its goal state (null without a goal),
+                        "reach_error": how far the controller's IK (gripper down) stays from
+                        the point, "goal_reach_error": from the goal point (null)}],
+           "penetrations": [{"a", "b", "geoms": [g1, g2], "depth": m}]: contacts deeper than
+                           1 mm at home between an object and anything not part of it,
+           "settled": [{"name", "moved": m}]: each free object's displacement after settle_s
+                      of physics, the arm's servos holding home}
+        """
+        import json
+        m = self.model
+        wanted = json.loads(objects_json)
+        names = {o["name"] for o in wanted}
+        d = mujoco.MjData(m)
+        mujoco.mj_resetDataKeyframe(m, d, self._home_key)
+        mujoco.mj_forward(m, d)
+
+        def reach_error(point) -> float:
+            q = self.solve_ik(np.asarray(point)[None])[0]
+            self._scratch.qpos[:] = m.key_qpos[self._home_key]
+            self._scratch.qpos[self._arm_qpos] = q
+            mujoco.mj_kinematics(m, self._scratch)
+            return float(np.linalg.norm(self._scratch.xpos[self._ee_body] - point))
+
+        facts = []
+        for o in wanted:
+            body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, o["name"])
+            if body < 0:
+                raise SceneError(f"no body {o['name']!r}")
+            geom = None
+            if o.get("point"):
+                geom = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, o["point"])
+                if geom < 0:
+                    raise SceneError(f"no geom {o['point']!r}")
+            kind = _first_joint_type(m, body)
+            joint = int(m.body_jntadr[body]) if kind is not None else None
+            point = (d.geom_xpos[geom] if geom is not None else d.xpos[body]).copy()
+            entry = {"name": o["name"],
+                     "joint": "none" if kind is None
+                     else kind.name.removeprefix("mjJNT_").lower(),
+                     "limited": bool(m.jnt_limited[joint]) if joint is not None else False,
+                     "range": m.jnt_range[joint].tolist() if joint is not None else [0.0, 0.0],
+                     "initial": [], "point": point.tolist(), "goal_point": None,
+                     "reach_error": reach_error(point), "goal_reach_error": None}
+            goal = o.get("goal")
+            if joint is not None:
+                adr = int(m.jnt_qposadr[joint])
+                width = 3 if kind == mujoco.mjtJoint.mjJNT_FREE else 1
+                entry["initial"] = d.qpos[adr:adr + width].tolist()
+                goal_point = None
+                if goal is not None and kind in (mujoco.mjtJoint.mjJNT_HINGE,
+                                                 mujoco.mjtJoint.mjJNT_SLIDE):
+                    scratch = mujoco.MjData(m)
+                    mujoco.mj_resetDataKeyframe(m, scratch, self._home_key)
+                    scratch.qpos[adr] = goal[0]
+                    mujoco.mj_kinematics(m, scratch)
+                    goal_point = (scratch.geom_xpos[geom] if geom is not None
+                                  else scratch.xpos[body]).copy()
+                elif goal is not None and kind == mujoco.mjtJoint.mjJNT_FREE:
+                    # The point keeps its offset from the body's origin.
+                    goal_point = np.asarray(goal, dtype=float) + point - d.xpos[body]
+                if goal_point is not None:
+                    entry["goal_point"] = goal_point.tolist()
+                    entry["goal_reach_error"] = reach_error(goal_point)
+            facts.append(entry)
+
+        # The deepest contact of each pair of geoms (MuJoCo gives a box pair several).
+        deepest = {}
+        for contact in d.contact[:d.ncon]:
+            if contact.dist >= -1e-3:
+                continue
+            g1, g2 = int(contact.geom1), int(contact.geom2)
+            a = _object_root(m, int(m.geom_bodyid[g1]), names)
+            b = _object_root(m, int(m.geom_bodyid[g2]), names)
+            if a != b and (a in names or b in names):
+                geoms = tuple(mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_GEOM, g) or f"geom{g}"
+                              for g in (g1, g2))
+                depth = -float(contact.dist)
+                if depth > deepest.get((a, b, geoms), (0.0,))[0]:
+                    deepest[(a, b, geoms)] = (depth,)
+        penetrations = [{"a": a, "b": b, "geoms": list(geoms), "depth": depth}
+                        for (a, b, geoms), (depth,) in deepest.items()]
+
+        free = [(o["name"], m.body(o["name"]).id) for o in facts if o["joint"] == "free"]
+        before = {name: d.xpos[body].copy() for name, body in free}
+        for _ in range(int(round(settle_s / m.opt.timestep))):
+            mujoco.mj_step(m, d)
+        settled = [{"name": name, "moved": float(np.linalg.norm(d.xpos[body] - before[name]))}
+                   for name, body in free]
+        return json.dumps({"objects": facts, "penetrations": penetrations,
+                           "settled": settled})

@@ -41,6 +41,27 @@ impl RunDir {
         self.root.join("config.toml")
     }
 
+    /// The settings the run was run with (its `config.toml`); a path that is no directory, or
+    /// a directory without one, is refused as not a run.
+    pub fn study(&self) -> Result<crate::settings::Study, crate::settings::SettingsError> {
+        let not_a_run = |why: &str| crate::settings::SettingsError::NotARun {
+            run: self.root.clone(),
+            why: why.to_string(),
+        };
+        if !self.root.exists() {
+            return Err(not_a_run("no such directory"));
+        }
+        if !self.root.is_dir() {
+            return Err(not_a_run("it is a file"));
+        }
+        if !self.config().exists() {
+            return Err(not_a_run(
+                "it has no config.toml (`legible study` writes one when a run starts)",
+            ));
+        }
+        crate::tasks::registry::load_study(&self.config())
+    }
+
     /// `dataset.hdf5`.
     pub fn dataset(&self) -> PathBuf {
         self.root.join("dataset.hdf5")

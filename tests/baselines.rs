@@ -521,7 +521,31 @@ fn legible_train_c_bet_killed_and_resumed_equals_the_uninterrupted_run() {
         command
     };
     let whole = folder.join("whole");
-    assert!(legible(&whole, false).status().unwrap().success());
+    // --resume with nothing to continue says so (even with --quiet), then starts.
+    let started = legible(&whole, true).output().unwrap();
+    assert!(started.status.success());
+    assert!(
+        String::from_utf8_lossy(&started.stderr).contains(&format!(
+            "--resume: there is no {} to continue; starting a new training",
+            whole.join(BehaviorTransformer::CHECKPOINT).display()
+        )),
+        "{}",
+        String::from_utf8_lossy(&started.stderr)
+    );
+    // A baseline's checkpoint given for the diffusion network names what it is.
+    let error = legible::diffusion::TrainedModel::load(
+        &whole.join(BehaviorTransformer::CHECKPOINT),
+        tch::Device::Cpu,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        error.contains(
+            "a checkpoint of c-bet (`legible train --method c-bet`), not of the diffusion \
+             network: evaluate it with --arm c-bet"
+        ),
+        "{error}"
+    );
     let killed = folder.join("killed");
     let mut child = legible(&killed, false)
         .stdout(std::process::Stdio::null())

@@ -547,3 +547,124 @@ fn bench_counts_of_zero_are_refused_naming_the_flag() {
         );
     }
 }
+
+/// A scene the task cannot use (#34, class 2) is refused before any stage runs, by `legible
+/// study` and by `legible scene check --study`, each problem naming the object and what of it:
+/// a joint MuJoCo does not limit (`range="0 0"` is its "none"), a goal outside the joint's
+/// range, an object out of the arm's reach, two objects overlapping, an object that does not
+/// rest on a support. The shipped kitchen passes.
+#[test]
+fn a_scene_the_task_cannot_use_is_refused_naming_the_object() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let scene = std::fs::read_to_string(root.join("studies/scenes/kitchen.xml")).unwrap();
+    let study = std::fs::read_to_string(root.join("studies/kitchen.toml")).unwrap();
+    let hinge = r#"name="microwave_hinge" type="hinge" axis="0 0 -1" range="0 0.9""#;
+    let kettle_home = "0  0.42 0.14 0.025 1 0 0 0";
+    let cases: [(&str, &str, &str, &str); 6] = [
+        ("shipped", "", "", "the kitchen task can use it"),
+        (
+            "unlimited",
+            hinge,
+            r#"name="microwave_hinge" type="hinge" axis="0 0 -1" range="0 0""#,
+            "object microwave: its hinge joint has no range MuJoCo enforces (range 0 0",
+        ),
+        (
+            "goal outside",
+            hinge,
+            r#"name="microwave_hinge" type="hinge" axis="0 0 -1" range="0 0.5""#,
+            "object microwave: its goal 0.7 lies outside its hinge joint's range [0, 0.5]",
+        ),
+        (
+            "out of reach",
+            r#"<body name="bottom_burner" pos="0.36 0.0 0""#,
+            r#"<body name="bottom_burner" pos="1.6 0.0 0""#,
+            "object bottom_burner: geom bottom_burner_knob at (1.600, 0.000, 0.090) is out of \
+             the arm's reach",
+        ),
+        (
+            "overlapping",
+            kettle_home,
+            "0  0.50 -0.04 0.025 1 0 0 0",
+            "object top_burner: overlaps object kettle by 30.0 mm at home",
+        ),
+        (
+            "floating",
+            kettle_home,
+            "0  0.42 0.14 0.3 1 0 0 0",
+            "object kettle: moves 0.2",
+        ),
+    ];
+    for (name, from, to, expected) in cases {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::create_dir(dir.path().join("scenes")).unwrap();
+        assert!(scene.contains(from), "{name}");
+        let changed = if from.is_empty() {
+            scene.clone()
+        } else {
+            scene.replacen(from, to, 1)
+        };
+        std::fs::write(dir.path().join("scenes/kitchen.xml"), changed).unwrap();
+        let study_path = dir.path().join("kitchen.toml");
+        std::fs::write(&study_path, &study).unwrap();
+        let check = legible()
+            .args(["scene", "check", "--configurations", "2", "--study"])
+            .arg(&study_path)
+            .output()
+            .unwrap();
+        let printed = String::from_utf8_lossy(&check.stdout);
+        assert!(printed.contains(expected), "{name}: {printed}");
+        assert_eq!(
+            check.status.success(),
+            name == "shipped",
+            "{name}: {printed}"
+        );
+        if name == "unlimited" {
+            // The study refuses it before its first stage and leaves no run directory.
+            let out = dir.path().join("run");
+            let run = legible()
+                .args(["study", "--quick", "--quiet", "--out"])
+                .arg(&out)
+                .arg(&study_path)
+                .output()
+                .unwrap();
+            let error = String::from_utf8_lossy(&run.stderr);
+            assert_eq!(run.status.code(), Some(1), "{error}");
+            assert!(
+                error.contains("scenes/kitchen.xml: the kitchen task cannot use this scene:")
+                    && error.contains(expected),
+                "{error}"
+            );
+            assert!(!out.exists());
+        }
+    }
+}
+
+/// `legible report` of a path that is no run (#34, class 3) names it and the cause, and makes
+/// nothing: before, it created the directory for its lock and then could not read config.toml.
+#[test]
+fn report_of_a_path_that_is_no_run_says_so_and_leaves_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("none");
+    let file = dir.path().join("afile");
+    std::fs::write(&file, "").unwrap();
+    let empty = dir.path().join("empty");
+    std::fs::create_dir(&empty).unwrap();
+    for (path, why) in [
+        (&missing, "no such directory"),
+        (&file, "it is a file"),
+        (
+            &empty,
+            "it has no config.toml (`legible study` writes one when a run starts)",
+        ),
+    ] {
+        let output = legible().arg("report").arg(path).output().unwrap();
+        let error = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(1), "{error}");
+        assert!(
+            error.contains(&format!("{} is not a run directory: {why}", path.display())),
+            "{error}"
+        );
+    }
+    assert!(!missing.exists());
+    assert_eq!(std::fs::read_dir(&empty).unwrap().count(), 0);
+}

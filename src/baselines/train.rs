@@ -207,14 +207,22 @@ impl<M: Baseline> Trained<M> {
 
 fn read_meta(file: &TensorFile, method: &str) -> Result<BaselineMeta, LearningError> {
     let bytes = file.bytes("meta.json")?;
+    if let Some(other) = crate::learning::checkpoint::meta_method(&bytes)
+        && other != method
+    {
+        let arms = match other.as_str() {
+            "diffusion" => "diffusion-policy or legibility-diffuser".to_string(),
+            other => other.to_string(),
+        };
+        return Err(file.error(format!(
+            "a checkpoint of {other}, not of {method}: evaluate it with --arm {arms}"
+        )));
+    }
     let meta: BaselineMeta = serde_json::from_slice(&bytes).map_err(|error| {
         file.error(format!(
             "`meta.json` is not a {method} checkpoint's: {error}"
         ))
     })?;
-    if meta.method != method {
-        return Err(file.error(format!("a {} checkpoint, not {method}'s", meta.method)));
-    }
     if meta.format != FORMAT {
         return Err(file.error(format!(
             "checkpoint format {}, this build reads format {FORMAT}",

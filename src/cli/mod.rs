@@ -272,9 +272,16 @@ pub enum BenchCommand {
 #[derive(Debug, Subcommand)]
 pub enum SceneCommand {
     /// Load FILE in Drake and MuJoCo and compare end-effector position and Jacobian at random
-    /// configurations; exit 1 if they differ by more than the tolerance.
+    /// configurations; with --study, also check that the study's task can use the scene (its
+    /// objects' joint ranges and goals, the arm's reach, overlaps, objects at rest); exit 1 if
+    /// the engines differ by more than the tolerance or the task cannot use it.
     Check {
-        file: PathBuf,
+        /// The scene (default: the one --study names).
+        #[arg(required_unless_present = "study")]
+        file: Option<PathBuf>,
+        /// The study whose task the scene must hold (its objects, their handles and goals).
+        #[arg(long)]
+        study: Option<PathBuf>,
         #[arg(long, default_value_t = 100)]
         configurations: usize,
         #[arg(long, default_value_t = 0)]
@@ -308,13 +315,6 @@ fn at_least_one(text: &str) -> Result<usize, String> {
     }
 }
 
-/// Runs the parsed command.
-pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
-    match cli.command {
-        Command::Doctor { study } => doctor::run(study.as_deref(), cli.json),
-        Command::Scene(SceneCommand::Check {
-            file,
-            configurations,
 /// A setting flag spelt as in a study file (`raw-zeros`, `rederived-epsilon`).
 fn kebab_value<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, String> {
     use serde::de::IntoDeserializer;
@@ -323,9 +323,24 @@ fn kebab_value<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, String> 
     T::deserialize(text).map_err(|error| error.to_string())
 }
 
+/// Runs the parsed command.
+pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
+    match cli.command {
+        Command::Doctor { study } => doctor::run(study.as_deref(), cli.json),
+        Command::Scene(SceneCommand::Check {
+            file,
+            study,
+            configurations,
             seed,
             tolerance,
-        }) => scene::check(&file, configurations, seed, tolerance, cli.json),
+        }) => scene::check(
+            file.as_deref(),
+            study.as_deref(),
+            configurations,
+            seed,
+            tolerance,
+            cli.json,
+        ),
         Command::Scene(SceneCommand::Show { file, out }) => scene::show(&file, &out, cli.json),
         Command::Study { study, out, quick } => study::run(&study, out, quick, cli.quiet, cli.json),
         Command::Report { runs, publish, out } => {
@@ -351,6 +366,10 @@ fn kebab_value<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, String> 
             alpha,
             gamma,
             ddim_steps,
+            ddim_eta,
+            ddim_clip,
+            null,
+            groups,
             seeds,
             dataset,
             out,
@@ -365,11 +384,11 @@ fn kebab_value<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, String> 
                     alpha,
                     gamma,
                     ddim_steps,
+                    ddim_eta,
+                    ddim_clip,
+                    null,
                 },
-            ddim_eta,
-            ddim_clip,
-            null,
-            groups,
+                groups: &groups,
                 seeds,
                 out: &out,
             },
@@ -384,11 +403,7 @@ fn kebab_value<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, String> 
             out,
         } => sweep::run(&study, run, quick, shard, out, cli.quiet, cli.json),
         Command::Replay {
-                    ddim_eta,
-                    ddim_clip,
-                    null,
             run,
-                groups: &groups,
             arm,
             seeds,
             group,

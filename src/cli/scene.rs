@@ -9,20 +9,49 @@ use crate::engine::{DrakeArm, MujocoSim};
 use crate::plot::{self, geometry::View, scene_view::SceneView};
 use crate::scene::{compare_engines, compare_handles};
 
+/// `file`: the scene (default: `study`'s); `study`: the study whose task it must hold.
 pub fn check(
-    file: &Path,
+    file: Option<&Path>,
+    study: Option<&Path>,
     configurations: usize,
     seed: u64,
     tolerance: f64,
     json: bool,
 ) -> anyhow::Result<ExitCode> {
+    let study = study
+        .map(|path| {
+            let (mut study, _) = crate::study::load_study(path)?;
+            if let Some(file) = file {
+                study.scene.mjcf = file.to_path_buf();
+            }
+            anyhow::Ok(study)
+        })
+        .transpose()?;
+    let file = match (&study, file) {
+        (Some(study), _) => study.scene.mjcf.as_path(),
+        (None, Some(file)) => file,
+        (None, None) => unreachable!("clap requires FILE or --study"),
+    };
+    // The task's problems with the scene, when a study is given (none: it can use it).
+    let problems: Option<Vec<String>> = match &study {
+        None => None,
+        Some(study) => {
+            let task = crate::tasks::Task::of_study(study)?;
+            match crate::scene::fitness::check(study, task.name(), &task.scene_objects()) {
+                Ok(()) => Some(Vec::new()),
+                Err(crate::scene::fitness::FitnessError::Unfit(unfit)) => Some(unfit.problems),
+                Err(error) => return Err(error.into()),
+            }
+        }
+    };
     let objects = crate::engine::mjcf::free_bodies(file)?;
     let drake = DrakeArm::load(file, &objects)?;
     let mujoco = MujocoSim::load(file, &objects, 1, 20.0, 0.0)?;
     let agreement = compare_engines(&drake, &mujoco, configurations, seed)?;
     // Every object's geoms (its handle frames) along its joint's range.
     let handles = compare_handles(file, &drake, &mujoco)?;
-    let pass = agreement.worst().max(handles) <= tolerance;
+    let fit = problems.as_ref().is_none_or(Vec::is_empty);
+    let pass = agreement.worst().max(handles) <= tolerance && fit;
     if json {
         println!(
             "{}",
@@ -30,6 +59,7 @@ pub fn check(
                 "agreement": agreement,
                 "max_handle_error": handles,
                 "tolerance": tolerance,
+                "task_problems": problems,
                 "pass": pass,
             })
         );
@@ -43,8 +73,25 @@ pub fn check(
             file.display(),
             agreement.max_position_error,
             agreement.max_jacobian_error,
-            if pass { "agree" } else { "DISAGREE" },
+            if agreement.worst().max(handles) <= tolerance {
+                "agree"
+            } else {
+                "DISAGREE"
+            },
         );
+        match (&problems, &study) {
+            (Some(problems), Some(study)) if problems.is_empty() => println!(
+                "  the {} task can use it (joint ranges and goals, reach, overlaps, objects at rest)",
+                study.scene.task
+            ),
+            (Some(problems), Some(study)) => {
+                println!("  the {} task cannot use it:", study.scene.task);
+                for problem in problems {
+                    println!("    {problem}");
+                }
+            }
+            _ => {}
+        }
     }
     Ok(if pass {
         ExitCode::SUCCESS

@@ -44,7 +44,7 @@ pub fn report(run_dir: &Path, publish_it: bool, json: bool) -> anyhow::Result<Ex
 /// `--publish`: the run's figures, tables and page into the repository, as its task
 /// publishes them.
 fn publish_run(run_dir: &Path, results: &RunResults) -> anyhow::Result<Vec<PathBuf>> {
-    let study = crate::tasks::registry::load_study(&crate::run_dir::RunDir::new(run_dir).config())?;
+    let study = crate::run_dir::RunDir::new(run_dir).study()?;
     let repository = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut written = results.publish(run_dir, repository, &study)?;
     if let Some(folder) = results.replay_folder() {

@@ -22,6 +22,14 @@ pub fn run(
     let task = crate::tasks::Task::of_study(&study)?;
     let demos = task.read_dataset(dataset, &study.dataset)?;
     let _lock = crate::run_dir::DirLock::exclusive(out)?;
+    let checkpoint = out.join(method.checkpoint_file());
+    if resume && !checkpoint.exists() {
+        // Said, so that a mistyped --out does not start a long training without a word.
+        eprintln!(
+            "--resume: there is no {} to continue; starting a new training",
+            checkpoint.display()
+        );
+    }
     let progress = crate::progress::Output::of(quiet || json)
         .bar("train {bar:40} {pos}/{len} {elapsed} (eta {eta}) {msg}");
     let options = TrainOptions {

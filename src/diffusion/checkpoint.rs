@@ -47,6 +47,14 @@ pub fn read_meta(file: &TensorFile) -> Result<CheckpointMeta, LearningError> {
                 .into(),
         )
     })?;
+    if let Some(method) = crate::learning::checkpoint::meta_method(&bytes)
+        && method != "diffusion"
+    {
+        return Err(file.error(format!(
+            "a checkpoint of {method} (`legible train --method {method}`), not of the \
+             diffusion network: evaluate it with --arm {method}"
+        )));
+    }
     let meta: CheckpointMeta = serde_json::from_slice(&bytes)
         .map_err(|source| file.error(format!("`meta.json` is not a checkpoint's: {source}")))?;
     if meta.format != FORMAT {

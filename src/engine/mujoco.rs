@@ -219,6 +219,18 @@ impl MujocoSim {
         call_handle_path(&self.sim, &call, object, handle, positions)
     }
 
+    /// MuJoCo's facts about the task's objects, `objects_json` naming them (the JSON in and
+    /// out is `SceneSim.task_facts`'s, read by [`crate::scene::fitness`]).
+    pub fn task_facts(&self, objects_json: &str) -> Result<String, EngineError> {
+        let call = format!("{SIM}.task_facts");
+        with_python(&call, |py| {
+            self.sim
+                .bind(py)
+                .call_method1("task_facts", (objects_json,))?
+                .extract::<String>()
+        })
+    }
+
     fn check_batch(&self, call: &str, length: usize) -> Result<(), EngineError> {
         if length == self.environments {
             Ok(())

@@ -225,6 +225,18 @@ impl TensorFile {
 /// The name of the checksums tensor.
 pub const CHECKSUMS: &str = "checksums.json";
 
+/// The method whose `legible train` wrote a checkpoint's `meta.json`: its `method` field
+/// (the baselines': `"ibc"`, `"c-bet"`), or `"diffusion"` for the diffusion network's, which
+/// has `training` instead; `None` when it is neither.
+pub fn meta_method(meta_json: &[u8]) -> Option<String> {
+    let meta: serde_json::Value = serde_json::from_slice(meta_json).ok()?;
+    match (meta.get("method"), meta.get("training")) {
+        (Some(method), _) => method.as_str().map(str::to_string),
+        (None, Some(_)) => Some("diffusion".to_string()),
+        (None, None) => None,
+    }
+}
+
 /// SHA-256 of a tensor's raw bytes (contiguous, on the CPU), hex.
 pub fn tensor_sha256(tensor: &Tensor) -> String {
     let tensor = tensor.to_device(tch::Device::Cpu).contiguous();
@@ -284,4 +296,23 @@ pub fn write(path: &Path, tensors: &[(String, Tensor)]) -> Result<(), LearningEr
     files::discard_on_error(&temporary, synced).map_err(io)?;
     files::commit(&temporary, path)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::meta_method;
+
+    #[test]
+    fn a_checkpoints_method_is_read_from_its_meta() {
+        assert_eq!(
+            meta_method(br#"{"method": "ibc", "format": 1}"#).as_deref(),
+            Some("ibc")
+        );
+        assert_eq!(
+            meta_method(br#"{"training": {}, "format": 1}"#).as_deref(),
+            Some("diffusion")
+        );
+        assert_eq!(meta_method(br#"{"format": 1}"#), None);
+        assert_eq!(meta_method(b"not json"), None);
+    }
 }

@@ -197,12 +197,15 @@ impl RunMotion {
 
 /// The settings a run directory was run with (its `config.toml`).
 pub fn run_study(run_dir: &Path) -> Result<Study, ReplayError> {
-    crate::tasks::registry::load_study(&RunDir::new(run_dir).config()).map_err(|error| {
-        ReplayError::NotARun {
+    RunDir::new(run_dir)
+        .study()
+        .map_err(|error| ReplayError::NotARun {
             run: run_dir.to_path_buf(),
-            message: error.to_string(),
-        }
-    })
+            message: match error {
+                crate::settings::SettingsError::NotARun { why, .. } => why,
+                other => other.to_string(),
+            },
+        })
 }
 
 /// The rollout group `asked` of `study`'s task, checked against the task's groups; left out,

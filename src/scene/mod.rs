@@ -2,5 +2,6 @@
 //! they agree on it.
 
 pub mod agreement;
+pub mod fitness;
 
 pub use agreement::{EngineAgreement, compare_engines, compare_handles, random_configurations};

@@ -137,6 +137,9 @@ pub enum SettingsError {
     /// Syntax errors, unknown keys, wrong types and invalid values, each located.
     #[error("{}", .0.iter().map(ToString::to_string).collect::<Vec<_>>().join("\n"))]
     Invalid(Vec<LocatedProblem>),
+    /// A directory given as a run that no study has run in.
+    #[error("{run} is not a run directory: {why}")]
+    NotARun { run: PathBuf, why: String },
 }
 
 /// A [`Problem`] with the file and line it comes from.

@@ -52,6 +52,8 @@ pub enum StudyError {
     Method(Box<crate::policy::MethodError>),
     #[error(transparent)]
     Lock(#[from] LockError),
+    #[error(transparent)]
+    Scene(#[from] crate::scene::fitness::FitnessError),
     #[error("{path}: {message}")]
     Corrupt { path: PathBuf, message: String },
     /// A command-line request that cannot run as asked (the message names the flag).
@@ -236,6 +238,8 @@ fn run_in(
     )?;
 
     let task = Task::of_study(study)?;
+    // Before any stage: a scene the task cannot use is refused here, naming the object.
+    crate::scene::fitness::check(study, task.name(), &task.scene_objects())?;
     let graph = StudyGraph::of(study, &task, &run_dir)?;
     let bars = MultiProgress::with_draw_target(output.target());
     let overall = bars.add(
@@ -707,9 +711,10 @@ fn checked_rollouts(
 /// missing one is refused, naming it and its stage); the time per stage is kept from the run's
 /// `results.json`.
 pub fn report_run(run_dir: &Path) -> Result<RunResults, StudyError> {
-    let _lock = DirLock::exclusive(run_dir)?;
     let run = RunDir::new(run_dir);
-    let study = crate::tasks::registry::load_study(&run.config())?;
+    // Before the lock, which would make the directory.
+    let study = run.study()?;
+    let _lock = DirLock::exclusive(run_dir)?;
     let task = Task::of_study(&study)?;
     let dataset = task.read_dataset(&run.dataset(), &study.dataset)?;
     let (dataset_episodes, normalization) =

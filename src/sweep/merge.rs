@@ -80,7 +80,7 @@ pub fn merge(shard_dirs: &[PathBuf]) -> Result<(SweepResults, Study), SweepError
                 .collect(),
         });
     }
-    let study = crate::tasks::registry::load_study(&RunDir::new(&first.dir).config())?;
+    let study = RunDir::new(&first.dir).study()?;
     let grid = &first.manifest.grid;
     let mut episodes: Vec<Option<Vec<Episode>>> = vec![None; grid.len()];
     for shard in by_index.values() {

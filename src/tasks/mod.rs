@@ -121,6 +121,19 @@ pub trait TaskKind: std::fmt::Debug + Send + Sync {
     /// The scene objects the simulator observes, in observation order.
     fn objects(&self) -> &[String];
 
+    /// The objects as the task uses them, for [`crate::scene::fitness`]: by default each
+    /// observed object, its origin the point the robot goes for, with no goal state.
+    fn scene_objects(&self) -> Vec<crate::scene::fitness::TaskObject> {
+        self.objects()
+            .iter()
+            .map(|name| crate::scene::fitness::TaskObject {
+                name: name.clone(),
+                point: None,
+                goal: None,
+            })
+            .collect()
+    }
+
     /// The width of the observation's object part (D_o − [`ROBOT_STATE_DIM`]).
     fn objects_dim(&self) -> usize;
 

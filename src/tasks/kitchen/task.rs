@@ -57,6 +57,18 @@ impl TaskKind for Kitchen {
         self.names()
     }
 
+    /// Each object's handle and goal state.
+    fn scene_objects(&self) -> Vec<crate::scene::fitness::TaskObject> {
+        Kitchen::objects(self)
+            .iter()
+            .map(|object| crate::scene::fitness::TaskObject {
+                name: object.name.clone(),
+                point: Some(object.handle.clone()),
+                goal: Some(object.goal.clone()),
+            })
+            .collect()
+    }
+
     fn objects_dim(&self) -> usize {
         Kitchen::objects_dim(self)
     }
