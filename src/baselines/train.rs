@@ -210,9 +210,12 @@ fn read_meta(file: &TensorFile, method: &str) -> Result<BaselineMeta, LearningEr
     if let Some(other) = crate::learning::checkpoint::meta_method(&bytes)
         && other != method
     {
-        let arms = match other.as_str() {
-            "diffusion" => "diffusion-policy or legibility-diffuser".to_string(),
-            other => other.to_string(),
+        let (other, arms) = match other.as_str() {
+            "diffusion" => (
+                "the diffusion network".to_string(),
+                "diffusion-policy or legibility-diffuser".to_string(),
+            ),
+            other => (other.to_string(), other.to_string()),
         };
         return Err(file.error(format!(
             "a checkpoint of {other}, not of {method}: evaluate it with --arm {arms}"

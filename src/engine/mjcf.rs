@@ -43,7 +43,50 @@ pub enum MjcfError {
 pub fn validate(path: &Path) -> Result<(), MjcfError> {
     let text = read(path)?;
     validate_text(path, &text)?;
+    require_files(path, &text)?;
     require_robot(path, &text)
+}
+
+/// Every file an asset names (`<mesh file>`, `<texture file>`, `<hfield file>`, `<skin file>`)
+/// exists, looked for as MuJoCo does: in `<compiler meshdir>` (meshes, skins) or
+/// `texturedir` (textures), else `assetdir`, relative to the scene's folder. The engines would
+/// otherwise fail deep inside, one with a traceback.
+fn require_files(path: &Path, text: &str) -> Result<(), MjcfError> {
+    let document = parse(path, text)?;
+    let folder = path.parent().unwrap_or(Path::new("."));
+    let compiler = document
+        .descendants()
+        .find(|node| node.tag_name().name() == "compiler");
+    let directory = |key: &str| {
+        compiler
+            .and_then(|c| c.attribute(key).or_else(|| c.attribute("assetdir")))
+            .map_or(folder.to_path_buf(), |dir| folder.join(dir))
+    };
+    for node in document.descendants().filter(|node| node.is_element()) {
+        let element = node.tag_name().name();
+        let key = match element {
+            "mesh" | "skin" | "hfield" => "meshdir",
+            "texture" => "texturedir",
+            _ => continue,
+        };
+        let Some(file) = node.attribute("file") else {
+            continue;
+        };
+        let resolved = directory(key).join(file);
+        if !resolved.exists() {
+            return Err(MjcfError::Element {
+                path: path.to_path_buf(),
+                line: document.text_pos_at(node.range().start).row,
+                element: element.to_string(),
+                name: node
+                    .attribute("name")
+                    .map(|name| format!(" name=\"{name}\""))
+                    .unwrap_or_default(),
+                reason: format!("file {file:?} does not exist ({})", resolved.display()),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// The scene's physics step (s): `<option timestep>`, MuJoCo's 0.002 when not set.
@@ -339,6 +382,33 @@ mod tests {
         let message = check(text).unwrap_err().to_string();
         assert!(message.contains("<mesh name=\"hand\">"), "{message}");
         assert!(message.contains("reads .obj meshes only"), "{message}");
+    }
+
+    #[test]
+    fn an_asset_file_that_is_not_there_is_named_with_its_line_and_where_it_was_looked_for() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::create_dir(dir.path().join("meshes")).unwrap();
+        std::fs::write(dir.path().join("meshes/here.obj"), "").unwrap();
+        let scene = dir.path().join("scene.xml");
+        let text = |file: &str| {
+            format!(
+                "<mujoco>\n<compiler meshdir=\"meshes\"/>\n<asset>\n\
+                 <mesh name=\"m\" file=\"{file}\"/>\n</asset>\n</mujoco>"
+            )
+        };
+        std::fs::write(&scene, text("gone.obj")).unwrap();
+        let message = require_files(&scene, &text("gone.obj"))
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            message,
+            format!(
+                "scene {}, line 4: <mesh name=\"m\">: file \"gone.obj\" does not exist ({})",
+                scene.display(),
+                dir.path().join("meshes/gone.obj").display()
+            )
+        );
+        assert!(require_files(&scene, &text("here.obj")).is_ok());
     }
 
     #[test]
