@@ -158,12 +158,22 @@ pub enum LockError {
     },
 }
 
+/// Who holds a directory's lock shared.
+const READERS: &str = "its readers (a sweep's shards evaluating this run)";
+
 impl DirLock {
     /// The one writer of `dir` (created if need be); the lock file records this process.
     pub fn exclusive(dir: &Path) -> Result<Self, LockError> {
         let (path, mut file) = Self::open(dir)?;
         match file.try_lock() {
             Ok(()) => {}
+            // Held by readers: the lock file names the last writer, not them.
+            Err(TryLockError::WouldBlock) if file.try_lock_shared().is_ok() => {
+                return Err(LockError::Busy {
+                    dir: dir.to_path_buf(),
+                    holder: READERS.into(),
+                });
+            }
             Err(TryLockError::WouldBlock) => return Err(Self::busy(dir, &mut file)),
             Err(TryLockError::Error(source)) => return Err(LockError::Io { path, source }),
         }
@@ -261,7 +271,13 @@ mod tests {
             DirLock::shared(dir.path()).unwrap(),
             DirLock::shared(dir.path()).unwrap(),
         ];
-        assert!(DirLock::exclusive(dir.path()).is_err());
+        // A writer refused by readers names them, not the earlier writer the file records.
+        let error = DirLock::exclusive(dir.path()).unwrap_err().to_string();
+        assert!(
+            error.contains(&format!("is in use by {READERS}")),
+            "{error}"
+        );
+        assert!(!error.contains("PID"), "{error}");
         drop(readers);
         DirLock::exclusive(dir.path()).unwrap();
     }
