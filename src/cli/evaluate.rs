@@ -28,9 +28,12 @@ pub fn run(request: &EvaluateRequest<'_>, quiet: bool, json: bool) -> anyhow::Re
     };
     let evaluation = evaluate(request, bar, note)?;
     if json {
+        // A task with named groups prints them as a list, even one chosen with --group.
         let objects: Vec<serde_json::Value> = evaluation.groups.iter().map(group_json).collect();
+        let named = evaluation.groups.iter().any(|group| group.group.is_some());
         let printed = match <[_; 1]>::try_from(objects) {
-            Ok([one]) => one,
+            Ok([one]) if !named => one,
+            Ok([one]) => serde_json::json!({ "groups": [one] }),
             Err(objects) => serde_json::json!({ "groups": objects }),
         };
         println!("{printed}");
