@@ -1,0 +1,65 @@
+"""Summarize kitchen rollout files (issue #31's experiments): per file, the episodes, Eq. 9
+(mean ± std), the count of g*'s objects done (mean ± std), and the seeds in which o* was done
+before o⁻ (or o⁻ never), from the lines `legible evaluate` and `legible study` write.
+
+Eq. 9 is recomputed here from each line's `completions`, `o_star` and `o_minus` with one t_max
+for every file (default 375, the kitchen episode's step limit, the study's default), so that
+lines written under either `score.eq9_t_max` compare:
+L = (t_max − min(t_o*, t_max)) / t_max if o* is done and strictly before o⁻, else 0.
+
+    python paper/scripts/kitchen_rollouts.py [--t-max N] LABEL=FILE.jsonl[@N] [...]
+
+`@N` keeps the seeds below N (a 50-seed reference against a 20-seed experiment). Prints one
+Markdown row per file: | label | n | Eq. 9 | objects | o* first |; std is the sample's, as
+the report's.
+"""
+
+import json
+import statistics
+import sys
+
+
+def eq9(line: dict, t_max: int) -> float:
+    done = line["completions"]
+    star, minus = done[line["o_star"]], done[line["o_minus"]]
+    if star is None or (minus is not None and minus <= star):
+        return 0.0
+    return (t_max - min(star, t_max)) / t_max
+
+
+def summary(path: str, seeds: int | None = None, t_max: int = 375) -> dict:
+    lines = [json.loads(line) for line in open(path) if line.strip()]
+    if seeds is not None:
+        lines = [line for line in lines if line["seed"] < seeds]
+    scores = [eq9(line, t_max) for line in lines]
+    objects = [line["objects_done"] for line in lines]
+
+    def first(line):
+        done = line["completions"]
+        star, minus = done[line["o_star"]], done[line["o_minus"]]
+        return star is not None and (minus is None or star < minus)
+
+    return {
+        "n": len(lines),
+        "eq9": (statistics.mean(scores), statistics.stdev(scores)),
+        "objects": (statistics.mean(objects), statistics.stdev(objects)),
+        "o_star_first": sum(first(line) for line in lines),
+    }
+
+
+def main(arguments: list[str]) -> None:
+    t_max = 375
+    if arguments[:1] == ["--t-max"]:
+        t_max, arguments = int(arguments[1]), arguments[2:]
+    print("| run | n | Eq. 9 | objects done | o* first |")
+    print("|---|---|---|---|---|")
+    for argument in arguments:
+        label, _, path = argument.partition("=")
+        path, _, seeds = (path or label).partition("@")
+        s = summary(path, int(seeds) if seeds else None, t_max)
+        print(f"| {label} | {s['n']} | {s['eq9'][0]:.3f} ± {s['eq9'][1]:.3f} | "
+              f"{s['objects'][0]:.2f} ± {s['objects'][1]:.2f} | {s['o_star_first']} / {s['n']} |")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
