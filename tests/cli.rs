@@ -242,7 +242,7 @@ fn bench_diffusion_times_every_side_and_leaves_out_the_weightless_term() {
 #[test]
 fn evaluate_refuses_out_of_range_flags_naming_them() {
     let out = tempfile::tempdir().unwrap();
-    let evaluate = |flags: &[&str]| {
+    let evaluate_exit = |flags: &[&str], code: i32| {
         let output = legible()
             .args([
                 "evaluate",
@@ -257,9 +257,10 @@ fn evaluate_refuses_out_of_range_flags_naming_them() {
             .current_dir(env!("CARGO_MANIFEST_DIR"))
             .output()
             .unwrap();
-        assert_eq!(output.status.code(), Some(1), "{output:?}");
+        assert_eq!(output.status.code(), Some(code), "{output:?}");
         String::from_utf8(output.stderr).unwrap()
     };
+    let evaluate = |flags: &[&str]| evaluate_exit(flags, 1);
     let error = evaluate(&["--ddim-steps", "1000"]);
     assert!(
         error.contains(
@@ -283,18 +284,7 @@ fn evaluate_refuses_out_of_range_flags_naming_them() {
         "{error}"
     );
     // A setting's name that is not one: clap's usage error (exit 2) lists the names.
-    let output = legible()
-        .args([
-            "evaluate",
-            "studies/block_reach.toml",
-            "--arm",
-            "legibility-diffuser",
-        ])
-        .args(["--checkpoint", "x", "--out", "y", "--null", "empty"])
-        .output()
-        .unwrap();
-    let error = String::from_utf8_lossy(&output.stderr);
-    assert_eq!(output.status.code(), Some(2));
+    let error = evaluate_exit(&["--null", "empty"], 2);
     assert!(
         error.contains("unknown variant `empty`, expected `training` or `raw-zeros`"),
         "{error}"

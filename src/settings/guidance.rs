@@ -53,15 +53,10 @@ impl GuidanceSettings {
     /// `diffusion_steps`: the network's (`training.diffusion_steps`), which DDIM cannot exceed.
     pub fn validate(&self, diffusion_steps: usize, problems: &mut Problems) {
         check_weight(problems, "w", self.w);
-        check_alpha(problems, "alpha", self.alpha);
+        check_unit_interval(problems, "alpha", self.alpha);
         check_gamma(problems, "gamma", self.gamma);
         check_ddim_steps(problems, "ddim_steps", self.ddim_steps, diffusion_steps);
-        if !(0.0..=1.0).contains(&self.ddim_eta) {
-            problems.invalid(
-                "ddim_eta",
-                format!("must lie in [0, 1], got {}", self.ddim_eta),
-            );
-        }
+        check_unit_interval(problems, "ddim_eta", self.ddim_eta);
     }
 }
 
@@ -88,10 +83,10 @@ pub fn check_weight(problems: &mut Problems, key: &str, w: f64) {
     problems.non_negative(key, w);
 }
 
-/// α ∈ [0, 1] (Eq. 6).
-pub fn check_alpha(problems: &mut Problems, key: &str, alpha: f64) {
-    if !(0.0..=1.0).contains(&alpha) {
-        problems.invalid(key, format!("must lie in [0, 1], got {alpha}"));
+/// A share in [0, 1]: α (Eq. 6), DDIM's η.
+pub fn check_unit_interval(problems: &mut Problems, key: &str, value: f64) {
+    if !(0.0..=1.0).contains(&value) {
+        problems.invalid(key, format!("must lie in [0, 1], got {value}"));
     }
 }
 

@@ -1,7 +1,7 @@
 //! `[sweep]`: the ablation grid of `legible sweep` (the paper's Sec. V-E, Fig. 5–8, Table III).
 
 use super::Problems;
-use super::guidance::{check_alpha, check_ddim_steps, check_gamma, check_weight};
+use super::guidance::{check_ddim_steps, check_gamma, check_unit_interval, check_weight};
 
 /// The grid: every w of `w` crossed with each family of `vary`. The `alpha` family varies α
 /// over `alpha` with γ held at `[guidance] gamma` (the tuned value); the `gamma` family varies
@@ -63,7 +63,7 @@ impl SweepSettings {
             check_weight(problems, &format!("w[{i}]"), w);
         }
         for (i, &alpha) in self.alpha.iter().enumerate() {
-            check_alpha(problems, &format!("alpha[{i}]"), alpha);
+            check_unit_interval(problems, &format!("alpha[{i}]"), alpha);
         }
         for (i, &gamma) in self.gamma.iter().enumerate() {
             check_gamma(problems, &format!("gamma[{i}]"), gamma);

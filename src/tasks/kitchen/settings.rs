@@ -7,7 +7,7 @@
 use std::collections::BTreeMap;
 
 use crate::settings::Problems;
-use crate::settings::guidance::{check_alpha, check_gamma, check_weight};
+use crate::settings::guidance::{check_gamma, check_unit_interval, check_weight};
 
 /// The task's section of the study file, `[kitchen]`, for its registry entry.
 pub static SECTION: crate::settings::Section<KitchenSettings> = crate::settings::Section {
@@ -308,7 +308,7 @@ impl Difficulty {
             );
         }
         check_weight(problems, "w", self.w);
-        check_alpha(problems, "alpha", self.alpha);
+        check_unit_interval(problems, "alpha", self.alpha);
         check_gamma(problems, "gamma", self.gamma);
     }
 }
