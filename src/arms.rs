@@ -8,8 +8,12 @@
 
 /// The legibility optimizer (no counterpart in the paper).
 pub const ORACLE: &str = "oracle";
-/// The guided diffusion policy (the paper's method).
+/// The guided diffusion policy (the paper's method), at the paper's guidance (Table III).
 pub const LEGIBILITY_DIFFUSER: &str = "legibility-diffuser";
+/// The same, at our own guidance where a task sets one (the kitchen's
+/// `kitchen.difficulties.<name>.tuned`, [`crate::tasks::RolloutGroup::tuned`]); it runs
+/// only in the rollout groups that have it.
+pub const LEGIBILITY_DIFFUSER_TUNED: &str = "legibility-diffuser-tuned";
 /// The same network without guidance (w = 0).
 pub const DIFFUSION_POLICY: &str = "diffusion-policy";
 /// A replay of the most legible demo (the paper's "Classical Legibility (Oracle)").
@@ -62,8 +66,8 @@ impl Arm {
 }
 
 /// Every arm, in reading order: the paper's rows first (IBC, c-BeT, Diffusion Policy,
-/// Legibility Diffuser, the demo replay, the dataset), then the optimizer.
-pub const ARMS: [Arm; 7] = [
+/// Legibility Diffuser and its tuned row, the demo replay, the dataset), then the optimizer.
+pub const ARMS: [Arm; 8] = [
     Arm {
         name: IBC,
         colour: (140, 86, 75),
@@ -87,6 +91,12 @@ pub const ARMS: [Arm; 7] = [
         colour: (44, 160, 44),
         source: Source::Learned,
         stage: Some("rollouts-legibility-diffuser"),
+    },
+    Arm {
+        name: LEGIBILITY_DIFFUSER_TUNED,
+        colour: (23, 190, 207),
+        source: Source::Learned,
+        stage: Some("rollouts-legibility-diffuser-tuned"),
     },
     Arm {
         name: DATASET_BEST,
@@ -166,12 +176,19 @@ mod tests {
                 IBC,
                 C_BET,
                 DIFFUSION_POLICY,
-                LEGIBILITY_DIFFUSER
+                LEGIBILITY_DIFFUSER,
+                LEGIBILITY_DIFFUSER_TUNED
             ]
         );
         assert_eq!(
             learned_arms(),
-            [IBC, C_BET, DIFFUSION_POLICY, LEGIBILITY_DIFFUSER]
+            [
+                IBC,
+                C_BET,
+                DIFFUSION_POLICY,
+                LEGIBILITY_DIFFUSER,
+                LEGIBILITY_DIFFUSER_TUNED
+            ]
         );
         let stages: Vec<_> = ARMS.iter().filter_map(|arm| arm.stage).collect();
         let mut unique = stages.clone();

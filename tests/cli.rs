@@ -292,6 +292,24 @@ fn evaluate_refuses_out_of_range_flags_naming_them() {
     // In range, the data are next: the missing dataset beside the checkpoint is named.
     let error = evaluate(&["--ddim-steps", "100", "--seeds", "2"]);
     assert!(error.contains("/no/such/dataset.hdf5"), "{error}");
+    // The tuned row on a study that tunes nothing (block reach) runs nowhere: refused first.
+    let output = legible()
+        .args(["evaluate", "studies/block_reach.toml"])
+        .args(["--arm", "legibility-diffuser-tuned"])
+        .args(["--checkpoint", "/no/such/checkpoint.safetensors", "--out"])
+        .arg(out.path())
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(1), "{output:?}");
+    let error = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        error.contains(
+            "--arm legibility-diffuser-tuned: the study sets no tuned guidance, so this arm \
+             runs nowhere"
+        ),
+        "{error}"
+    );
 }
 
 /// A dataset passed with `--dataset` is named as the user named it when it cannot be used (one

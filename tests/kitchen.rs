@@ -34,6 +34,27 @@ fn write_study(dir: &Path, edit: impl Fn(String) -> String) -> PathBuf {
     path
 }
 
+/// The kitchen's study text with a tuned Legibility Diffuser row (`tuned`) on every difficulty
+/// that has none.
+fn with_tuned(text: String) -> String {
+    let mut out = String::new();
+    let (mut difficulty, mut tuned) = (false, false);
+    for line in text.lines() {
+        if line.starts_with('[') {
+            difficulty = line.starts_with("[kitchen.difficulties.");
+            tuned = false;
+        }
+        tuned |= line.starts_with("tuned =");
+        out.push_str(line);
+        out.push('\n');
+        if difficulty && !tuned && line.starts_with("gamma =") {
+            out.push_str("tuned = { w = 1.0, alpha = 0.9, gamma = 0.25 }\n");
+            tuned = true;
+        }
+    }
+    out
+}
+
 /// The error loading (settings) or building (scene) the edited study gives.
 fn error_of(edit: impl Fn(String) -> String) -> String {
     let dir = tempfile::tempdir().unwrap();
@@ -343,7 +364,8 @@ fn recompute(
 fn a_quick_kitchen_study_scores_every_arm_by_eq9_on_every_difficulty() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
-    let study_path = root().join("studies/kitchen.toml");
+    // The kitchen's study with a tuned row on every difficulty: every arm runs.
+    let study_path = write_study(&dir.path().join("study"), with_tuned);
     let output = legible()
         .args(["study", "--quick", "--json", "--out"])
         .arg(&out)
@@ -373,6 +395,8 @@ fn a_quick_kitchen_study_scores_every_arm_by_eq9_on_every_difficulty() {
     let results: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
     let kitchen = kitchen_settings(&study);
+    // (difficulty, arm) → its Eq. 9 scores and object counts, recomputed from its lines.
+    let mut by_arm = std::collections::BTreeMap::new();
     let arms = [
         "oracle",
         "dataset-best",
@@ -380,6 +404,7 @@ fn a_quick_kitchen_study_scores_every_arm_by_eq9_on_every_difficulty() {
         "c-bet",
         "diffusion-policy",
         "legibility-diffuser",
+        "legibility-diffuser-tuned",
     ];
     for (difficulty, settings) in &kitchen.difficulties {
         let o_star = settings
@@ -403,6 +428,22 @@ fn a_quick_kitchen_study_scores_every_arm_by_eq9_on_every_difficulty() {
                 .map(|l| serde_json::from_str(l).unwrap())
                 .collect();
             assert_eq!(lines.len(), study.evaluation.seeds, "{}", path.display());
+            // The two Legibility Diffuser rows sample with their own w, α, γ.
+            let guidance = match arm {
+                "legibility-diffuser" => Some((settings.w, settings.alpha, settings.gamma)),
+                "legibility-diffuser-tuned" => {
+                    let tuned = settings.tuned.expect("with_tuned tunes every difficulty");
+                    Some((tuned.w, tuned.alpha, tuned.gamma))
+                }
+                _ => None,
+            };
+            if let Some((w, alpha, gamma)) = guidance {
+                for line in &lines {
+                    assert_eq!(line["settings"]["w"], w, "{arm} {difficulty}");
+                    assert_eq!(line["settings"]["alpha"], alpha, "{arm} {difficulty}");
+                    assert_eq!(line["settings"]["gamma"], gamma, "{arm} {difficulty}");
+                }
+            }
             let (mut scores, mut counts, mut dragans) = (Vec::new(), Vec::new(), Vec::new());
             for line in &lines {
                 assert_eq!(line["difficulty"], difficulty.as_str());
@@ -453,6 +494,7 @@ fn a_quick_kitchen_study_scores_every_arm_by_eq9_on_every_difficulty() {
             close("legibility_mean", mean(&scores));
             close("dragan_legibility_mean", mean(&dragans));
             close("objects_done_mean", mean(&counts));
+            by_arm.insert((difficulty.clone(), arm), (scores, counts));
             if arm == "oracle" {
                 // The paper's oracle: its first interaction is with o*.
                 for line in &lines {
@@ -472,11 +514,63 @@ fn a_quick_kitchen_study_scores_every_arm_by_eq9_on_every_difficulty() {
         table.contains("| legibility-diffuser | Legibility Diffuser | 0.86 ± 0.03 |"),
         "{table}"
     );
+    assert!(
+        table.contains(
+            "| legibility-diffuser-tuned | Legibility Diffuser (our w, α, γ) | 0.86 ± 0.03 |"
+        ),
+        "{table}"
+    );
     let table = std::fs::read_to_string(out.join("tables/kitchen_table2_objects.md")).unwrap();
     assert!(
         table.contains("| diffusion-policy | Diffusion Policy | 3.32 ± 0.97 |"),
         "{table}"
     );
+    // Both Legibility Diffuser rows against Diffusion Policy: Welch's t of the tuned row,
+    // recomputed here from the lines' scores (t = Δmean / √(s²_a/n_a + s²_b/n_b)).
+    let welch_t = |a: &[f64], b: &[f64]| {
+        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+        let var = |v: &[f64]| {
+            let m = mean(v);
+            v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64
+        };
+        (mean(a) - mean(b)) / (var(a) / a.len() as f64 + var(b) / b.len() as f64).sqrt()
+    };
+    for difficulty in kitchen.difficulties.keys() {
+        let tuned = &by_arm[&(difficulty.clone(), "legibility-diffuser-tuned")];
+        let dp = &by_arm[&(difficulty.clone(), "diffusion-policy")];
+        let tests = results["difficulties"][difficulty]["ttests"]
+            .as_array()
+            .unwrap();
+        for (measure, a, b) in [("eq9", &tuned.0, &dp.0), ("objects_done", &tuned.1, &dp.1)] {
+            let expected = welch_t(a, b);
+            let found = tests.iter().find(|t| {
+                t["a"] == "legibility-diffuser-tuned"
+                    && t["b"] == "diffusion-policy"
+                    && t["measure"] == measure
+            });
+            match found {
+                Some(test) => {
+                    let t = test["t"].as_f64().unwrap();
+                    assert!(
+                        (t - expected).abs() < 1e-9,
+                        "{difficulty} {measure}: {t} vs {expected}"
+                    );
+                }
+                // Undefined only where both sides are constant.
+                None => assert!(!expected.is_finite(), "{difficulty} {measure}: {expected}"),
+            }
+        }
+    }
+    let table = std::fs::read_to_string(out.join("tables/kitchen_guided_against_dp.md")).unwrap();
+    let easy = kitchen.difficulties["easy"].tuned.unwrap();
+    assert!(
+        table.contains(&format!(
+            "| legibility-diffuser-tuned | w = {}, α = {}, γ = {} |",
+            easy.w, easy.alpha, easy.gamma
+        )),
+        "{table}"
+    );
+    assert!(table.contains("| diffusion-policy | w = 0 |"), "{table}");
     for difficulty in ["easy", "medium", "hard"] {
         assert!(
             out.join(format!("figures/kitchen_timeline_{difficulty}.png"))
@@ -653,6 +747,52 @@ fn commands_on_the_kitchen_run(dir: &Path, out: &Path, study_path: &Path, study:
         )),
         "{}",
         String::from_utf8_lossy(&unknown.stderr)
+    );
+
+    // The tuned row where the study tunes no difficulty, or not the one asked for: refused,
+    // naming the key that would set it.
+    let untuned = |keep: &'static str| {
+        let path = write_study(&dir.join(format!("untuned-{keep}")), |text| {
+            let mut difficulty = String::new();
+            with_tuned(text)
+                .lines()
+                .filter(|line| {
+                    if let Some(name) = line.strip_prefix("[kitchen.difficulties.") {
+                        difficulty = name.split(']').next().unwrap().to_string();
+                    }
+                    !line.starts_with("tuned =") || difficulty == keep
+                })
+                .map(|line| format!("{line}\n"))
+                .collect()
+        });
+        legible()
+            .args([
+                "evaluate",
+                "--quiet",
+                "--seeds",
+                "1",
+                "--arm",
+                "legibility-diffuser-tuned",
+            ])
+            .args(["--group", "medium", "--checkpoint"])
+            .arg(out.join("checkpoint.safetensors"))
+            .arg("--out")
+            .arg(dir.join("untuned-out"))
+            .arg(path)
+            .output()
+            .unwrap()
+    };
+    let stderr = String::from_utf8_lossy(&untuned("easy").stderr).to_string();
+    assert!(
+        stderr.contains(
+            "--arm legibility-diffuser-tuned --group medium: the study sets no tuned \
+             guidance for this group (the kitchen: kitchen.difficulties.medium.tuned)"
+        ),
+        "{stderr}"
+    );
+    assert!(
+        !dir.join("untuned-out/rollouts").exists(),
+        "nothing written"
     );
 
     // A replay names the difficulties when none is chosen, and marks o* and o⁻ of the one

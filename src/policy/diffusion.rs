@@ -14,7 +14,7 @@ use super::method::{
     LearnedMethod, MethodError, TrainedMethod, check_observation_dim, differences,
 };
 use super::{Goals, Policy, PolicyError};
-use crate::arms::{Arm, DIFFUSION_POLICY, LEGIBILITY_DIFFUSER};
+use crate::arms::{Arm, DIFFUSION_POLICY, LEGIBILITY_DIFFUSER, LEGIBILITY_DIFFUSER_TUNED};
 use crate::diffusion::guidance::Noise;
 use crate::diffusion::{DdimClip, Guidance, NullGoal, Sampler, TrainedModel};
 use crate::engine::{Action, Dataset};
@@ -204,11 +204,18 @@ impl LearnedMethod for Diffusion {
     }
 
     fn arms(&self) -> &'static [&'static str] {
-        &[DIFFUSION_POLICY, LEGIBILITY_DIFFUSER]
+        &[
+            DIFFUSION_POLICY,
+            LEGIBILITY_DIFFUSER,
+            LEGIBILITY_DIFFUSER_TUNED,
+        ]
     }
 
     fn guided(&self, arm: &str) -> Option<bool> {
-        Some(arm == LEGIBILITY_DIFFUSER)
+        Some(matches!(
+            arm,
+            LEGIBILITY_DIFFUSER | LEGIBILITY_DIFFUSER_TUNED
+        ))
     }
 
     /// A tiny network trained for 20 steps, sampled with 10 DDIM steps.

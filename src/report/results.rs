@@ -17,8 +17,10 @@
 //! Welch's two-sided t-tests, on each measure (`measure`: `eq8`, `dragan`), compare the
 //! reference arm, Legibility Diffuser
 //! ([`super::LEGIBILITY_DIFFUSER`]), with every other arm; without it the oracle
-//! ([`super::ORACLE`]) is the reference; without either there are no tests. A pair whose test
-//! is undefined (fewer than 2 scores on a side, or both constant) is left out.
+//! ([`super::ORACLE`]) is the reference; without either there are no tests. Where the tuned
+//! row ran ([`crate::arms::LEGIBILITY_DIFFUSER_TUNED`]), it is also tested against Diffusion
+//! Policy (`a` the tuned row, `b` Diffusion Policy). A pair whose test is undefined (fewer
+//! than 2 scores on a side, or both constant) is left out.
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -26,7 +28,8 @@ use std::path::Path;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
-use super::{LEGIBILITY_DIFFUSER, ORACLE};
+use super::{DIFFUSION_POLICY, LEGIBILITY_DIFFUSER, ORACLE};
+use crate::arms::LEGIBILITY_DIFFUSER_TUNED;
 use crate::eval::Episode;
 use crate::files::{self, WriteError};
 use crate::legibility::ScoreNormalization;
@@ -157,6 +160,14 @@ pub fn compute_results(
     let mut ttests = reference_ttests(measure, &scores);
     ttests.extend(reference_ttests(DRAGAN, &dragan));
     ttests.extend(reference_ttests(OBJECTS_DONE, &done));
+    for (label, values) in [(measure, &scores), (DRAGAN, &dragan), (OBJECTS_DONE, &done)] {
+        ttests.extend(pair_ttest(
+            label,
+            values,
+            LEGIBILITY_DIFFUSER_TUNED,
+            DIFFUSION_POLICY,
+        ));
+    }
     let arm_results = arms
         .iter()
         .map(|(arm, episodes)| {
@@ -226,18 +237,26 @@ fn reference_ttests(measure: &str, scores: &BTreeMap<&str, Vec<f64>>) -> Vec<TTe
         return Vec::new();
     };
     scores
-        .iter()
-        .filter(|(arm, _)| **arm != reference)
-        .filter_map(|(arm, values)| {
-            let test = welch_t_test(&scores[reference], values)?;
-            Some(TTestRow {
-                measure: measure.to_string(),
-                a: reference.to_string(),
-                b: arm.to_string(),
-                t: test.t,
-                df: test.df,
-                p: test.p,
-            })
-        })
+        .keys()
+        .filter(|arm| **arm != reference)
+        .filter_map(|arm| pair_ttest(measure, scores, reference, arm))
         .collect()
+}
+
+/// Welch's test of arm `a` against arm `b` on `measure`, if both have scores that define one.
+fn pair_ttest(
+    measure: &str,
+    scores: &BTreeMap<&str, Vec<f64>>,
+    a: &str,
+    b: &str,
+) -> Option<TTestRow> {
+    let test = welch_t_test(scores.get(a)?, scores.get(b)?)?;
+    Some(TTestRow {
+        measure: measure.to_string(),
+        a: a.to_string(),
+        b: b.to_string(),
+        t: test.t,
+        df: test.df,
+        p: test.p,
+    })
 }

@@ -50,6 +50,20 @@ impl Default for GuidanceSettings {
 }
 
 impl GuidanceSettings {
+    /// The settings as a rollout's stage key holds them: DDPM (`ddim_steps` 0) reads neither
+    /// DDIM's η nor its clipping, so there they are keyed at their defaults (a study may set
+    /// them for its sweep's DDIM without rerunning its DDPM rollouts).
+    pub fn keyed(&self) -> Self {
+        match self.ddim_steps {
+            0 => Self {
+                ddim_eta: 0.0,
+                ddim_clip: DdimClip::default(),
+                ..self.clone()
+            },
+            _ => self.clone(),
+        }
+    }
+
     /// `diffusion_steps`: the network's (`training.diffusion_steps`), which DDIM cannot exceed.
     pub fn validate(&self, diffusion_steps: usize, problems: &mut Problems) {
         check_weight(problems, "w", self.w);

@@ -153,11 +153,23 @@ pub fn evaluate(
                     .as_ref()
                     .is_some_and(|name| request.groups.contains(name))
         })
-        .map(|group| {
-            let group_study = with_flags(group.study.clone(), flags)?;
-            Ok((group, group_study))
+        .filter_map(|group| match group.study_of(arm) {
+            Some(arm_study) => Some(with_flags(arm_study, flags).map(|study| (group, study))),
+            // The tuned row where the study gives it no guidance: refused if asked for by name.
+            None if request.groups.is_empty() => None,
+            None => Some(Err(refused(format!(
+                "--arm {arm_name} --group {}: the study sets no tuned guidance for this group \
+                 (the kitchen: kitchen.difficulties.{0}.tuned)",
+                group.name.as_deref().unwrap_or_default()
+            )))),
         })
         .collect::<Result<_, StudyError>>()?;
+    if groups.is_empty() {
+        return Err(refused(format!(
+            "--arm {arm_name}: the study sets no tuned guidance, so this arm runs nowhere (the \
+             kitchen: kitchen.difficulties.<name>.tuned = {{ w, alpha, gamma }})"
+        )));
+    }
     // Eq. 8's normalization comes from the demos the network was trained on.
     let dataset_path = request.dataset.clone().unwrap_or_else(|| {
         RunDir::new(request.checkpoint.parent().unwrap_or(Path::new("."))).dataset()

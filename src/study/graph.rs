@@ -55,7 +55,8 @@ pub struct StudyGraph {
 impl StudyGraph {
     /// The graph of `study` on `task` in `run_dir`: demos; one training per learned method
     /// the arms sample (in the arms' run order); the oracle's plans; then, group after group,
-    /// one rollout stage per arm ([`crate::arms::run_order`]).
+    /// one rollout stage per arm that runs there ([`crate::arms::run_order`]; the tuned row
+    /// only where the group has its guidance).
     pub fn of(study: &Study, task: &Task, run_dir: &Path) -> Result<Self, StudyError> {
         let keys = super::stage_keys(study, task)?;
         let run = RunDir::new(run_dir);
@@ -89,8 +90,10 @@ impl StudyGraph {
         let groups = task.rollout_groups(study);
         for (index, group) in groups.iter().enumerate() {
             for arm in crate::arms::run_order() {
-                let node = rollout_node(&nodes, &keys, run_dir, group, index, arm);
-                nodes.push(node);
+                if let Some(arm_study) = group.study_of(arm) {
+                    let node = rollout_node(&nodes, &keys, run_dir, group, &arm_study, index, arm);
+                    nodes.push(node);
+                }
             }
         }
         Ok(Self {
@@ -124,12 +127,14 @@ impl StudyGraph {
 
 /// The rollout stage of `arm` in `group` (the `index`-th): named `rollouts-<arm>`, or
 /// `rollouts-<group>-<arm>` in a named group; keyed by what made its motion (the oracle's
-/// plans, the demos, its method's training), the group's study and the group's own key.
+/// plans, the demos, its method's training), the study it runs with there (`arm_study`,
+/// [`RolloutGroup::study_of`]) and the group's own key.
 fn rollout_node(
     nodes: &[StageNode],
     keys: &StageKeys,
     run_dir: &Path,
     group: &RolloutGroup,
+    arm_study: &Study,
     index: usize,
     arm: &'static Arm,
 ) -> StageNode {
@@ -152,7 +157,7 @@ fn rollout_node(
         .stage
         .key;
     let learned = method.map(|_| arm.name);
-    let key = keys.rollouts(&group.study, upstream_key, learned);
+    let key = keys.rollouts(arm_study, upstream_key, learned);
     let key = match &group.key {
         serde_json::Value::Null => key,
         extra => key_of(&(key, extra)),
@@ -200,9 +205,11 @@ mod tests {
         }
         let groups = graph.groups.len();
         assert!(groups > 1, "the kitchen has a group per difficulty");
+        // Every arm in every group, the tuned row only where its guidance is set.
+        let tuned = graph.groups.iter().filter(|g| g.tuned.is_some()).count();
         assert_eq!(
             graph.rollouts().count(),
-            groups * crate::arms::run_order().len()
+            groups * (crate::arms::run_order().len() - 1) + tuned
         );
         let group = graph.groups[0].name.clone();
         assert_eq!(
@@ -218,5 +225,110 @@ mod tests {
             None,
             "no unnamed group"
         );
+    }
+
+    #[test]
+    fn the_tuned_row_runs_where_its_guidance_is_set_and_moves_no_other_stage() {
+        let mut study = crate::tasks::registry::load_study(Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/studies/kitchen.toml"
+        )))
+        .unwrap();
+        use crate::tasks::kitchen::settings::{KitchenSettings, SECTION, TunedGuidance};
+        // The study with its `[kitchen]` edited by `edit`.
+        let edited = |study: &Study, edit: &dyn Fn(&mut KitchenSettings)| {
+            let mut kitchen = SECTION.of(study).unwrap().unwrap();
+            edit(&mut kitchen);
+            let mut study = study.clone();
+            let value = toml::Value::try_from(&kitchen).unwrap();
+            study.sections.insert("kitchen".into(), value);
+            study
+        };
+        let names: Vec<String> = SECTION
+            .of(&study)
+            .unwrap()
+            .unwrap()
+            .difficulties
+            .into_keys()
+            .collect();
+        study = edited(&study, &|kitchen| {
+            for difficulty in kitchen.difficulties.values_mut() {
+                difficulty.tuned = None;
+            }
+        });
+        let keys = |study: &Study| -> Vec<(String, String)> {
+            let task = Task::of_study(study).unwrap();
+            let graph = StudyGraph::of(study, &task, Path::new("run")).unwrap();
+            graph
+                .nodes
+                .iter()
+                .map(|node| (node.stage.name.clone(), node.stage.key.clone()))
+                .collect()
+        };
+        let without = keys(&study);
+        let tuned = |name: &str| format!("rollouts-{name}-legibility-diffuser-tuned");
+        assert!(without.iter().all(|(name, _)| !name.ends_with("-tuned")));
+        let tuned_at = |w: f64| {
+            edited(&study, &|kitchen| {
+                kitchen.difficulties.get_mut(&names[0]).unwrap().tuned = Some(TunedGuidance {
+                    w,
+                    alpha: 0.9,
+                    gamma: 0.25,
+                });
+            })
+        };
+        let with = keys(&tuned_at(1.0));
+        let added: Vec<&String> = with
+            .iter()
+            .filter(|stage| !without.contains(stage))
+            .map(|(name, _)| name)
+            .collect();
+        assert_eq!(
+            added,
+            [&tuned(&names[0])],
+            "one stage more, every other key kept"
+        );
+        assert_eq!(with.len(), without.len() + 1);
+        // Its key is its guidance's: another tuned w is another stage key.
+        let other = keys(&tuned_at(2.0));
+        let key_of = |keys: &[(String, String)]| {
+            keys.iter()
+                .find(|(name, _)| *name == tuned(&names[0]))
+                .unwrap()
+                .1
+                .clone()
+        };
+        assert_ne!(key_of(&other), key_of(&with));
+    }
+
+    #[test]
+    fn ddims_eta_and_clipping_key_no_ddpm_rollout_but_key_a_ddim_one() {
+        let study = crate::tasks::registry::load_study(Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/studies/block_reach.toml"
+        )))
+        .unwrap();
+        let keys = |study: &Study| -> Vec<String> {
+            let task = Task::of_study(study).unwrap();
+            let graph = StudyGraph::of(study, &task, Path::new("run")).unwrap();
+            graph
+                .nodes
+                .iter()
+                .map(|node| node.stage.key.clone())
+                .collect()
+        };
+        let with = |steps: usize, eta: f64| {
+            let mut study = study.clone();
+            study.guidance.ddim_steps = steps;
+            study.guidance.ddim_eta = eta;
+            study.guidance.ddim_clip = crate::diffusion::DdimClip::Off;
+            study
+        };
+        assert_eq!(
+            study.guidance.ddim_steps, 0,
+            "block reach samples with DDPM"
+        );
+        assert_eq!(keys(&with(0, 1.0)), keys(&study));
+        assert_ne!(keys(&with(10, 1.0)), keys(&with(10, 0.0)));
     }
 }

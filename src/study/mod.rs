@@ -398,7 +398,9 @@ fn run_node(
         }
         Work::Rollouts { group, arm, method } => {
             let group = &context.graph.groups[group];
-            let group_study = &group.study;
+            let group_study = &group
+                .study_of(arm)
+                .expect("the graph runs an arm only in the groups it runs in");
             if let Some(method) = method
                 && !state.loaded.contains_key(method.name())
             {

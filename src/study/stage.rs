@@ -61,7 +61,8 @@ impl StageKeys {
     }
 
     /// An arm's rollouts: `upstream` the key of what made its motion (the oracle's, the
-    /// demos', a training's), and for a learned arm its guidance and name.
+    /// demos', a training's), and for a learned arm its guidance (as it samples,
+    /// [`crate::settings::GuidanceSettings::keyed`]) and name.
     pub fn rollouts(
         &self,
         study: &crate::settings::Study,
@@ -78,7 +79,7 @@ impl StageKeys {
         ));
         match learned {
             None => common,
-            Some(arm) => key_of(&(common, &study.guidance, arm)),
+            Some(arm) => key_of(&(common, study.guidance.keyed(), arm)),
         }
     }
 

@@ -25,7 +25,7 @@ use crate::eval::{Episode, Recording};
 use crate::legibility::ScoreNormalization;
 use crate::policy::Policy;
 use crate::report::RunReport;
-use crate::settings::{DatasetKeys, EvaluationSettings, Study};
+use crate::settings::{DatasetKeys, EvaluationSettings, GuidanceSettings, Study};
 
 /// Target name → the normalization of its scores, fitted on the demos (empty for a task whose
 /// scores need none).
@@ -47,9 +47,27 @@ pub struct RolloutGroup {
     pub name: Option<String>,
     /// The study its arms run with.
     pub study: Study,
+    /// The guidance of the tuned Legibility Diffuser row here (`None`: that arm does not run
+    /// in this group).
+    pub tuned: Option<GuidanceSettings>,
     pub specs: Vec<EpisodeSpec>,
-    /// What else its rollouts depend on (the group's own settings).
+    /// What else its rollouts depend on (the group's own settings, the tuned guidance left
+    /// out: the tuned arm's key has it through its study).
     pub key: serde_json::Value,
+}
+
+impl RolloutGroup {
+    /// The study `arm` runs with in this group: the group's, or for the tuned row the group's
+    /// with its tuned guidance; `None` if `arm` does not run here.
+    pub fn study_of(&self, arm: &Arm) -> Option<Study> {
+        match arm.name {
+            crate::arms::LEGIBILITY_DIFFUSER_TUNED => self.tuned.clone().map(|guidance| Study {
+                guidance,
+                ..self.study.clone()
+            }),
+            _ => Some(self.study.clone()),
+        }
+    }
 }
 
 /// The observation and action layout every task shares: the end effector (3, m) and the
@@ -170,6 +188,7 @@ pub trait TaskKind: std::fmt::Debug + Send + Sync {
         vec![RolloutGroup {
             name: None,
             study: study.clone(),
+            tuned: None,
             specs: self.episode_specs(&study.evaluation),
             key: serde_json::Value::Null,
         }]

@@ -456,6 +456,7 @@ mod tests {
             o_star: 5,
             o_minus: 4,
             guidance: Default::default(),
+            tuned: None,
         };
         assert_eq!(oracle_order(&difficulty), [5, 0, 1, 2, 3]);
     }

@@ -256,7 +256,7 @@ pub fn run(
         env_args: crate::demos::env_args(
             study,
             "kitchen",
-            serde_json::to_value(kitchen.settings()).unwrap_or_default(),
+            serde_json::to_value(kitchen.settings().without_tuned()).unwrap_or_default(),
         )?,
     };
     let run = crate::run_dir::RunDir::new(out);

@@ -80,6 +80,8 @@ pub struct Difficulty {
     /// Legibility Diffuser's w, α, γ for this difficulty (Table III); the sampler and ∅ from
     /// `[guidance]`.
     pub guidance: GuidanceSettings,
+    /// The tuned row's (`tuned`), with the same sampler and ∅; `None` where none is set.
+    pub tuned: Option<GuidanceSettings>,
 }
 
 /// The kitchen of a study.
@@ -214,6 +216,12 @@ impl Kitchen {
                     gamma: d.gamma,
                     ..study.guidance.clone()
                 },
+                tuned: d.tuned.map(|tuned| GuidanceSettings {
+                    w: tuned.w,
+                    alpha: tuned.alpha,
+                    gamma: tuned.gamma,
+                    ..study.guidance.clone()
+                }),
             })
             .collect();
         Ok(Self {

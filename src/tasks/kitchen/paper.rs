@@ -1,6 +1,7 @@
 //! The paper's published numbers of the selective-interaction task (Tables I and II, its
 //! Franka Kitchen columns) and which of our arms each row corresponds to.
 
+use crate::arms::LEGIBILITY_DIFFUSER_TUNED;
 use crate::report::{C_BET, DATASET, DIFFUSION_POLICY, IBC, LEGIBILITY_DIFFUSER, ORACLE};
 
 /// A row of the paper's Tables I and II, selective-interaction (Franka Kitchen) columns.
@@ -71,10 +72,21 @@ const KITCHEN_ROWS: [(&str, KitchenPaperRow); 6] = [
 ];
 
 /// The paper's kitchen row for our arm `arm`; `None` for arms it does not have
-/// (`dataset-best`, which is block reach's oracle).
+/// (`dataset-best`, which is block reach's oracle). The tuned Legibility Diffuser row is
+/// compared with the paper's Legibility Diffuser.
 pub fn kitchen_paper_row(arm: &str) -> Option<KitchenPaperRow> {
+    let (name, method) = match arm {
+        LEGIBILITY_DIFFUSER_TUNED => (
+            LEGIBILITY_DIFFUSER,
+            Some("Legibility Diffuser (our w, α, γ)"),
+        ),
+        _ => (arm, None),
+    };
     KITCHEN_ROWS
         .iter()
-        .find(|(name, _)| *name == arm)
-        .map(|(_, row)| *row)
+        .find(|(row_arm, _)| *row_arm == name)
+        .map(|(_, row)| KitchenPaperRow {
+            method: method.unwrap_or(row.method),
+            ..*row
+        })
 }

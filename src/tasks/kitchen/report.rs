@@ -21,6 +21,7 @@ use serde::{Deserialize, Serialize};
 
 use super::episode::KitchenOutcome;
 use super::paper::{KITCHEN_DIFFICULTIES, kitchen_paper_row};
+use crate::arms::LEGIBILITY_DIFFUSER_TUNED;
 use crate::eval::Episode;
 use crate::files::write_atomic;
 use crate::files::{self, WriteError};
@@ -28,9 +29,11 @@ use crate::legibility::Eq9TMax;
 use crate::plot::timeline_view::{TimelinePanel, TimelineRow, TimelineView};
 use crate::plot::{self, PlotError};
 use crate::report::publish::{PublishError, copy_folder, read_table, stage_rows};
-use crate::report::results::{ArmResult, DRAGAN, EQ9, OBJECTS_DONE, Results, compute_results};
+use crate::report::results::{
+    ArmResult, DRAGAN, EQ9, OBJECTS_DONE, Results, compute_results, reference_arm,
+};
 use crate::report::tables::{Cell, Table, write_table_files};
-use crate::report::{DATASET, display_order};
+use crate::report::{DATASET, DIFFUSION_POLICY, LEGIBILITY_DIFFUSER, display_order};
 use crate::report::{RunReport, combined};
 use crate::settings::Study;
 
@@ -114,13 +117,20 @@ pub fn difficulty_order(results: &KitchenResults) -> Vec<&str> {
 
 /// The kitchen's tables, Markdown and LaTeX, under `out_dir/tables/`: Table I (Eq. 9 with the
 /// study's t_max, `choice`, and beside it with the other), Table II (objects done) and
-/// Dragan's legibility of the first reaches (the paper has none); returns the paths.
+/// Dragan's legibility of the first reaches (the paper has none); where the tuned row ran,
+/// both Legibility Diffuser rows against Diffusion Policy (`kitchen_guided_against_dp`, the
+/// guidance of each row per difficulty from `difficulties`); returns the paths.
 pub fn write_kitchen_tables(
     out_dir: &Path,
     results: &KitchenResults,
     choice: Eq9TMax,
+    difficulties: &[super::Difficulty],
 ) -> Result<Vec<PathBuf>, WriteError> {
-    write_table_files(
+    let mut written = Vec::new();
+    if let Some(table) = guided_against_dp(results, difficulties) {
+        written = write_table_files(out_dir, [(GUIDED_AGAINST_DP, table)])?;
+    }
+    let mut tables = write_table_files(
         out_dir,
         [
             (
@@ -133,6 +143,109 @@ pub fn write_kitchen_tables(
             ),
             ("kitchen_dragan_legibility", table(results, Measure::Dragan)),
         ],
+    )?;
+    tables.extend(written);
+    Ok(tables)
+}
+
+/// The table of the two Legibility Diffuser rows against Diffusion Policy.
+const GUIDED_AGAINST_DP: &str = "kitchen_guided_against_dp";
+
+/// Legibility Diffuser at the paper's guidance and at ours (the tuned row) against Diffusion
+/// Policy: per difficulty each row's w, α, γ, its Eq. 9 and objects done (mean ± std) and
+/// Welch's p of each against Diffusion Policy's; `None` where the tuned row did not run.
+fn guided_against_dp(
+    results: &KitchenResults,
+    difficulties: &[super::Difficulty],
+) -> Option<Table> {
+    let ran = |arm: &str| {
+        results
+            .difficulties
+            .values()
+            .any(|r| r.arms.contains_key(arm))
+    };
+    if !ran(LEGIBILITY_DIFFUSER_TUNED) {
+        return None;
+    }
+    let order = difficulty_order(results);
+    let rows = [
+        DIFFUSION_POLICY,
+        LEGIBILITY_DIFFUSER,
+        LEGIBILITY_DIFFUSER_TUNED,
+    ]
+    .into_iter()
+    .filter(|arm| ran(arm))
+    .map(|arm| {
+        let mut cells = vec![Cell::Text(arm.to_string())];
+        for name in &order {
+            let result = &results.difficulties[*name];
+            let difficulty = difficulties.iter().find(|d| d.name == *name);
+            let guidance = match arm {
+                DIFFUSION_POLICY => Some("w = 0".to_string()),
+                LEGIBILITY_DIFFUSER => difficulty.map(|d| guidance_words(&d.guidance)),
+                _ => difficulty
+                    .and_then(|d| d.tuned.as_ref())
+                    .map(guidance_words),
+            };
+            cells.push(guidance.map_or(Cell::Missing, Cell::Text));
+            let ours = result.arms.get(arm);
+            for (label, mean, std) in [
+                (
+                    EQ9,
+                    ours.and_then(|o| o.legibility_mean),
+                    ours.and_then(|o| o.legibility_std),
+                ),
+                (
+                    OBJECTS_DONE,
+                    ours.and_then(|o| o.objects_done_mean),
+                    ours.and_then(|o| o.objects_done_std),
+                ),
+            ] {
+                cells.push(mean.map_or(Cell::Missing, |mean| Cell::MeanStd(mean, std)));
+                let test = result
+                    .ttests
+                    .iter()
+                    .find(|t| t.a == arm && t.b == DIFFUSION_POLICY && t.measure == label);
+                cells.push(match (arm, test) {
+                    (DIFFUSION_POLICY, _) => Cell::Text("(reference)".into()),
+                    (_, Some(test)) => Cell::PValue(test.p),
+                    (_, None) => Cell::Missing,
+                });
+            }
+        }
+        cells
+    })
+    .collect();
+    let mut header = vec!["arm".to_string()];
+    for name in &order {
+        for column in [
+            "w, α, γ",
+            "Eq. 9",
+            "Welch p, Eq. 9",
+            "objects done",
+            "Welch p, objects",
+        ] {
+            header.push(format!("{name}, {column}"));
+        }
+    }
+    Some(Table {
+        caption: "Selective interaction (kitchen): Legibility Diffuser at the paper's guidance \
+             (Table III, legibility-diffuser) and at ours (legibility-diffuser-tuned, \
+             kitchen.difficulties.<name>.tuned) against Diffusion Policy: per difficulty the \
+             guidance, Eq. 9 and the count of g*'s objects done (mean ± sample std over seeds), \
+             and Welch's two-sided p of each against Diffusion Policy's."
+            .into(),
+        label: "tab:kitchen-guided-against-dp",
+        header,
+        rows,
+    })
+}
+
+/// "w = 5, α = 0.9, γ = 0.75".
+fn guidance_words(guidance: &crate::settings::GuidanceSettings) -> String {
+    format!(
+        "w = {}, α = {}, γ = {}",
+        guidance.w, guidance.alpha, guidance.gamma
     )
 }
 
@@ -214,15 +327,14 @@ fn table(results: &KitchenResults, measure: Measure) -> Table {
                     let std = ours.and_then(|o| o.legibility_variant_std);
                     cells.push(variant.map_or(Cell::Missing, |mean| Cell::MeanStd(mean, std)));
                 }
+                let reference = reference_arm(result.arms.keys().map(String::as_str));
                 let test = result
                     .ttests
                     .iter()
-                    .find(|t| t.b == arm && t.measure == label);
+                    .find(|t| Some(t.a.as_str()) == reference && t.b == arm && t.measure == label);
                 cells.push(match test {
                     Some(test) => Cell::PValue(test.p),
-                    None if result.ttests.iter().any(|t| t.a == arm) => {
-                        Cell::Text("(reference)".into())
-                    }
+                    None if reference == Some(arm) => Cell::Text("(reference)".into()),
                     None => Cell::Missing,
                 });
             }
@@ -397,6 +509,25 @@ fn publish(
         .flat_map(|k| &k.difficulties)
         .map(|(name, d)| format!("{name}: w = {}, α = {}, γ = {}; ", d.w, d.alpha, d.gamma))
         .collect();
+    let tuned: String = settings
+        .iter()
+        .flat_map(|k| &k.difficulties)
+        .filter_map(|(name, d)| d.tuned.map(|t| (name, t)))
+        .map(|(name, t)| format!("{name}: w = {}, α = {}, γ = {}; ", t.w, t.alpha, t.gamma))
+        .collect();
+    let (tuned_line, against_dp) = match tuned.is_empty() {
+        true => (String::new(), String::new()),
+        false => (
+            format!(
+                "\n- Ours (the `legibility-diffuser-tuned` row, picked per difficulty by Table \
+                 III's rule; `paper/experiments.md`, issue #31's experiment 4): {tuned}"
+            ),
+            format!(
+                "## Legibility Diffuser against Diffusion Policy\n\n{}\n",
+                read("kitchen_guided_against_dp.md")
+            ),
+        ),
+    };
     let text = format!(
         r#"# Reproducing *Legibility Diffuser*: selective interaction (kitchen)
 
@@ -420,9 +551,9 @@ Generated by `legible report runs/kitchen/full --publish` from the reference run
   (`score.eq9_t_max = "{t_max_choice}"`; Table I shows the other beside: {t_max_other}; which
   one the paper used is argued in the README); success: g*'s objects at their goal at the end
   (0–5). {seeds} seeds per difficulty.
-- Legibility Diffuser's guidance per difficulty (Table III): {guidance}
+- Legibility Diffuser's guidance per difficulty (Table III): {guidance}{tuned_line}
 
-## Table I: legibility
+{against_dp}## Table I: legibility
 
 {table1}
 
@@ -497,7 +628,12 @@ pub fn write(
     );
     write_kitchen_results(&crate::run_dir::RunDir::new(run_dir).results(), &results)?;
     write_timelines(run_dir, episodes, kitchen.names())?;
-    write_kitchen_tables(run_dir, &results, study.score.eq9_t_max)?;
+    write_kitchen_tables(
+        run_dir,
+        &results,
+        study.score.eq9_t_max,
+        kitchen.difficulties(),
+    )?;
     Ok(Report(results, study.score.eq9_t_max))
 }
 

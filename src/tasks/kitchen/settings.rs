@@ -84,6 +84,19 @@ pub struct Difficulty {
     pub w: f64,
     pub alpha: f64,
     pub gamma: f64,
+    /// Our own w, α, γ for this difficulty, sampled as a second Legibility Diffuser row
+    /// (`arms::LEGIBILITY_DIFFUSER_TUNED`); none: that arm does not run on this difficulty.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tuned: Option<TunedGuidance>,
+}
+
+/// w, α, γ of the tuned Legibility Diffuser row (`tuned = { w = …, alpha = …, gamma = … }`).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TunedGuidance {
+    pub w: f64,
+    pub alpha: f64,
+    pub gamma: f64,
 }
 
 impl Default for Difficulty {
@@ -94,6 +107,7 @@ impl Default for Difficulty {
             w: 5.0,
             alpha: 0.9,
             gamma: 0.75,
+            tuned: None,
         }
     }
 }
@@ -150,6 +164,17 @@ impl KitchenSettings {
             sweep_difficulty: String::new(),
             ..self.clone()
         }
+    }
+
+    /// What the oracle's plans, the rollouts of the paper's arms and the sweep depend on:
+    /// everything but the tuned guidance, which only the tuned arm's rollouts read (through
+    /// their guidance).
+    pub fn without_tuned(&self) -> Self {
+        let mut settings = self.clone();
+        for difficulty in settings.difficulties.values_mut() {
+            difficulty.tuned = None;
+        }
+        settings
     }
 
     pub fn validate(&self, problems: &mut Problems) {
@@ -310,5 +335,11 @@ impl Difficulty {
         check_weight(problems, "w", self.w);
         check_unit_interval(problems, "alpha", self.alpha);
         check_gamma(problems, "gamma", self.gamma);
+        if let Some(tuned) = &self.tuned {
+            let mut tuned_problems = problems.section("tuned");
+            check_weight(&mut tuned_problems, "w", tuned.w);
+            check_unit_interval(&mut tuned_problems, "alpha", tuned.alpha);
+            check_gamma(&mut tuned_problems, "gamma", tuned.gamma);
+        }
     }
 }

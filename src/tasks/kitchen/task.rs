@@ -110,7 +110,7 @@ impl TaskKind for Kitchen {
     }
 
     /// One group per difficulty (`rollouts/<difficulty>/<arm>.jsonl`), its study with the
-    /// difficulty's `[guidance]` (Table III).
+    /// difficulty's `[guidance]` (Table III), and the tuned row's where the difficulty sets one.
     fn rollout_groups(&self, study: &Study) -> Vec<RolloutGroup> {
         let specs = self.episode_specs(&study.evaluation);
         self.difficulties()
@@ -127,8 +127,11 @@ impl TaskKind for Kitchen {
                     .copied()
                     .filter(|spec| spec.target == Target(index))
                     .collect(),
-                key: serde_json::to_value(&self.settings().difficulties[&difficulty.name])
-                    .unwrap_or_default(),
+                tuned: difficulty.tuned.clone(),
+                key: serde_json::to_value(
+                    &self.settings().without_tuned().difficulties[&difficulty.name],
+                )
+                .unwrap_or_default(),
             })
             .collect()
     }
@@ -285,7 +288,7 @@ impl TaskKind for Kitchen {
         let part = match stage {
             KeyedStage::Demos => serde_json::value::to_raw_value(&self.settings().demonstrator()),
             KeyedStage::Oracle | KeyedStage::Sweep => {
-                serde_json::value::to_raw_value(self.settings())
+                serde_json::value::to_raw_value(&self.settings().without_tuned())
             }
         };
         Some(part.expect("the kitchen's settings serialize to JSON"))
