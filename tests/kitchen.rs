@@ -171,6 +171,31 @@ fn o_star_equal_to_o_minus_is_refused() {
 }
 
 #[test]
+fn a_tuned_row_out_of_range_or_with_an_unknown_key_is_named() {
+    let tuned = |row: &'static str| {
+        move |text: String| {
+            with_tuned(text).replacen("tuned = { w = 1.0, alpha = 0.9, gamma = 0.25 }", row, 1)
+        }
+    };
+    let error = error_of(tuned("tuned = { w = 1.0, alpha = 0.9, gamma = 0.0 }"));
+    assert!(
+        error.contains("kitchen.difficulties.easy.tuned.gamma: must lie in (0, 1], got 0"),
+        "{error}"
+    );
+    let error = error_of(tuned("tuned = { w = -1.0, alpha = 1.5, gamma = 0.5 }"));
+    assert!(
+        error.contains("kitchen.difficulties.easy.tuned.w"),
+        "{error}"
+    );
+    assert!(
+        error.contains("kitchen.difficulties.easy.tuned.alpha: must lie in [0, 1], got 1.5"),
+        "{error}"
+    );
+    let error = error_of(tuned("tuned = { w = 1.0, alpha = 0.9 }"));
+    assert!(error.contains("missing field `gamma`"), "{error}");
+}
+
+#[test]
 fn a_difficulty_that_does_not_exist_is_named() {
     let error = error_of(|text| {
         text.replace(
