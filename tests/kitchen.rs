@@ -171,7 +171,7 @@ fn o_star_equal_to_o_minus_is_refused() {
 }
 
 #[test]
-fn a_tuned_row_out_of_range_or_with_an_unknown_key_is_named() {
+fn a_tuned_row_out_of_range_or_missing_a_key_is_named() {
     let tuned = |row: &'static str| {
         move |text: String| {
             with_tuned(text).replacen("tuned = { w = 1.0, alpha = 0.9, gamma = 0.25 }", row, 1)
