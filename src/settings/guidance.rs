@@ -66,9 +66,7 @@ impl GuidanceSettings {
 
     /// `diffusion_steps`: the network's (`training.diffusion_steps`), which DDIM cannot exceed.
     pub fn validate(&self, diffusion_steps: usize, problems: &mut Problems) {
-        check_weight(problems, "w", self.w);
-        check_unit_interval(problems, "alpha", self.alpha);
-        check_gamma(problems, "gamma", self.gamma);
+        check_w_alpha_gamma(problems, self.w, self.alpha, self.gamma);
         check_ddim_steps(problems, "ddim_steps", self.ddim_steps, diffusion_steps);
         check_unit_interval(problems, "ddim_eta", self.ddim_eta);
     }
@@ -90,6 +88,14 @@ pub(super) fn check_ddim_steps(
             ),
         );
     }
+}
+
+/// The keys `w`, `alpha`, `gamma` of one guidance setting in the table `problems` names
+/// (`[guidance]`, a kitchen difficulty, its tuned row).
+pub fn check_w_alpha_gamma(problems: &mut Problems, w: f64, alpha: f64, gamma: f64) {
+    check_weight(problems, "w", w);
+    check_unit_interval(problems, "alpha", alpha);
+    check_gamma(problems, "gamma", gamma);
 }
 
 /// w ≥ 0 (Eq. 6).

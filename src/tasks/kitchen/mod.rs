@@ -201,6 +201,13 @@ impl Kitchen {
                 .position(|n| n == name)
                 .expect("validated: goals name objects of the sequence")
         };
+        // `[guidance]`'s sampler and ∅ with a difficulty's w, α, γ.
+        let with_weights = |w, alpha, gamma| GuidanceSettings {
+            w,
+            alpha,
+            gamma,
+            ..study.guidance.clone()
+        };
         let difficulties = settings
             .difficulties
             .iter()
@@ -210,18 +217,8 @@ impl Kitchen {
                 g_minus: d.g_minus.iter().map(index).collect(),
                 o_star: index(&d.o_star().expect("validated").to_string()),
                 o_minus: index(&d.o_minus().expect("validated").to_string()),
-                guidance: GuidanceSettings {
-                    w: d.w,
-                    alpha: d.alpha,
-                    gamma: d.gamma,
-                    ..study.guidance.clone()
-                },
-                tuned: d.tuned.map(|tuned| GuidanceSettings {
-                    w: tuned.w,
-                    alpha: tuned.alpha,
-                    gamma: tuned.gamma,
-                    ..study.guidance.clone()
-                }),
+                guidance: with_weights(d.w, d.alpha, d.gamma),
+                tuned: d.tuned.map(|t| with_weights(t.w, t.alpha, t.gamma)),
             })
             .collect();
         Ok(Self {

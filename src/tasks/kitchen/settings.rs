@@ -7,7 +7,7 @@
 use std::collections::BTreeMap;
 
 use crate::settings::Problems;
-use crate::settings::guidance::{check_gamma, check_unit_interval, check_weight};
+use crate::settings::guidance::check_w_alpha_gamma;
 
 /// The task's section of the study file, `[kitchen]`, for its registry entry.
 pub static SECTION: crate::settings::Section<KitchenSettings> = crate::settings::Section {
@@ -332,14 +332,14 @@ impl Difficulty {
                 ),
             );
         }
-        check_weight(problems, "w", self.w);
-        check_unit_interval(problems, "alpha", self.alpha);
-        check_gamma(problems, "gamma", self.gamma);
+        check_w_alpha_gamma(problems, self.w, self.alpha, self.gamma);
         if let Some(tuned) = &self.tuned {
-            let mut tuned_problems = problems.section("tuned");
-            check_weight(&mut tuned_problems, "w", tuned.w);
-            check_unit_interval(&mut tuned_problems, "alpha", tuned.alpha);
-            check_gamma(&mut tuned_problems, "gamma", tuned.gamma);
+            check_w_alpha_gamma(
+                &mut problems.section("tuned"),
+                tuned.w,
+                tuned.alpha,
+                tuned.gamma,
+            );
         }
     }
 }
