@@ -13,7 +13,7 @@ export PATH := $(dir $(PYTHON)):$(PATH)
 
 LEGIBLE := target/release/legible
 
-.PHONY: build study kitchen test test-golden bench
+.PHONY: build study kitchen paper test test-golden bench
 build:
 	cargo build --release
 
@@ -25,6 +25,13 @@ study: build
 kitchen: build
 	$(LEGIBLE) doctor
 	$(LEGIBLE) study studies/kitchen.toml
+
+# The whole paper: both tasks, both sweeps, the combined report, published into figures/ and
+# paper/ (runs/block_reach/full, runs/kitchen/full); the time of every stage at the end.
+# Resumable: run it again after a kill and it continues.
+paper: build
+	$(LEGIBLE) doctor
+	$(LEGIBLE) paper
 
 # Every target runs and reports (--no-fail-fast; pytest after cargo whatever cargo found); the
 # exit status is non-zero when anything failed.

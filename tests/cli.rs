@@ -695,3 +695,86 @@ fn report_of_a_path_that_is_no_run_says_so_and_leaves_nothing() {
     assert!(!missing.exists());
     assert_eq!(std::fs::read_dir(&empty).unwrap().count(), 0);
 }
+
+/// `legible paper --quick` (slow: two quick studies and two sweeps of two settings, about two
+/// minutes): both tasks, both sweeps and the combined tables, with the time of every stage;
+/// run again, it reuses the trainings and evaluates no setting again.
+#[test]
+fn paper_runs_both_tasks_and_sweeps_and_a_rerun_reuses_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let studies = dir.path().join("studies");
+    std::fs::create_dir(&studies).unwrap();
+    std::os::unix::fs::symlink(root.join("studies/scenes"), studies.join("scenes")).unwrap();
+    for file in ["block_reach.toml", "kitchen.toml"] {
+        let text = std::fs::read_to_string(root.join("studies").join(file)).unwrap();
+        let mut study: toml::Table = toml::from_str(&text).unwrap();
+        let sweep = study["sweep"].as_table_mut().unwrap();
+        for (key, value) in [
+            ("w", toml::Value::from(vec![0.0, 1.0])),
+            ("gamma", vec![1.0].into()),
+            ("vary", vec!["gamma"].into()),
+            ("seeds", 2.into()),
+            ("ddpm_reference", false.into()),
+        ] {
+            sweep.insert(key.into(), value);
+        }
+        std::fs::write(studies.join(file), toml::to_string(&study).unwrap()).unwrap();
+    }
+    let paper = || {
+        let output = legible()
+            .args(["paper", "--quick", "--json", "--studies"])
+            .arg(&studies)
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        common::json_of(output)
+    };
+    let stages = |report: &serde_json::Value, task: &str| -> Vec<(String, bool)> {
+        report["seconds_per_stage"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|stage| stage["task"] == task)
+            .map(|stage| {
+                let name = stage["stage"].as_str().unwrap().to_string();
+                (name, stage["reused"].as_bool().unwrap())
+            })
+            .collect()
+    };
+    let first = paper();
+    for (task, run) in [("block reach", "block_reach"), ("kitchen", "kitchen")] {
+        let run = dir.path().join("runs").join(run).join("quick");
+        assert!(run.join("results.json").is_file(), "{first}");
+        assert!(run.join("sweep/sweep.json").is_file(), "{first}");
+        let stages = stages(&first, task);
+        assert!(
+            stages.contains(&("train".into(), false)),
+            "{task}: {stages:?}"
+        );
+        assert!(
+            stages.contains(&("sweep (2 of 2 settings now)".into(), false)),
+            "{task}: {stages:?}"
+        );
+    }
+    let combined = dir.path().join("runs/combined/tables");
+    assert!(
+        std::fs::read_dir(&combined).unwrap().count() > 0,
+        "no combined tables in {}",
+        combined.display()
+    );
+    assert_eq!(stages(&first, "both"), [("report".to_string(), false)]);
+
+    let again = paper();
+    for task in ["block reach", "kitchen"] {
+        let stages = stages(&again, task);
+        assert!(
+            stages.contains(&("train".into(), true)),
+            "{task}: {stages:?}"
+        );
+        assert!(
+            stages.contains(&("sweep (0 of 2 settings now)".into(), true)),
+            "{task}: {stages:?}"
+        );
+    }
+}

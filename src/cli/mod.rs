@@ -4,6 +4,7 @@ mod bench;
 mod demos;
 mod doctor;
 mod evaluate;
+mod paper;
 mod plan;
 mod replay;
 mod scene;
@@ -45,6 +46,18 @@ pub enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
         /// Smoke profile: a few demos, a few seeds.
+        #[arg(long)]
+        quick: bool,
+    },
+    /// The whole paper (`make paper`): both tasks' studies (studies/block_reach.toml,
+    /// studies/kitchen.toml), both ablation sweeps, then the sweeps' and the combined report,
+    /// published into figures/ and paper/; at the end the time of every stage and the pages to
+    /// open. Run from the repository's root; a rerun after a kill continues.
+    Paper {
+        /// The folder of the two study files, block_reach.toml and kitchen.toml.
+        #[arg(long, default_value = "studies")]
+        studies: PathBuf,
+        /// Smoke profile of every step (runs/<study>/quick); publishes nothing.
         #[arg(long)]
         quick: bool,
     },
@@ -343,6 +356,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         ),
         Command::Scene(SceneCommand::Show { file, out }) => scene::show(&file, &out, cli.json),
         Command::Study { study, out, quick } => study::run(&study, out, quick, cli.quiet, cli.json),
+        Command::Paper { studies, quick } => paper::run(&studies, quick, cli.quiet, cli.json),
         Command::Report { runs, publish, out } => {
             if runs[0].join("manifest.json").exists() {
                 sweep::report(&runs, out, publish, cli.json)

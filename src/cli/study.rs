@@ -66,6 +66,22 @@ pub fn report_runs(
     publish_it: bool,
     json: bool,
 ) -> anyhow::Result<ExitCode> {
+    let (results, summary, written) = combined_report(runs, out, publish_it)?;
+    print_report(&results, &summary, &written, json);
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Each run's report redone (and published with `publish_it`) and the combined tables
+/// written: the results by task, the combined tables' text, and every file written.
+pub fn combined_report(
+    runs: &[PathBuf],
+    out: Option<PathBuf>,
+    publish_it: bool,
+) -> anyhow::Result<(
+    serde_json::Map<String, serde_json::Value>,
+    String,
+    Vec<PathBuf>,
+)> {
     let mut reports: Vec<RunResults> = Vec::new();
     let mut written = Vec::new();
     for run in runs {
@@ -99,8 +115,7 @@ pub fn report_runs(
         .collect::<Vec<_>>()
         .join("\n");
     written.extend(tables);
-    print_report(&results, &summary, &written, json);
-    Ok(ExitCode::SUCCESS)
+    Ok((results, summary, written))
 }
 
 /// What `legible report` prints: `{results, written}` as JSON, or `summary` and the files.

@@ -22,15 +22,7 @@ pub fn run(
         out,
         quiet: quiet || json,
     };
-    let run = run_shard(file, &options)?;
-    let mut merged = None;
-    if shard.count == 1 {
-        // The whole grid in one shard: merge it at once.
-        let out_dir = merged_dir(&run.shard_dir);
-        let (results, _) = merge(std::slice::from_ref(&run.shard_dir))?;
-        let written = write_report(&out_dir, &results)?;
-        merged = Some((results, out_dir, written));
-    }
+    let (run, merged) = run_and_merge(file, &options)?;
     if json {
         println!(
             "{}",
@@ -63,6 +55,25 @@ pub fn run(
     Ok(ExitCode::SUCCESS)
 }
 
+/// Merged sweep results, the folder they were written to, and the files written.
+pub type Merged = (crate::sweep::SweepResults, PathBuf, Vec<PathBuf>);
+
+/// Runs the shard of `options`, and merges it at once where it is the whole grid.
+pub fn run_and_merge(
+    file: &Path,
+    options: &SweepOptions,
+) -> anyhow::Result<(crate::sweep::run::ShardRun, Option<Merged>)> {
+    let run = run_shard(file, options)?;
+    let mut merged = None;
+    if options.shard.count == 1 {
+        let out_dir = merged_dir(&run.shard_dir);
+        let (results, _) = merge(std::slice::from_ref(&run.shard_dir))?;
+        let written = write_report(&out_dir, &results)?;
+        merged = Some((results, out_dir, written));
+    }
+    Ok((run, merged))
+}
+
 /// Where a merge writes by default: the folder holding the (first) shard directory.
 pub fn merged_dir(shard_dir: &Path) -> PathBuf {
     shard_dir
@@ -78,6 +89,18 @@ pub fn report(
     publish_it: bool,
     json: bool,
 ) -> anyhow::Result<ExitCode> {
+    let (results, written) = merge_and_publish(shard_dirs, out, publish_it)?;
+    super::study::print_report(&results, &summary_table(&results), &written, json);
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Merges shard directories into `out` (default: beside the first), publishing with
+/// `publish_it`; the results and every file written.
+pub fn merge_and_publish(
+    shard_dirs: &[PathBuf],
+    out: Option<PathBuf>,
+    publish_it: bool,
+) -> anyhow::Result<(crate::sweep::SweepResults, Vec<PathBuf>)> {
     let (results, _) = merge(shard_dirs)?;
     let out_dir = out.unwrap_or_else(|| merged_dir(&shard_dirs[0]));
     let mut written = write_report(&out_dir, &results)?;
@@ -88,6 +111,5 @@ pub fn report(
             &results,
         )?);
     }
-    super::study::print_report(&results, &summary_table(&results), &written, json);
-    Ok(ExitCode::SUCCESS)
+    Ok((results, written))
 }

@@ -113,6 +113,11 @@ impl Shard {
     /// The whole grid.
     pub const ALL: Shard = Shard { index: 0, count: 1 };
 
+    /// The shard's directory under a run's `sweep/`: `shard-<index>-of-<count>`.
+    pub fn dir_name(&self) -> String {
+        format!("shard-{}-of-{}", self.index, self.count)
+    }
+
     /// Indices of the grid points of this slice of a grid of `len` points.
     pub fn points(&self, len: usize) -> Vec<usize> {
         (self.index..len).step_by(self.count).collect()

@@ -121,11 +121,10 @@ pub fn run_shard(path: &Path, options: &SweepOptions) -> Result<ShardRun, SweepE
     let group = task.sweep_group(&study)?;
     let (study, specs) = (group.study, group.specs);
     let shard = options.shard;
-    let shard_dir = options.out.clone().unwrap_or_else(|| {
-        RunDir::new(&run_dir)
-            .sweep()
-            .join(format!("shard-{}-of-{}", shard.index, shard.count))
-    });
+    let shard_dir = options
+        .out
+        .clone()
+        .unwrap_or_else(|| RunDir::new(&run_dir).sweep().join(shard.dir_name()));
     if !checkpoint.exists() {
         return Err(SweepError::NoCheckpoint { checkpoint });
     }
