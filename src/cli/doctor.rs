@@ -40,10 +40,7 @@ pub fn run(study: Option<&Path>, json: bool) -> anyhow::Result<ExitCode> {
             report
                 .libtorch_cuda_loaded
                 .clone()
-                .unwrap_or_else(|| format!(
-                    "not loaded, so no CUDA backend: {}",
-                    report.libtorch_cuda_error.as_deref().unwrap_or("-")
-                ))
+                .unwrap_or_else(|| "not loaded: no CUDA backend".into())
         );
         for engine in &report.engines {
             match (&engine.version, &engine.error) {

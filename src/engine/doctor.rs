@@ -24,12 +24,8 @@ pub struct DoctorReport {
     /// The `libtorch_cpu.so` mapped into this process.
     pub libtorch_loaded: Option<String>,
     /// The `libtorch_cuda.so` mapped into this process (without it libtorch has no CUDA
-    /// backend, whatever the machine has). The binary does not link it; the report loads it
-    /// as a device that may be a GPU does ([`torch::load_cuda`]).
+    /// backend, whatever the machine has).
     pub libtorch_cuda_loaded: Option<String>,
-    /// Why `libtorch_cuda.so` did not load (the loader's message), if it did not: a CPU-only
-    /// wheel has none.
-    pub libtorch_cuda_error: Option<String>,
     /// libtorch's devices and threads, if it loads.
     pub torch: Option<torch::TorchInfo>,
     /// The OpenMP settings in this process's environment (`OMP_NUM_THREADS`,
@@ -47,15 +43,12 @@ impl DoctorReport {
 
 /// Imports each engine (drake, mujoco, torch from Python; libtorch through tch) and reports.
 pub fn diagnose() -> DoctorReport {
-    // First, as every device that may be a GPU: before anything asks libtorch about CUDA.
-    let libtorch_cuda_error = torch::load_cuda().err();
     let mut report = DoctorReport {
         python: None,
         python_version: None,
         libpython_loaded: None,
         libtorch_loaded: None,
         libtorch_cuda_loaded: None,
-        libtorch_cuda_error,
         torch: None,
         openmp: ["OMP_NUM_THREADS", "OMP_WAIT_POLICY"]
             .iter()

@@ -1,9 +1,5 @@
 //! libtorch through `tch`, linked to the environment's torch wheel (`LIBTORCH_USE_PYTORCH`,
-//! rpath from `build.rs`): what `legible doctor` checks before the learned arms need it, and
-//! the CUDA backend loaded on demand ([`load_cuda`]).
-
-use std::ffi::CStr;
-use std::sync::OnceLock;
+//! rpath from `build.rs`): what `legible doctor` checks before the learned arms need it.
 
 use tch::{Device, Kind, Tensor};
 
@@ -20,45 +16,6 @@ pub struct TorchInfo {
     pub cpu_threads: i32,
     /// Inter-op CPU threads.
     pub interop_threads: i32,
-}
-
-/// The CUDA wheel's backend library, found through the binary's `RPATH` to the wheel's `lib/`.
-const LIBTORCH_CUDA: &CStr = c"libtorch_cuda.so";
-
-/// Loads `libtorch_cuda.so` into this process, once, so that libtorch registers its CUDA
-/// backend. The binary does not link it (`build.rs`): mapped at start-up it costs every command
-/// about 370 MB of resident memory and a quarter of a second, `legible --help` included, where
-/// only a GPU run can use it. Called wherever a device is resolved that may be a GPU
-/// ([`crate::learning::device`] for `"auto"` and `"cuda"`) and by `legible doctor`, before
-/// anything asks libtorch about CUDA: libtorch looks its CUDA hooks up once, on the first such
-/// question, and keeps the answer.
-///
-/// `Err` names the loader's reason where the library is absent (a CPU-only wheel) or does not
-/// load; libtorch then has no CUDA backend and every device is the CPU, which is the right
-/// outcome on a machine without one, so callers go on.
-pub fn load_cuda() -> Result<(), String> {
-    static LOADED: OnceLock<Result<(), String>> = OnceLock::new();
-    LOADED
-        .get_or_init(|| {
-            // SAFETY: dlopen with a NUL-terminated name; the handle is never closed, so the
-            // library (and the backend it registers) lives as long as the process. dlerror's
-            // string is copied at once, before any other dl call.
-            unsafe {
-                let handle =
-                    libc::dlopen(LIBTORCH_CUDA.as_ptr(), libc::RTLD_NOW | libc::RTLD_GLOBAL);
-                if handle.is_null() {
-                    let reason = libc::dlerror();
-                    Err(if reason.is_null() {
-                        "dlopen(libtorch_cuda.so) failed".to_string()
-                    } else {
-                        CStr::from_ptr(reason).to_string_lossy().into_owned()
-                    })
-                } else {
-                    Ok(())
-                }
-            }
-        })
-        .clone()
 }
 
 /// Runs a small matrix product on the CPU and checks its value, so a broken link or a missing

@@ -239,13 +239,8 @@ pub fn first_and_final_loss(losses: &[f32]) -> (f64, f64) {
     )
 }
 
-/// `"auto"`, `"cpu"` or `"cuda"` → a device. The two that may be a GPU load libtorch's CUDA
-/// backend first ([`crate::engine::torch::load_cuda`]); where it does not load (a CPU-only
-/// wheel), `"auto"` is the CPU and `"cuda"` is refused below.
+/// `"auto"`, `"cpu"` or `"cuda"` → a device.
 pub fn device(name: &str) -> Result<Device, LearningError> {
-    if matches!(name, "auto" | "cuda") {
-        let _ = crate::engine::torch::load_cuda();
-    }
     match name {
         "cpu" => Ok(Device::Cpu),
         "auto" => Ok(Device::cuda_if_available()),
@@ -265,45 +260,4 @@ pub fn file_sha256(path: &Path) -> Result<String, LearningError> {
         path: path.to_path_buf(),
         message: format!("cannot read: {source}"),
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use std::path::Path;
-
-    use tch::Tensor;
-
-    /// The binary does not link libtorch_cuda (`build.rs`); a device that may be a GPU loads
-    /// it, where the wheel has one, before libtorch is asked about CUDA.
-    #[test]
-    fn auto_loads_the_cuda_backend_where_the_wheel_has_one() {
-        let device = super::device("auto").unwrap();
-        let maps = std::fs::read_to_string("/proc/self/maps").unwrap();
-        let mapped: Vec<&str> = maps
-            .lines()
-            .filter_map(|line| line.split_whitespace().nth(5))
-            .collect();
-        let cpu = mapped
-            .iter()
-            .find(|path| path.ends_with("/libtorch_cpu.so"))
-            .expect("libtorch_cpu.so is mapped");
-        let cuda = Path::new(cpu).with_file_name("libtorch_cuda.so");
-        if cuda.exists() {
-            assert!(
-                mapped.iter().any(|path| Path::new(path) == cuda),
-                "{} not mapped after device(\"auto\")",
-                cuda.display()
-            );
-            // Registered, not just mapped: without the backend libtorch refuses a CUDA tensor
-            // with "Could not run 'aten::empty.memory_format' with arguments from the 'CUDA'
-            // backend" (torch 2.15, measured with the load left out); with it, it makes one
-            // (a GPU) or says there is no driver or device.
-            if let Err(error) = Tensor::f_zeros([1], (tch::Kind::Float, tch::Device::Cuda(0))) {
-                let error = error.to_string();
-                assert!(!error.contains("from the 'CUDA' backend"), "{error}");
-                assert!(!error.contains("without ATen_cuda"), "{error}");
-            }
-        }
-        assert_eq!(device.is_cuda(), tch::Cuda::is_available());
-    }
 }
