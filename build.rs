@@ -2,12 +2,11 @@
 //! itself: an `RPATH` (not `RUNPATH`, so even `LD_LIBRARY_PATH` cannot swap in Debian's own
 //! libpython) to the interpreter's `LIBDIR` and to the torch wheel's `lib/`.
 //!
-//! With the CUDA build of the wheel (pip's default on Linux), it also links `libtorch_cuda`
-//! with `--no-as-needed`: nothing in our code or tch's calls into it by symbol, so the linker's
-//! default `--as-needed` would drop it, and without it loaded libtorch registers no CUDA
-//! backend and `tch::Cuda::is_available()` is false even on a GPU machine (tch-rs issues #329,
-//! #907; tch's own build script passes the same flag, but only to its own targets). On a
-//! machine without a GPU the library loads and reports no devices.
+//! It does not link `libtorch_cuda` (the CUDA wheel's backend, pip's default on Linux): nothing
+//! in our code or tch's calls into it by symbol, so `--as-needed` drops it, and the binary
+//! loads it at run time only where a device may be a GPU (`engine::torch::load_cuda`, with
+//! `dlopen` through this `RPATH`), so that `legible --help`, `report` or `scene check` do not
+//! map 370 MB of CUDA libraries (tch-rs issues #329, #907 are what linking it took instead).
 //!
 //! The Python environment comes from `PYO3_PYTHON` (set by the Makefile from
 //! `python/setup_env.sh`, which the binary also asks at run time).
@@ -49,12 +48,5 @@ fn main() {
     println!("cargo:rustc-link-arg=-Wl,--disable-new-dtags");
     for dir in [libpython_dir, torch_lib_dir] {
         println!("cargo:rustc-link-arg=-Wl,-rpath,{dir}");
-    }
-    if std::path::Path::new(torch_lib_dir)
-        .join("libtorch_cuda.so")
-        .exists()
-    {
-        println!("cargo:rustc-link-arg=-L{torch_lib_dir}");
-        println!("cargo:rustc-link-arg=-Wl,--no-as-needed,-ltorch_cuda,--as-needed");
     }
 }

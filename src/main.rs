@@ -6,6 +6,11 @@ use clap::Parser;
 
 fn main() -> ExitCode {
     let cli = legible::cli::Cli::parse();
+    if cli.may_use_a_gpu() {
+        // Before anything asks libtorch about CUDA; where it does not load (a CPU-only wheel),
+        // every device is the CPU and `legible doctor` says why.
+        let _ = legible::engine::torch::load_cuda();
+    }
     match legible::cli::run(cli) {
         Ok(code) => code,
         Err(error) => {

@@ -34,12 +34,20 @@ fn doctor_loads_every_engine_with_the_environments_libpython() {
     assert_eq!(version("torch (Python)"), "2.15.0");
     assert!(version("libtorch (tch)").starts_with("cuda: "));
 
-    // The CUDA wheel's libtorch_cuda is linked and loaded (build.rs's --no-as-needed), so a
-    // GPU would be seen; the threads in force are reported.
+    // The CUDA wheel's libtorch_cuda is loaded before the command runs
+    // (engine::torch::load_cuda), so a GPU would be seen; the threads in force are reported.
     let cpu = Path::new(report["libtorch_loaded"].as_str().unwrap());
     if cpu.with_file_name("libtorch_cuda.so").exists() {
         let cuda = report["libtorch_cuda_loaded"].as_str().unwrap_or_default();
         assert!(cuda.ends_with("/libtorch_cuda.so"), "{report}");
+        assert!(report["libtorch_cuda_error"].is_null(), "{report}");
+        // Registered, not only mapped: a CUDA tensor is made (a GPU) or refused for want of a
+        // driver or device; without the backend libtorch refuses it for the backend's absence
+        // (torch 2.15, both measured: loaded late, it says "without ATen_cuda library").
+        let tensor = report["torch"]["cuda_tensor"].as_str().unwrap();
+        for absent in ["from the 'CUDA' backend", "without ATen_cuda"] {
+            assert!(!tensor.contains(absent), "{report}");
+        }
     }
     assert!(
         report["torch"]["cpu_threads"].as_i64().unwrap() >= 1,
@@ -49,6 +57,25 @@ fn doctor_loads_every_engine_with_the_environments_libpython() {
         report["torch"]["cuda_devices"].as_i64().is_some(),
         "{report}"
     );
+}
+
+#[test]
+fn a_command_without_a_device_loads_no_cuda_library() {
+    // build.rs links no libtorch_cuda: `--help` (like `report` or `scene check`) maps neither
+    // it nor the CUDA libraries it needs, about 370 MB (libtorch_cpu's own libcudart and
+    // libcupti are small and stay). The loader's own log (LD_DEBUG=files) lists every library
+    // it opens, dlopen included, so it would show one.
+    let output = legible()
+        .arg("--help")
+        .env("LD_DEBUG", "files")
+        .output()
+        .unwrap();
+    let log = String::from_utf8_lossy(&output.stderr);
+    assert!(output.status.success(), "{log}");
+    assert!(log.contains("libtorch_cpu.so"), "no loader log: {log}");
+    for library in ["libtorch_cuda.so", "libcublas", "libcudnn", "libnccl"] {
+        assert!(!log.contains(library), "--help loaded {library}");
+    }
 }
 
 #[test]

@@ -40,7 +40,10 @@ pub fn run(study: Option<&Path>, json: bool) -> anyhow::Result<ExitCode> {
             report
                 .libtorch_cuda_loaded
                 .clone()
-                .unwrap_or_else(|| "not loaded: no CUDA backend".into())
+                .unwrap_or_else(|| format!(
+                    "not loaded, so no CUDA backend: {}",
+                    report.libtorch_cuda_error.as_deref().unwrap_or("-")
+                ))
         );
         for engine in &report.engines {
             match (&engine.version, &engine.error) {
@@ -50,6 +53,7 @@ pub fn run(study: Option<&Path>, json: bool) -> anyhow::Result<ExitCode> {
         }
         if let Some(torch) = &report.torch {
             println!("cuda devices    {}", torch.cuda_devices);
+            println!("cuda tensor     {}", torch.cuda_tensor);
             let openmp: Vec<String> = report
                 .openmp
                 .iter()

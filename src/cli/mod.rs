@@ -31,6 +31,27 @@ pub struct Cli {
     pub command: Command,
 }
 
+impl Cli {
+    /// Whether the command may put a network on a device, so that its process needs
+    /// libtorch's CUDA backend loaded before it starts (`engine::torch::load_cuda`): the ones
+    /// that train or roll out a learned arm (`training.device` `auto` or `cuda` may be a GPU),
+    /// and `doctor`, which reports the backend. The others (`scene`, `plan`, `demos`, `report`,
+    /// `replay`, `export`, `bench oracle`, `--help`) only ever touch the CPU, and spare the
+    /// 370 MB the CUDA libraries map.
+    pub fn may_use_a_gpu(&self) -> bool {
+        matches!(
+            self.command,
+            Command::Doctor { .. }
+                | Command::Study { .. }
+                | Command::Paper { .. }
+                | Command::Evaluate { .. }
+                | Command::Sweep { .. }
+                | Command::Train { .. }
+                | Command::Bench(BenchCommand::Diffusion { .. } | BenchCommand::Training { .. })
+        )
+    }
+}
+
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Python, libpython, libtorch and libtorch_cuda as loaded, drake / mujoco / torch

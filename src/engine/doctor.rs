@@ -24,8 +24,12 @@ pub struct DoctorReport {
     /// The `libtorch_cpu.so` mapped into this process.
     pub libtorch_loaded: Option<String>,
     /// The `libtorch_cuda.so` mapped into this process (without it libtorch has no CUDA
-    /// backend, whatever the machine has).
+    /// backend, whatever the machine has). The binary does not link it; it loads it before
+    /// `legible doctor` runs, as before every command that may use a GPU ([`torch::load_cuda`]).
     pub libtorch_cuda_loaded: Option<String>,
+    /// Why `libtorch_cuda.so` did not load (the loader's message), if it did not: a CPU-only
+    /// wheel has none.
+    pub libtorch_cuda_error: Option<String>,
     /// libtorch's devices and threads, if it loads.
     pub torch: Option<torch::TorchInfo>,
     /// The OpenMP settings in this process's environment (`OMP_NUM_THREADS`,
@@ -43,12 +47,18 @@ impl DoctorReport {
 
 /// Imports each engine (drake, mujoco, torch from Python; libtorch through tch) and reports.
 pub fn diagnose() -> DoctorReport {
+    // The binary loaded it before the command ran (`torch::load_cuda`), if it did.
+    let libtorch_cuda_error = match torch::cuda_load_outcome() {
+        Some(outcome) => outcome.err(),
+        None => Some("this process did not ask for it".into()),
+    };
     let mut report = DoctorReport {
         python: None,
         python_version: None,
         libpython_loaded: None,
         libtorch_loaded: None,
         libtorch_cuda_loaded: None,
+        libtorch_cuda_error,
         torch: None,
         openmp: ["OMP_NUM_THREADS", "OMP_WAIT_POLICY"]
             .iter()
