@@ -12,7 +12,7 @@
 //! combined tables go to `runs/combined`. `--studies DIR` takes the two study files from DIR
 //! (a researcher's edited copies) instead of `studies/`.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -59,6 +59,7 @@ pub fn run(studies: &Path, quick: bool, quiet: bool, json: bool) -> anyhow::Resu
     }
     let mut times = Vec::new();
     let mut runs = Vec::new();
+    let mut sweeps = Vec::new();
     let quiet = quiet || json;
     for (task, file) in &files {
         let run = run_study(
@@ -103,12 +104,17 @@ pub fn run(studies: &Path, quick: bool, quiet: bool, json: bool) -> anyhow::Resu
             reused: sweep.evaluated.is_empty(),
         });
         runs.push(run.run_dir);
+        sweeps.extend(merged);
     }
     let report_started = Instant::now();
     let mut written = Vec::new();
     if !quick {
-        for run in &runs {
-            written.extend(super::sweep::merge_and_publish(&[sweep_shard(run)], None, true)?.1);
+        for (results, out_dir, _) in &sweeps {
+            written.extend(crate::sweep::publish::publish(
+                out_dir,
+                Path::new(env!("CARGO_MANIFEST_DIR")),
+                results,
+            )?);
         }
     }
     let (_, summary, combined) = super::study::combined_report(&runs, None, !quick)?;
@@ -140,13 +146,6 @@ pub fn run(studies: &Path, quick: bool, quiet: bool, json: bool) -> anyhow::Resu
         }
     }
     Ok(ExitCode::SUCCESS)
-}
-
-/// The shard directory `legible sweep` writes for the whole grid (`Shard::ALL`) of a run.
-fn sweep_shard(run_dir: &Path) -> PathBuf {
-    crate::run_dir::RunDir::new(run_dir)
-        .sweep()
-        .join(Shard::ALL.dir_name())
 }
 
 /// Markdown: every stage with its seconds and its share of `total`; a stage reused from an
@@ -196,14 +195,6 @@ mod tests {
         assert!(
             table.ends_with("| all | | 120.0 (2.0 min) | 100% |\n"),
             "{table}"
-        );
-    }
-
-    #[test]
-    fn the_sweep_shard_is_the_one_an_unsharded_sweep_writes() {
-        assert_eq!(
-            sweep_shard(Path::new("runs/kitchen/full")),
-            Path::new("runs/kitchen/full/sweep/shard-0-of-1")
         );
     }
 }
