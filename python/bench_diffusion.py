@@ -6,6 +6,7 @@ paper's code's way (three passes of the network per denoising step)."""
 import time
 
 import torch
+from torch.utils.flop_counter import FlopCounterMode
 
 import diffusion_reference as ref
 
@@ -82,6 +83,24 @@ class GuidedChunk:
         seconds = time.perf_counter() - started
         self.chunk = x
         return seconds
+
+
+def flops(config: dict, batch: int, horizon: int) -> list:
+    """[forward, training step] floating-point operations of the reference network as
+    PyTorch's FlopCounterMode counts them (convolutions and matrix products, two a
+    multiply-add): one forward, then one forward, MSE and backward. The independent count the
+    crate's UnetConfig::forward_flops is checked against."""
+    torch.manual_seed(0)
+    network = _network(config)
+    sample = torch.randn(batch, horizon, config["input_dim"])
+    steps = torch.randint(0, 100, (batch,))
+    condition = torch.randn(batch, config["global_cond_dim"])
+    with torch.no_grad(), FlopCounterMode(display=False) as counter:
+        network(sample, steps, condition)
+    forward = counter.get_total_flops()
+    with FlopCounterMode(display=False) as counter:
+        torch.nn.functional.mse_loss(network(sample, steps, condition), sample).backward()
+    return [forward, counter.get_total_flops()]
 
 
 def _network(config: dict) -> ref.ConditionalUnet1D:

@@ -149,6 +149,39 @@ fn the_network_matches_pytorch_forward_and_every_gradient() {
     assert!(zero <= families[1].bound, "{bias}: |gradient| {zero:e}");
 }
 
+/// The FLOPs `legible bench diffusion` divides by, counted from the network's layers, are the
+/// ones PyTorch's own counter finds in the reference network: the forward exactly, at two
+/// shapes (three levels over 16 steps; two levels, another kernel, over 10), and a
+/// training step within 1% of three forwards (the counter skips the first convolution's
+/// gradient of its input, which the sample does not need).
+#[test]
+fn the_flops_counted_from_the_layers_are_pytorchs() {
+    let small = UnetConfig {
+        input_dim: 9,
+        global_cond_dim: 40,
+        diffusion_step_embed_dim: 32,
+        down_dims: vec![16, 32, 64],
+        kernel_size: 5,
+        n_groups: 8,
+    };
+    let wider = UnetConfig {
+        down_dims: vec![24, 48],
+        kernel_size: 3,
+        ..small.clone()
+    };
+    for (config, batch, horizon) in [(&small, 4, 16), (&wider, 3, 10)] {
+        let [forward, step] =
+            legible::bench::diffusion::pytorch_flops(config, batch, horizon).unwrap();
+        let ours = config.forward_flops(batch as i64, horizon as i64);
+        assert_eq!(ours, forward, "{config:?}, batch {batch}, horizon {horizon}");
+        let ours = config.training_step_flops(batch as i64, horizon as i64);
+        assert!(step < ours && ours < 1.01 * step, "step: ours {ours}, PyTorch's {step}");
+    }
+    // Not a constant: twice the batch is twice the count, a wider network more.
+    assert_eq!(small.forward_flops(8, 16), 2.0 * small.forward_flops(4, 16));
+    assert!(wider.forward_flops(4, 16) != small.forward_flops(4, 16));
+}
+
 /// The bound is tight enough to matter: one weight moved by 1e-6 of itself, in any parameter
 /// tensor but the one whose effect cancels exactly, fails the comparison.
 #[test]

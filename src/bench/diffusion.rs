@@ -50,6 +50,18 @@ pub struct DiffusionBench {
     pub pytorch_step: StepPhases,
     /// PyTorch's total / tch's total.
     pub training_speedup: f64,
+    /// GFLOP of one training step by the network's layers
+    /// ([`UnetConfig::training_step_flops`]).
+    pub step_gflop: f64,
+    /// The same step's GFLOP by PyTorch's `FlopCounterMode` (`bench_diffusion.flops`), which
+    /// skips the first convolution's input gradient.
+    pub pytorch_counted_step_gflop: f64,
+    /// step_gflop over tch's median step time.
+    pub tch_gflops: f64,
+    /// step_gflop over PyTorch's median step time.
+    pub pytorch_gflops: f64,
+    /// This CPU's nominal and measured peak.
+    pub peak: super::peak::CpuPeak,
     /// The PyTorch step with its forward under bf16 autocast.
     pub pytorch_bf16_step: StepPhases,
     /// PyTorch fp32's total / PyTorch bf16's total.
@@ -137,6 +149,9 @@ pub fn bench_diffusion(
     drop(tch_step);
     let (tch_step, pytorch_step) = (StepPhases::of(&tch_steps), StepPhases::of(&pytorch_steps));
     let pytorch_bf16_step = StepPhases::of(&bf16_steps);
+    let step_gflop = config.training_step_flops(batch as i64, horizon) / 1e9;
+    let [_, pytorch_counted_step_flops] = pytorch_flops(&config, batch, settings.horizon)?;
+    let peak = super::peak::cpu_peak(repeats);
 
     let schedule = NoiseSchedule::squaredcos_cap_v2(settings.diffusion_steps);
     let e = environments as i64;
@@ -222,6 +237,11 @@ pub fn bench_diffusion(
         tch_step,
         pytorch_step,
         training_speedup: pytorch_step.total_secs / tch_step.total_secs,
+        step_gflop,
+        pytorch_counted_step_gflop: pytorch_counted_step_flops / 1e9,
+        tch_gflops: step_gflop / tch_step.total_secs,
+        pytorch_gflops: step_gflop / pytorch_step.total_secs,
+        peak,
         bf16_speedup: pytorch_step.total_secs / pytorch_bf16_step.total_secs,
         pytorch_bf16_step,
         bf16_instructions: bf16_instructions(),
@@ -300,6 +320,22 @@ fn pytorch_training_step(
             .getattr("TrainingStep")?
             .call1((config_dict(py, config)?, batch, horizon, bf16))?
             .unbind())
+    })?)
+}
+
+/// `bench_diffusion.flops`: [forward, training step] FLOPs of the reference network as
+/// PyTorch's `FlopCounterMode` counts them.
+pub fn pytorch_flops(
+    config: &UnetConfig,
+    batch: usize,
+    horizon: usize,
+) -> Result<[f64; 2], LearningError> {
+    Ok(with_python("bench_diffusion.flops", |py| {
+        import(py, "bench_diffusion")?
+            .getattr("flops")?
+            .call1((config_dict(py, config)?, batch, horizon))?
+            .extract()
+            .map_err(Into::into)
     })?)
 }
 
@@ -463,6 +499,11 @@ pub fn format_table(bench: &DiffusionBench) -> String {
          {}{}{}\
          training step, batch {:>4}   PyTorch, bf16 autocast forward {:>8.1} ms   fp32/bf16 \
          {:.2} (CPU: {instructions})\n\
+         training step, batch {:>4}   {:.2} GFLOP by its layers (PyTorch's FlopCounterMode: \
+         {:.2})   tch {:.1} GFLOP/s, PyTorch {:.1} GFLOP/s = {:.0}% and {:.0}% of the \
+         measured peak\n\
+         peak: fp32 matmul {}² {:.1} GFLOP/s; nominal {:.1} ({} cores × {} fp32 lanes × {} × \
+         {:.2} GHz)\n\
          {}{}",
         bench.network.down_dims,
         bench.parameters,
@@ -478,6 +519,20 @@ pub fn format_table(bench: &DiffusionBench) -> String {
         bench.batch,
         1e3 * bench.pytorch_bf16_step.total_secs,
         bench.bf16_speedup,
+        bench.batch,
+        bench.step_gflop,
+        bench.pytorch_counted_step_gflop,
+        bench.tch_gflops,
+        bench.pytorch_gflops,
+        100.0 * bench.tch_gflops / bench.peak.measured_gflops,
+        100.0 * bench.pytorch_gflops / bench.peak.measured_gflops,
+        bench.peak.matmul_size,
+        bench.peak.measured_gflops,
+        bench.peak.nominal_gflops,
+        bench.peak.cores,
+        bench.peak.vector_bits / 32,
+        if bench.peak.fma { "2 (FMA)" } else { "1" },
+        bench.peak.clock_ghz,
         chunk(&bench.three_terms),
         chunk(&bench.paper_alpha),
     )

@@ -3,4 +3,5 @@
 
 pub mod diffusion;
 pub mod oracle;
+pub mod peak;
 pub mod training;

@@ -37,6 +37,61 @@ pub struct UnetConfig {
     pub n_groups: i64,
 }
 
+impl UnetConfig {
+    /// Floating-point operations of one forward pass over `batch` sequences of `horizon` steps:
+    /// two a multiply-add of every convolution (a Conv1d's C_in·C_out·k at each output
+    /// position, the Upsample's ConvTranspose1d's at each input position) and of every Linear
+    /// (the step encoder's and each block's FiLM encoder, once a sequence), as PyTorch's
+    /// `torch.utils.flop_counter` counts them. GroupNorm, Mish, FiLM's scale and shift and the
+    /// residual sums, a few operations an element, are left out. Lengths follow the layers:
+    /// Downsample1d (k 3, stride 2, padding 1) makes ⌈L/2⌉, Upsample1d 2L.
+    pub fn forward_flops(&self, batch: i64, horizon: i64) -> f64 {
+        let batch = batch as f64;
+        let conv = |inputs: i64, outputs: i64, kernel: i64, positions: i64| {
+            2.0 * batch * (inputs * outputs * kernel * positions) as f64
+        };
+        let linear = |inputs: i64, outputs: i64| 2.0 * batch * (inputs * outputs) as f64;
+        let (kernel, dsed) = (self.kernel_size, self.diffusion_step_embed_dim);
+        let cond_dim = dsed + self.global_cond_dim;
+        // ConditionalResidualBlock1D: two Conv1dBlocks, the FiLM Linear, a 1×1 residual conv
+        // where the width changes.
+        let block = |inputs: i64, outputs: i64, length: i64| {
+            conv(inputs, outputs, kernel, length)
+                + conv(outputs, outputs, kernel, length)
+                + linear(cond_dim, 2 * outputs)
+                + if inputs == outputs { 0.0 } else { conv(inputs, outputs, 1, length) }
+        };
+        let mut flops = linear(dsed, 4 * dsed) + linear(4 * dsed, dsed);
+        let mut all_dims = vec![self.input_dim];
+        all_dims.extend(&self.down_dims);
+        let in_out: Vec<(i64, i64)> = all_dims.windows(2).map(|w| (w[0], w[1])).collect();
+        let mut length = horizon;
+        for (index, &(dim_in, dim_out)) in in_out.iter().enumerate() {
+            flops += block(dim_in, dim_out, length) + block(dim_out, dim_out, length);
+            if index + 1 < in_out.len() {
+                length = (length + 1) / 2;
+                flops += conv(dim_out, dim_out, 3, length);
+            }
+        }
+        let mid_dim = *all_dims.last().expect("at least the input width");
+        flops += 2.0 * block(mid_dim, mid_dim, length);
+        for &(dim_in, dim_out) in in_out[1..].iter().rev() {
+            flops += block(2 * dim_out, dim_in, length) + block(dim_in, dim_in, length);
+            flops += conv(dim_in, dim_in, 4, length);
+            length *= 2;
+        }
+        let start_dim = self.down_dims[0];
+        flops + conv(start_dim, start_dim, kernel, length) + conv(start_dim, self.input_dim, 1, length)
+    }
+
+    /// Floating-point operations of one training step: the forward and a backward of twice
+    /// its count (each layer's gradients of its input and of its weights), the usual
+    /// three-forward count; AdamW's few operations a parameter are left out.
+    pub fn training_step_flops(&self, batch: i64, horizon: i64) -> f64 {
+        3.0 * self.forward_flops(batch, horizon)
+    }
+}
+
 /// The final Conv1dBlock's GroupNorm groups, fixed upstream.
 const FINAL_GROUPS: i64 = 8;
 
