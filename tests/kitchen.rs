@@ -656,6 +656,39 @@ fn a_quick_kitchen_study_scores_every_arm_by_eq9_on_every_difficulty() {
 
     commands_on_the_kitchen_run(dir.path(), &out, &study_path, &study);
     sweep_on_kitchen_medium(dir.path(), &out, &goals, t_max);
+
+    // The study again with Eq. 9's t_max the longest demo: every rollout is reused (their
+    // lines were scored with the episode limit) and the report scores them again; the printed
+    // summary shows the report's scores, not the lines' (the oracle does o* first in every
+    // seed, so its score moves with t_max).
+    let longest_study = write_study(&dir.path().join("study-longest"), |text| {
+        with_tuned(text) + "\n[score]\neq9_t_max = \"longest-demo\"\n"
+    });
+    let output = legible()
+        .args(["study", "--quick", "--quiet", "--out"])
+        .arg(&out)
+        .arg(&longest_study)
+        .output()
+        .unwrap();
+    common::assert_success(&output);
+    let summary = String::from_utf8_lossy(&output.stdout).into_owned();
+    let rescored: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
+    for difficulty in kitchen.difficulties.keys() {
+        let row = summary
+            .lines()
+            .find(|line| line.split_whitespace().take(2).eq([difficulty.as_str(), "oracle"]))
+            .unwrap_or_else(|| panic!("no {difficulty} oracle row: {summary}"));
+        let mean = |results: &serde_json::Value| {
+            results["difficulties"][difficulty]["arms"]["oracle"]["legibility_mean"]
+                .as_f64()
+                .unwrap()
+        };
+        let (now, before) = (mean(&rescored), mean(&results));
+        assert!((now - before).abs() > 1e-3, "{difficulty}: {now} {before}");
+        let printed: f64 = row.split_whitespace().nth(4).unwrap().parse().unwrap();
+        assert!((printed - now).abs() < 6e-4, "{difficulty}: {row} vs {now}");
+    }
 }
 
 /// `legible evaluate`, `replay` and `export` on the quick kitchen run `out`: each difficulty

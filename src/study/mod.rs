@@ -279,7 +279,7 @@ fn run_in(
         &run_dir,
         study,
         &task,
-        &run.episodes,
+        &mut run.episodes,
         normalization,
         &dataset.demos,
         run.seconds_per_stage.clone(),
@@ -476,26 +476,27 @@ fn run_node(
 pub type RunResults = Box<dyn crate::report::RunReport>;
 
 /// `results.json`, `figures/` and `tables/` of a run from its episodes, as its task reports
-/// them (DESIGN.md). The bootstrap's generator is seeded with `evaluation.first_seed`, so the
-/// same run gives the same `results.json` byte for byte.
+/// them (DESIGN.md). The episodes are first scored again in place as the study's `[score]`
+/// says, from what the lines record, so that what the caller prints of them afterwards (the
+/// study's summary) is what the report reports, also for lines an earlier scorer wrote. The
+/// bootstrap's generator is seeded with `evaluation.first_seed`, so the same run gives the
+/// same `results.json` byte for byte.
 pub fn report(
     run_dir: &Path,
     study: &Study,
     task: &Task,
-    episodes: &BTreeMap<String, Vec<Episode>>,
+    episodes: &mut BTreeMap<String, Vec<Episode>>,
     normalization: &Normalization,
     demos: &[crate::engine::Demonstration],
     seconds_per_stage: BTreeMap<String, f64>,
 ) -> Result<RunResults, StudyError> {
     use rand::SeedableRng;
-    // Scored as the study's `[score]` says, from what the lines record.
-    let mut episodes = episodes.clone();
-    task.rescore(study, demos, &RunDir::new(run_dir).dataset(), &mut episodes)?;
+    task.rescore(study, demos, &RunDir::new(run_dir).dataset(), episodes)?;
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(study.evaluation.first_seed);
     Ok(task.report(
         run_dir,
         study,
-        &episodes,
+        episodes,
         normalization,
         demos,
         seconds_per_stage,
@@ -740,7 +741,7 @@ pub fn report_run(run_dir: &Path) -> Result<RunResults, StudyError> {
         run_dir,
         &study,
         &task,
-        &episodes,
+        &mut episodes,
         &normalization,
         &dataset.demos,
         seconds_per_stage,
