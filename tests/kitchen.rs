@@ -34,22 +34,19 @@ fn write_study(dir: &Path, edit: impl Fn(String) -> String) -> PathBuf {
     path
 }
 
-/// The kitchen's study text with a tuned Legibility Diffuser row (`tuned`) on every difficulty
-/// that has none.
+/// The kitchen's study text with the tests' own tuned Legibility Diffuser row (`tuned`, w 1,
+/// α 0.9, γ 0.25) on every difficulty, in place of the study file's.
 fn with_tuned(text: String) -> String {
     let mut out = String::new();
-    let (mut difficulty, mut tuned) = (false, false);
-    for line in text.lines() {
+    let mut difficulty = false;
+    for line in text.lines().filter(|line| !line.starts_with("tuned =")) {
         if line.starts_with('[') {
             difficulty = line.starts_with("[kitchen.difficulties.");
-            tuned = false;
         }
-        tuned |= line.starts_with("tuned =");
         out.push_str(line);
         out.push('\n');
-        if difficulty && !tuned && line.starts_with("gamma =") {
+        if difficulty && line.starts_with("gamma =") {
             out.push_str("tuned = { w = 1.0, alpha = 0.9, gamma = 0.25 }\n");
-            tuned = true;
         }
     }
     out
@@ -936,7 +933,7 @@ fn sweep_on_kitchen_medium(
     goals: &[(String, Vec<f64>, f64)],
     t_max: usize,
 ) {
-    let shipped = "[sweep]\nseeds = 20\nsuccess_margin = 0.25\n";
+    let shipped = "[sweep]\nseeds = 20\nddim_steps = 25\nsuccess_margin = 0.25\n";
     let study_path = write_study(&dir.join("sweep-study"), |text| {
         assert!(
             text.contains(shipped),
@@ -945,7 +942,7 @@ fn sweep_on_kitchen_medium(
         text.replace(
             shipped,
             "[sweep]\nw = [0.0, 5.0]\nalpha = [0.9]\ngamma = [0.95, 1.0]\nseeds = 3\n\
-             success_margin = 0.25\n",
+             ddim_steps = 25\nsuccess_margin = 0.25\n",
         )
     });
     let study = legible::tasks::registry::load_study(&study_path).unwrap();
@@ -981,10 +978,10 @@ fn sweep_on_kitchen_medium(
     assert_eq!(
         settings,
         [
-            (0.0, 0.9, 0.95, 10),
-            (5.0, 0.9, 0.95, 10),
-            (0.0, 0.9, 1.0, 10),
-            (5.0, 0.9, 1.0, 10),
+            (0.0, 0.9, 0.95, 25),
+            (5.0, 0.9, 0.95, 25),
+            (0.0, 0.9, 1.0, 25),
+            (5.0, 0.9, 1.0, 25),
             (medium.w, medium.alpha, medium.gamma, 0),
         ]
     );
