@@ -173,9 +173,15 @@ fn the_flops_counted_from_the_layers_are_pytorchs() {
         let [forward, step] =
             legible::bench::diffusion::pytorch_flops(config, batch, horizon).unwrap();
         let ours = config.forward_flops(batch as i64, horizon as i64);
-        assert_eq!(ours, forward, "{config:?}, batch {batch}, horizon {horizon}");
+        assert_eq!(
+            ours, forward,
+            "{config:?}, batch {batch}, horizon {horizon}"
+        );
         let ours = config.training_step_flops(batch as i64, horizon as i64);
-        assert!(step < ours && ours < 1.01 * step, "step: ours {ours}, PyTorch's {step}");
+        assert!(
+            step < ours && ours < 1.01 * step,
+            "step: ours {ours}, PyTorch's {step}"
+        );
     }
     // Not a constant: twice the batch is twice the count, a wider network more.
     assert_eq!(small.forward_flops(8, 16), 2.0 * small.forward_flops(4, 16));

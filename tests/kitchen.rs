@@ -674,7 +674,11 @@ fn a_quick_kitchen_study_scores_every_arm_by_eq9_on_every_difficulty() {
     for difficulty in kitchen.difficulties.keys() {
         let row = summary
             .lines()
-            .find(|line| line.split_whitespace().take(2).eq([difficulty.as_str(), "oracle"]))
+            .find(|line| {
+                line.split_whitespace()
+                    .take(2)
+                    .eq([difficulty.as_str(), "oracle"])
+            })
             .unwrap_or_else(|| panic!("no {difficulty} oracle row: {summary}"));
         let mean = |results: &serde_json::Value| {
             results["difficulties"][difficulty]["arms"]["oracle"]["legibility_mean"]

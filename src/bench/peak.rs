@@ -35,10 +35,8 @@ pub fn cpu_peak(repeats: usize) -> CpuPeak {
     let cpuinfo = std::fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
     let (vector_bits, fma, clock_ghz) = vector_and_clock(&cpuinfo);
     let cores = tch::get_num_threads();
-    let nominal_gflops = cores as f64
-        * (vector_bits / 32) as f64
-        * if fma { 2.0 } else { 1.0 }
-        * clock_ghz;
+    let nominal_gflops =
+        cores as f64 * (vector_bits / 32) as f64 * if fma { 2.0 } else { 1.0 } * clock_ghz;
     const SIZE: i64 = 2048;
     let a = Tensor::ones([SIZE, SIZE], (Kind::Float, Device::Cpu));
     let b = Tensor::ones([SIZE, SIZE], (Kind::Float, Device::Cpu));

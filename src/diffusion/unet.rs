@@ -59,7 +59,11 @@ impl UnetConfig {
             conv(inputs, outputs, kernel, length)
                 + conv(outputs, outputs, kernel, length)
                 + linear(cond_dim, 2 * outputs)
-                + if inputs == outputs { 0.0 } else { conv(inputs, outputs, 1, length) }
+                + if inputs == outputs {
+                    0.0
+                } else {
+                    conv(inputs, outputs, 1, length)
+                }
         };
         let mut flops = linear(dsed, 4 * dsed) + linear(4 * dsed, dsed);
         let mut all_dims = vec![self.input_dim];
@@ -81,7 +85,9 @@ impl UnetConfig {
             length *= 2;
         }
         let start_dim = self.down_dims[0];
-        flops + conv(start_dim, start_dim, kernel, length) + conv(start_dim, self.input_dim, 1, length)
+        flops
+            + conv(start_dim, start_dim, kernel, length)
+            + conv(start_dim, self.input_dim, 1, length)
     }
 
     /// Floating-point operations of one training step: the forward and a backward of twice
