@@ -396,6 +396,94 @@ fn sampling_is_reproducible_from_the_seeds_and_independent_of_batch_mates() {
     }
 }
 
+/// IBC's options of issue #32: `warm_start` with one sample and one pass keeps the previous
+/// step's action exactly (a cold start draws a new one); a final temperature near 0 makes
+/// `selection = "sample"` the argmax (at 1 it is not); `action_steps` 3 acts three steps a call.
+#[test]
+fn ibc_warm_start_final_temperature_and_action_steps_do_what_they_say() {
+    let (folder, path, demos) = toy_dataset(8);
+    let study = toy_study(20);
+    let out = folder.join("ibc");
+    train::<EnergyMlp>(&study, &path, &demos, &out, TrainOptions::default());
+    let trained =
+        Trained::<EnergyMlp>::load(&out.join(EnergyMlp::CHECKPOINT), Device::Cpu).unwrap();
+    let demo = &demos.demos[0];
+    let observations = legible::learning::data::observations(demo);
+    let goal = legible::learning::data::goal(demo);
+    let seeds: Vec<u64> = (0..50).collect();
+    let arm = legible::arms::arm(legible::arms::IBC).unwrap();
+    // Two control steps of 50 environments at the same window.
+    let steps = |study: &Study| {
+        let rngs = seeds
+            .iter()
+            .map(|&s| ChaCha8Rng::seed_from_u64(s))
+            .collect();
+        let mut policy = trained.policy(arm, study, rngs);
+        let window = vec![observations[3].clone(); policy.observation_steps()];
+        let targets = vec![goal.clone(); seeds.len()];
+        let goals = Goals {
+            target: &targets,
+            opposing: &targets,
+        };
+        let windows = vec![window; seeds.len()];
+        let first = policy.act(&windows, &goals).unwrap();
+        (first, policy.act(&windows, &goals).unwrap())
+    };
+    let mut one = study.clone();
+    one.ibc.samples = 1;
+    one.ibc.iterations = 1;
+    one.ibc.warm_start = true;
+    let (first, second) = steps(&one);
+    assert_eq!(
+        first, second,
+        "a warm start with one sample keeps the action"
+    );
+    one.ibc.warm_start = false;
+    let (first, second) = steps(&one);
+    assert!(
+        first.iter().zip(&second).all(|(a, b)| a != b),
+        "a cold start draws a new action every step"
+    );
+    let (mut sample, mut argmax) = (study.clone(), study.clone());
+    argmax.ibc.selection = legible::settings::Selection::Argmax;
+    assert_ne!(
+        steps(&sample).0,
+        steps(&argmax).0,
+        "at T = 1 a draw is not the argmax"
+    );
+    sample.ibc.final_temperature = 1e-6;
+    assert_eq!(
+        steps(&sample).0,
+        steps(&argmax).0,
+        "at T → 0 a draw is the argmax"
+    );
+    // `action_steps` 3: the energy scores three actions, and a call returns all three.
+    let mut three = study.clone();
+    three.ibc.action_steps = 3;
+    let out = folder.join("ibc-3");
+    let report = train::<EnergyMlp>(&three, &path, &demos, &out, TrainOptions::default());
+    assert!(report.final_loss.is_finite(), "{report:?}");
+    let trained =
+        Trained::<EnergyMlp>::load(&out.join(EnergyMlp::CHECKPOINT), Device::Cpu).unwrap();
+    let rngs = seeds
+        .iter()
+        .map(|&s| ChaCha8Rng::seed_from_u64(s))
+        .collect();
+    let mut policy = trained.policy(arm, &study, rngs);
+    let window = vec![observations[3].clone(); policy.observation_steps()];
+    let targets = vec![goal.clone(); seeds.len()];
+    let chunks = policy
+        .act(
+            &vec![window; seeds.len()],
+            &Goals {
+                target: &targets,
+                opposing: &targets,
+            },
+        )
+        .unwrap();
+    assert!(chunks.iter().all(|chunk| chunk.len() == 3), "{chunks:?}");
+}
+
 // --- Resuming -------------------------------------------------------------------------------------
 
 /// Every tensor of a checkpoint but its meta, as bytes.

@@ -308,6 +308,7 @@ impl super::train::Baseline for BehaviorTransformer {
         _settings: &CBetSettings,
         observations: &Tensor,
         goals: &Tensor,
+        _previous: &[Vec<f64>],
         rngs: &mut [ChaCha8Rng],
     ) -> Vec<Vec<f64>> {
         self.sample_actions(observations, goals, rngs)

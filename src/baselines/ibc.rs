@@ -1,13 +1,16 @@
 //! Implicit BC (Florence et al. 2021) as diffusion_policy's `IbcDfoLowdimPolicy`, goal-conditioned
 //! as the authors' `ibc_dfo_lowdim_goal_policy.py`: an energy MLP over the condition
 //! `[s_1..s_τs, g × τ_s]` (the diffusion network's layout, `learning::data::global_condition`)
-//! and one action, trained with InfoNCE against uniform negatives, sampled by derivative-free
+//! and one action (`action_steps` K > 1: the next K actions, flattened to K·D_a, executed
+//! together), trained with InfoNCE against uniform negatives, sampled by derivative-free
 //! optimization. Everything is in the normalized ranges ([−1, 1] per dimension).
 //!
 //! ```text
 //! E(c, a) = dense_L(drop(relu(dense_{L−1}( … drop(relu(dense_0([c, a]))) … ))))   (a logit)
 //! loss = −log softmax_j(E(c, a_j))_0,  a_0 = a* + N(0, (10⁻⁴)²),  a_1..a_N ~ U[−1, 1]^D_a
-//! inference: a ~ U[−1, 1]^(M × D_a); repeat: p = softmax(E(c, a)); (not last) a ← a[multinomial(p, M)] + N(0, σ²)
+//! inference: a ~ U[−1, 1]^(M × D_a) (`warm_start`: a_0 = the previous step's action);
+//!            repeat: p = softmax(E(c, a)) (the last pass: softmax(E / T), T = `final_temperature`);
+//!            (not last) a ← a[multinomial(p, M)] + N(0, σ²)
 //!            finally one draw of multinomial(p) (`selection = "sample"`), or argmax p
 //! ```
 
@@ -111,20 +114,39 @@ pub struct Dfo {
     pub iterations: usize,
     pub resample_std: f64,
     pub selection: Selection,
+    pub final_temperature: f64,
+}
+
+impl Dfo {
+    /// The inference keys of `settings`.
+    pub fn of(settings: &IbcSettings) -> Self {
+        Self {
+            samples: settings.samples,
+            iterations: settings.iterations,
+            resample_std: settings.resample_std,
+            selection: settings.selection,
+            final_temperature: settings.final_temperature,
+        }
+    }
 }
 
 /// One normalized action (B, D_a) per condition row (B, C), environment b drawing only from
-/// `rngs[b]`.
+/// `rngs[b]`; `previous` (empty, or B normalized actions) replaces each row's first uniform
+/// sample (the draws stay the same, so the other M − 1 are those of a cold start).
 pub fn sample_actions(
     model: &EnergyMlp,
     condition: &Tensor,
     action_dim: usize,
     dfo: Dfo,
+    previous: &[Vec<f64>],
     rngs: &mut [ChaCha8Rng],
 ) -> Vec<Vec<f64>> {
     let (batch, m) = (rngs.len(), dfo.samples);
     let (kind, device) = (condition.kind(), condition.device());
     let mut samples = uniform_actions(rngs, m, action_dim);
+    for (b, action) in previous.iter().enumerate() {
+        samples[b * m * action_dim..(b * m + 1) * action_dim].copy_from_slice(action);
+    }
     let mut chosen = vec![Vec::new(); batch];
     tch::no_grad(|| {
         for iteration in 0..dfo.iterations {
@@ -132,15 +154,21 @@ pub fn sample_actions(
                 .reshape([batch as i64, m as i64, action_dim as i64])
                 .to_kind(kind)
                 .to_device(device);
+            let last = iteration + 1 == dfo.iterations;
+            let temperature = if last { dfo.final_temperature } else { 1.0 };
+            let logits = model.forward(condition, &actions, None);
+            let logits = if temperature == 1.0 {
+                logits
+            } else {
+                logits.to_kind(Kind::Double) / temperature
+            };
             let probabilities: Vec<f64> = Vec::try_from(
-                model
-                    .forward(condition, &actions, None)
+                logits
                     .softmax(-1, Kind::Double)
                     .to_device(tch::Device::Cpu)
                     .flatten(0, -1),
             )
             .expect("probabilities are doubles");
-            let last = iteration + 1 == dfo.iterations;
             let mut next = Vec::with_capacity(samples.len());
             for (b, rng) in rngs.iter_mut().enumerate() {
                 let row = &probabilities[b * m..(b + 1) * m];
@@ -184,8 +212,14 @@ impl super::train::Baseline for EnergyMlp {
     const CHECKPOINT: &'static str = "checkpoint-ibc.safetensors";
     const SECTION: &'static str = "ibc";
     const STAGE: &'static str = "train-ibc";
-    const ACTING_KEYS: &'static [&'static str] =
-        &["samples", "iterations", "resample_std", "selection"];
+    const ACTING_KEYS: &'static [&'static str] = &[
+        "samples",
+        "iterations",
+        "resample_std",
+        "selection",
+        "final_temperature",
+        "warm_start",
+    ];
     type Settings = IbcSettings;
 
     fn settings(study: &Study) -> &IbcSettings {
@@ -222,9 +256,9 @@ impl super::train::Baseline for EnergyMlp {
 
     fn window_shape(settings: &IbcSettings) -> WindowShape {
         WindowShape {
-            horizon: settings.observation_steps,
+            horizon: settings.observation_steps + settings.action_steps - 1,
             observation_steps: settings.observation_steps,
-            action_steps: 1,
+            action_steps: settings.action_steps,
         }
     }
 
@@ -266,7 +300,11 @@ impl super::train::Baseline for EnergyMlp {
         let observations = windows.observations.index_select(0, index);
         let goals = windows.goals.index_select(0, index);
         let current = settings.observation_steps as i64 - 1;
-        let positive = windows.actions.index_select(0, index).select(1, current);
+        let positive = windows
+            .actions
+            .index_select(0, index)
+            .narrow(1, current, settings.action_steps as i64)
+            .flatten(1, -1);
         let (kind, device) = (positive.kind(), positive.device());
         let size = positive.size();
         let positive = &positive + gaussian(rng, &size, kind, device) * POSITIVE_NOISE;
@@ -286,21 +324,18 @@ impl super::train::Baseline for EnergyMlp {
         settings: &IbcSettings,
         observations: &Tensor,
         goals: &Tensor,
+        previous: &[Vec<f64>],
         rngs: &mut [ChaCha8Rng],
     ) -> Vec<Vec<f64>> {
         let condition = global_condition(observations, Some(goals));
-        let dfo = Dfo {
-            samples: settings.samples,
-            iterations: settings.iterations,
-            resample_std: settings.resample_std,
-            selection: settings.selection,
-        };
-        sample_actions(self, &condition, ACTION_DIM, dfo, rngs)
+        let previous = if settings.warm_start { previous } else { &[] };
+        let dim = ACTION_DIM * settings.action_steps;
+        sample_actions(self, &condition, dim, Dfo::of(settings), previous, rngs)
     }
 }
 
 impl EnergyMlp {
-    /// The MLP of `settings` over τ_s observations and goals of D_o and one action.
+    /// The MLP of `settings` over τ_s observations and goals of D_o and K actions.
     fn of(
         settings: &IbcSettings,
         observation_dim: usize,
@@ -310,7 +345,7 @@ impl EnergyMlp {
         let condition = global_condition_dim(settings.observation_steps, observation_dim);
         Self::new(
             path,
-            (condition + ACTION_DIM) as i64,
+            (condition + ACTION_DIM * settings.action_steps) as i64,
             settings.width as i64,
             settings.layers,
             settings.dropout,

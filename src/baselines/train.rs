@@ -110,13 +110,17 @@ pub trait Baseline: Sized {
         index: &Tensor,
         rng: &mut ChaCha8Rng,
     ) -> Tensor;
-    /// One normalized action (D_a) per environment from normalized observation windows
-    /// (B, τ_s, D_o) and goals (B, D_o), environment b drawing only from `rngs[b]`.
+    /// One normalized chunk of actions (K·D_a, K = `window_shape`'s `action_steps`) per
+    /// environment from normalized observation windows
+    /// (B, τ_s, D_o) and goals (B, D_o), environment b drawing only from `rngs[b]`;
+    /// `previous` holds the normalized actions this returned at the previous control step
+    /// (empty at the first).
     fn act(
         &self,
         settings: &Self::Settings,
         observations: &Tensor,
         goals: &Tensor,
+        previous: &[Vec<f64>],
         rngs: &mut [ChaCha8Rng],
     ) -> Vec<Vec<f64>>;
 }
@@ -410,12 +414,16 @@ fn skipped<M: Baseline>() -> Vec<&'static str> {
 }
 
 /// The settings a trained model acts with: `trained`'s, its acting keys taken from `asked`
-/// (the study's).
+/// (the study's; a key it leaves out at its default, as `ibc.warm_start`, is that default).
 pub fn acting_settings<M: Baseline>(trained: &M::Settings, asked: &M::Settings) -> M::Settings {
     let mut merged = serde_json::to_value(trained).expect("settings serialize");
     let asked = serde_json::to_value(asked).expect("settings serialize");
+    let map = merged.as_object_mut().expect("a section is a table");
     for key in M::ACTING_KEYS {
-        merged[*key] = asked[*key].clone();
+        match asked.get(*key) {
+            Some(value) => map.insert(key.to_string(), value.clone()),
+            None => map.remove(*key),
+        };
     }
     serde_json::from_value(merged).expect("the same section's keys")
 }

@@ -16,7 +16,7 @@ use super::{Goals, Policy, PolicyError};
 use crate::arms::Arm;
 use crate::baselines::train::acting_settings;
 use crate::baselines::{Baseline, BehaviorTransformer, EnergyMlp, Trained};
-use crate::engine::{Action, Dataset};
+use crate::engine::{ACTION_DIM, Action, Dataset};
 use crate::learning::{TrainOptions, TrainingReport};
 use crate::settings::Study;
 
@@ -119,6 +119,7 @@ impl<M: Baseline + 'static> TrainedMethod for Trained<M> {
             trained: self,
             settings: acting_settings::<M>(&self.settings, M::settings(study)),
             rngs,
+            previous: Vec::new(),
         })
     }
 }
@@ -130,6 +131,8 @@ pub struct BaselinePolicy<'a, M: Baseline> {
     trained: &'a Trained<M>,
     settings: M::Settings,
     rngs: Vec<ChaCha8Rng>,
+    /// The normalized actions of the previous call, one per environment (none before the first).
+    previous: Vec<Vec<f64>>,
 }
 
 impl<M: Baseline> Policy for BaselinePolicy<'_, M> {
@@ -165,17 +168,26 @@ impl<M: Baseline> Policy for BaselinePolicy<'_, M> {
         );
         let target: Vec<f64> = goals.target.iter().flatten().copied().collect();
         let goals = normalized(tensor(target, &[batch, dim]), &trained.normalizer.goal);
-        let actions = trained
-            .model
-            .act(&self.settings, &observations, &goals, &mut self.rngs);
-        let actions = trained
-            .normalizer
-            .action
-            .unnormalize(&tensor(actions.concat(), &[batch, -1]).to_kind(Kind::Double));
+        self.previous = trained.model.act(
+            &self.settings,
+            &observations,
+            &goals,
+            &self.previous,
+            &mut self.rngs,
+        );
+        let actions = trained.normalizer.action.unnormalize(
+            &tensor(self.previous.concat(), &[-1, ACTION_DIM as i64]).to_kind(Kind::Double),
+        );
         let rows: Vec<f64> = Vec::try_from(actions.flatten(0, -1)).expect("doubles");
+        let chunk = rows.len() / batch as usize;
         Ok(rows
-            .chunks(crate::engine::ACTION_DIM)
-            .map(|row| vec![row.try_into().expect("D_a values")])
+            .chunks(chunk)
+            .map(|environment| {
+                environment
+                    .chunks(ACTION_DIM)
+                    .map(|row| row.try_into().expect("D_a values"))
+                    .collect()
+            })
             .collect())
     }
 

@@ -19,6 +19,11 @@ pub struct IbcSettings {
     pub dropout: f64,
     /// τ_s: observations the energy is conditioned on (upstream 2).
     pub observation_steps: usize,
+    /// Actions the energy scores together and a rollout executes before the next inference
+    /// (upstream 1: one action a call); the energy's input is τ_s conditions and this many
+    /// actions, and its samples and negatives live in that many times D_a dimensions.
+    #[serde(skip_serializing_if = "is_one_step")]
+    pub action_steps: usize,
     /// Uniform negatives per positive in the InfoNCE loss (upstream 1024).
     pub negatives: usize,
     pub batch_size: usize,
@@ -37,6 +42,14 @@ pub struct IbcSettings {
     /// ... and the action taken from the last pass's samples: drawn from their softmax (the
     /// authors' and upstream's default inference) or the most likely one.
     pub selection: Selection,
+    /// The last pass's softmax at this temperature (1: upstream's; lower sharpens it toward
+    /// `selection = "argmax"`); the passes before it at 1.
+    #[serde(skip_serializing_if = "is_one")]
+    pub final_temperature: f64,
+    /// The previous control step's action as the first of the first pass's samples (the rest
+    /// uniform), so that a draw can stay on the mode it took (issue #32); upstream draws afresh.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub warm_start: bool,
     pub checkpoint_every: usize,
     /// Seed of the weights, the batches, the negatives and the dropout.
     pub seed: u64,
@@ -49,6 +62,7 @@ impl Default for IbcSettings {
             layers: 4,
             dropout: 0.1,
             observation_steps: 2,
+            action_steps: 1,
             negatives: 128,
             batch_size: 64,
             steps: 2000,
@@ -60,10 +74,23 @@ impl Default for IbcSettings {
             iterations: 5,
             resample_std: 0.03,
             selection: Selection::Sample,
+            final_temperature: 1.0,
+            warm_start: false,
             checkpoint_every: 500,
             seed: 0,
         }
     }
+}
+
+/// `action_steps`, `final_temperature` and `warm_start` are left out of the serialized settings at their
+/// defaults, so that the stage keys and rollout lines of runs made before they existed stay
+/// as they were.
+fn is_one(value: &f64) -> bool {
+    *value == 1.0
+}
+
+fn is_one_step(value: &usize) -> bool {
+    *value == 1
 }
 
 /// How IBC picks its action from the last pass's samples (`ibc.selection`).
@@ -170,6 +197,7 @@ impl IbcSettings {
                 ("width", self.width),
                 ("layers", self.layers),
                 ("observation_steps", self.observation_steps),
+                ("action_steps", self.action_steps),
                 ("negatives", self.negatives),
                 ("batch_size", self.batch_size),
                 ("steps", self.steps),
@@ -183,6 +211,7 @@ impl IbcSettings {
             self.dropout,
         );
         problems.non_negative("resample_std", self.resample_std);
+        problems.positive("final_temperature", self.final_temperature);
     }
 }
 
