@@ -15,9 +15,9 @@ Per directory, over its episodes:
   the controller's jitter is not counted). A reach straight to g* has none; a path that runs
   up and down the column between the blocks has one a turn;
 - the share of rollouts with at least one switch;
-- gripper closings a rollout (the opening, `joint_path[t][7]`, falling by more than
-  CLOSING_M in one control step after a step that did not: each closing counted once);
-- the end effector's height above g* (m) when the gripper first starts to close (median).
+- gripper closings a rollout (the opening, `joint_path[t][7]`, falling from above OPEN_M to
+  below CLOSED_M: each closing counted once, however the fingers jitter once closed);
+- the end effector's height above g*'s centre (m) when the gripper first closes (median).
 
     python paper/scripts/baselines_at_scale.py [--study STUDY] [--svg FILE] DIR...
 
@@ -33,7 +33,8 @@ import statistics
 import sys
 
 HYSTERESIS_M = 0.02
-CLOSING_M = 1e-3
+OPEN_M = 0.06  # the Panda's fingers open to 0.08 m
+CLOSED_M = 0.0495  # just under the 0.05 m block: closed on it (0.043–0.049 held) or on nothing
 
 
 def switches(line):
@@ -45,30 +46,27 @@ def switches(line):
     s = [(x[0] - o[0]) * ux + (x[1] - o[1]) * uy for x in line["ee_path"]]
     count, direction, extremum = 0, 0, s[0]
     for value in s[1:]:
-        if direction >= 0 and value > extremum:
+        if direction == 0:
+            if abs(value - extremum) > HYSTERESIS_M:
+                direction, extremum = (1 if value > extremum else -1), value
+        elif direction * (value - extremum) > 0:
             extremum = value
-        elif direction <= 0 and value < extremum:
-            extremum = value
-        if direction >= 0 and value < extremum - HYSTERESIS_M:
-            count += direction > 0
-            direction, extremum = -1, value
-        elif direction <= 0 and value > extremum + HYSTERESIS_M:
-            count += direction < 0
-            direction, extremum = 1, value
+        elif direction * (extremum - value) > HYSTERESIS_M:
+            count, direction, extremum = count + 1, -direction, value
     return count
 
 
 def closings(line):
-    """(gripper closings, ee height above g* at the first) of one episode."""
-    opening = [row[7] for row in line["joint_path"]]
-    count, closing, first = 0, False, None
-    for t in range(1, len(opening)):
-        falling = opening[t] < opening[t - 1] - CLOSING_M
-        if falling and not closing:
-            count += 1
+    """(gripper closings, ee height above g* at the first) of one episode: the opening
+    (`joint_path[t][7]`) going from above OPEN_M to below CLOSED_M, each time counted once."""
+    count, is_open, first = 0, True, None
+    for t, row in enumerate(line["joint_path"]):
+        if is_open and row[7] < CLOSED_M:
+            count, is_open = count + 1, False
             if first is None:
                 first = line["ee_path"][t][2] - line["goal"][2]
-        closing = falling
+        elif not is_open and row[7] > OPEN_M:
+            is_open = True
     return count, first
 
 
