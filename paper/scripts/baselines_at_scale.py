@@ -21,9 +21,10 @@ Per directory, over its episodes:
 
     python paper/scripts/baselines_at_scale.py [--study STUDY] [--svg FILE] DIR...
 
-The figure has one panel per (method, key) whose values are numbers: success against the
-value (log scale), the method's unchanged run (at STUDY's value of the key; default
-studies/block_reach.toml) included in every panel of its method.
+The figure has one panel per (method, key) whose values are numbers: success (Wilson's 95%
+interval) and Eq. 8 (mean ± std) against the value (log scale), the method's unchanged run
+(at STUDY's value of the key; default studies/block_reach.toml) included in every panel of
+its method.
 """
 
 import json
@@ -110,14 +111,15 @@ def changes_text(r):
 
 
 def table(rows):
-    print("| method | settings | success | Eq. 8 | mode switches a rollout | rollouts that switch |"
-          " gripper closings | height above g* at the first closing (m) | train (s) | rollouts (s) |")
+    print("| method | settings | success | Eq. 8 | mode switches a rollout |"
+          " rollouts that switch | gripper closings |"
+          " height above g* at the first closing (m) | train (s) | rollouts (s) |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         eq8 = f"{r['eq8'][0]:.2f} ± {r['eq8'][1]:.2f}" if r["eq8"] else ""
         train = f"{r['train_s']:.0f}" if r["train_s"] else "(reused)"
-        print(f"| {r['method']} | {changes_text(r)} | {r['successes'] / r['episodes']:.0%} | {eq8} |"
-              f" {r['switches']:.2f} | {r['switching']:.0%} | {r['closings']:.2f} |"
+        print(f"| {r['method']} | {changes_text(r)} | {r['successes'] / r['episodes']:.0%} |"
+              f" {eq8} | {r['switches']:.2f} | {r['switching']:.0%} | {r['closings']:.2f} |"
               f" {r['first_close_height']:.3f} | {train} | {r['eval_s']:.0f} |")
 
 
@@ -160,7 +162,8 @@ def study_values(study):
 
 
 def svg(rows, file):
-    """Success (%) against each factor, one panel per (method, key)."""
+    """Success (blue, Wilson 95% bars) and Eq. 8 (orange, mean ± std) against each factor, one
+    panel per (method, key)."""
     found = panels(rows)
     w, h, pad = 320, 240, 48
     columns = min(3, len(found)) or 1
@@ -173,29 +176,42 @@ def svg(rows, file):
         xs = [math.log2(v) for v, _ in points]
         lo, hi = min(xs), max(xs)
         span = (hi - lo) or 1.0
+        top = max([1.0] + [math.ceil(2 * (r["eq8"][0] + r["eq8"][1])) / 2
+                           for _, r in points if r["eq8"]])
         px = lambda x: ox + pad + (x - lo) / span * (w - 1.6 * pad)
-        py = lambda y: oy + h - pad + (-y) * (h - 1.6 * pad)
+        py = lambda y: oy + h - pad - max(0.0, min(y, top)) / top * (h - 1.6 * pad)
         parts.append(f'<text x="{ox + w / 2}" y="{oy + 16}" text-anchor="middle" font-size="13">'
-                     f'{method}: success against {key}</text>')
-        parts.append(f'<line x1="{px(lo)}" y1="{py(0)}" x2="{px(hi)}" y2="{py(0)}" stroke="black"/>')
-        parts.append(f'<line x1="{px(lo)}" y1="{py(0)}" x2="{px(lo)}" y2="{py(1)}" stroke="black"/>')
-        for tick in (0, 0.5, 1):
+                     f'{method}: against {key}</text>')
+        for x2, y2 in ((px(hi), py(0)), (px(lo), py(top))):
+            parts.append(f'<line x1="{px(lo)}" y1="{py(0)}" x2="{x2}" y2="{y2}" stroke="black"/>')
+        ticks = [t / 2 for t in range(int(2 * top) + 1)]
+        for tick in ticks:
             parts.append(f'<text x="{px(lo) - 4}" y="{py(tick) + 4}" text-anchor="end">'
-                         f'{tick:.0%}</text>')
+                         f'{tick:g}</text>')
             parts.append(f'<line x1="{px(lo)}" y1="{py(tick)}" x2="{px(hi)}" y2="{py(tick)}"'
                          f' stroke="#ddd"/>')
-        line = []
+        success, legibility = [], []
         for (value, r), x in zip(points, xs):
             n, k = r["episodes"], r["successes"]
             low, high = wilson(k, n)
             parts.append(f'<line x1="{px(x)}" y1="{py(low)}" x2="{px(x)}" y2="{py(high)}"'
                          f' stroke="#1f77b4"/>')
             parts.append(f'<circle cx="{px(x)}" cy="{py(k / n)}" r="3.5" fill="#1f77b4"/>')
-            parts.append(f'<text x="{px(x)}" y="{py(0) + 14}" text-anchor="middle">{value:g}</text>')
-            line.append(f"{px(x)},{py(k / n)}")
-        parts.append(f'<polyline points="{" ".join(line)}" fill="none" stroke="#1f77b4"/>')
+            parts.append(f'<text x="{px(x)}" y="{py(0) + 14}" text-anchor="middle">'
+                         f'{value:g}</text>')
+            success.append(f"{px(x)},{py(k / n)}")
+            if r["eq8"]:
+                mean, std = r["eq8"]
+                parts.append(f'<line x1="{px(x) + 3}" y1="{py(mean - std)}" x2="{px(x) + 3}"'
+                             f' y2="{py(mean + std)}" stroke="#ff7f0e"/>')
+                parts.append(f'<rect x="{px(x)}" y="{py(mean) - 3}" width="6" height="6"'
+                             f' fill="#ff7f0e"/>')
+                legibility.append(f"{px(x) + 3},{py(mean)}")
+        parts.append(f'<polyline points="{" ".join(success)}" fill="none" stroke="#1f77b4"/>')
+        parts.append(f'<polyline points="{" ".join(legibility)}" fill="none" stroke="#ff7f0e"/>')
         parts.append(f'<text x="{ox + w / 2}" y="{oy + h - 12}" text-anchor="middle">{key}'
-                     f' (log scale; bars: Wilson 95%)</text>')
+                     f' (log scale); <tspan fill="#1f77b4">success</tspan>,'
+                     f' <tspan fill="#ff7f0e">Eq. 8</tspan></text>')
     parts.append("</svg>")
     text = "\n".join(parts) + "\n"
     temporary = file + ".tmp"
