@@ -398,9 +398,10 @@ fn sampling_is_reproducible_from_the_seeds_and_independent_of_batch_mates() {
 
 /// IBC's options of issue #32: `warm_start` with one sample and one pass keeps the previous
 /// step's action exactly (a cold start draws a new one); a final temperature near 0 makes
-/// `selection = "sample"` the argmax (at 1 it is not); `action_steps` 3 acts three steps a call.
+/// `selection = "sample"` the argmax (at 1 it is not); `resample_shrink` scales each pass's
+/// noise by its power; `action_steps` 3 acts three steps a call.
 #[test]
-fn ibc_warm_start_final_temperature_and_action_steps_do_what_they_say() {
+fn ibc_warm_start_final_temperature_shrink_and_action_steps_do_what_they_say() {
     let (folder, path, demos) = toy_dataset(8);
     let study = toy_study(20);
     let out = folder.join("ibc");
@@ -457,6 +458,28 @@ fn ibc_warm_start_final_temperature_and_action_steps_do_what_they_say() {
         steps(&argmax).0,
         "at T → 0 a draw is the argmax"
     );
+    // `resample_shrink` s: pass i perturbs by σ·sⁱ. With one sample every pass keeps it, so
+    // after three passes the action is u + σ n₁ + σ s n₂ (after two, u + σ n₁), the draws the
+    // same whatever s: the third pass adds s times what it adds at s = 1 (the unnormalization
+    // is affine).
+    let mut one = study.clone();
+    one.ibc.samples = 1;
+    one.ibc.resample_std = 0.05;
+    let at = |iterations: usize, shrink: f64| {
+        let mut s = one.clone();
+        s.ibc.iterations = iterations;
+        s.ibc.resample_shrink = shrink;
+        steps(&s).0
+    };
+    let (two, full, half) = (at(2, 1.0), at(3, 1.0), at(3, 0.5));
+    let flat = |chunks: &[Vec<[f64; 4]>]| -> Vec<f64> {
+        chunks.iter().flatten().flatten().copied().collect()
+    };
+    let (two, full, half) = (flat(&two), flat(&full), flat(&half));
+    for ((t, f), h) in two.iter().zip(&full).zip(&half) {
+        assert!((f - t).abs() > 1e-6, "the third pass perturbs: {t} {f}");
+        assert!(((h - t) - 0.5 * (f - t)).abs() < 1e-9, "{t} {f} {h}");
+    }
     // `action_steps` 3: the energy scores three actions, and a call returns all three.
     let mut three = study.clone();
     three.ibc.action_steps = 3;

@@ -107,7 +107,7 @@ def wilson(successes, n, z=1.959964):
 
 
 def changes_text(r):
-    return ", ".join(f"{k} = {v}" for k, v in r["changes"].items()) or "the study's"
+    return ", ".join(f"{k} = {json.dumps(v)}" for k, v in r["changes"].items()) or "the study's"
 
 
 def table(rows):

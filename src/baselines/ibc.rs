@@ -10,7 +10,7 @@
 //! loss = −log softmax_j(E(c, a_j))_0,  a_0 = a* + N(0, (10⁻⁴)²),  a_1..a_N ~ U[−1, 1]^D_a
 //! inference: a ~ U[−1, 1]^(M × D_a) (`warm_start`: a_0 = the previous step's action);
 //!            repeat: p = softmax(E(c, a)) (the last pass: softmax(E / T), T = `final_temperature`);
-//!            (not last) a ← a[multinomial(p, M)] + N(0, σ²)
+//!            (not last) a ← a[multinomial(p, M)] + N(0, σ_i²), σ_i = σ · shrink^i
 //!            finally one draw of multinomial(p) (`selection = "sample"`), or argmax p
 //! ```
 
@@ -113,6 +113,7 @@ pub struct Dfo {
     pub samples: usize,
     pub iterations: usize,
     pub resample_std: f64,
+    pub resample_shrink: f64,
     pub selection: Selection,
     pub final_temperature: f64,
 }
@@ -124,6 +125,7 @@ impl Dfo {
             samples: settings.samples,
             iterations: settings.iterations,
             resample_std: settings.resample_std,
+            resample_shrink: settings.resample_shrink,
             selection: settings.selection,
             final_temperature: settings.final_temperature,
         }
@@ -148,6 +150,7 @@ pub fn sample_actions(
         samples[b * m * action_dim..(b * m + 1) * action_dim].copy_from_slice(action);
     }
     let mut chosen = vec![Vec::new(); batch];
+    let mut std = dfo.resample_std;
     tch::no_grad(|| {
         for iteration in 0..dfo.iterations {
             let actions = Tensor::from_slice(&samples)
@@ -195,12 +198,13 @@ pub fn sample_actions(
                 let noise: Vec<f64> = Vec::try_from(noise).expect("doubles");
                 for (j, &index) in picked.iter().enumerate() {
                     for (d, value) in of(index).iter().enumerate() {
-                        next.push(value + dfo.resample_std * noise[j * action_dim + d]);
+                        next.push(value + std * noise[j * action_dim + d]);
                     }
                 }
             }
             if !last {
                 samples = next;
+                std *= dfo.resample_shrink;
             }
         }
     });
@@ -216,6 +220,7 @@ impl super::train::Baseline for EnergyMlp {
         "samples",
         "iterations",
         "resample_std",
+        "resample_shrink",
         "selection",
         "final_temperature",
         "warm_start",

@@ -39,6 +39,10 @@ pub struct IbcSettings {
     pub iterations: usize,
     /// ... with Gaussian noise of this std in the normalized action range (upstream 0.03) ...
     pub resample_std: f64,
+    /// ... multiplied by this after every resampling (1: diffusion_policy's constant std;
+    /// google-research/ibc's DFO halves it, 0.5, from 0.33) ...
+    #[serde(skip_serializing_if = "is_one")]
+    pub resample_shrink: f64,
     /// ... and the action taken from the last pass's samples: drawn from their softmax (the
     /// authors' and upstream's default inference) or the most likely one.
     pub selection: Selection,
@@ -73,6 +77,7 @@ impl Default for IbcSettings {
             samples: 256,
             iterations: 5,
             resample_std: 0.03,
+            resample_shrink: 1.0,
             selection: Selection::Sample,
             final_temperature: 1.0,
             warm_start: false,
@@ -82,9 +87,9 @@ impl Default for IbcSettings {
     }
 }
 
-/// `action_steps`, `final_temperature` and `warm_start` are left out of the serialized settings at their
-/// defaults, so that the stage keys and rollout lines of runs made before they existed stay
-/// as they were.
+/// `action_steps`, `resample_shrink`, `final_temperature` and `warm_start` are left out of the
+/// serialized settings at their defaults, so that the stage keys and rollout lines of runs
+/// made before they existed stay as they were.
 fn is_one(value: &f64) -> bool {
     *value == 1.0
 }
@@ -211,6 +216,7 @@ impl IbcSettings {
             self.dropout,
         );
         problems.non_negative("resample_std", self.resample_std);
+        problems.positive("resample_shrink", self.resample_shrink);
         problems.positive("final_temperature", self.final_temperature);
     }
 }
