@@ -124,9 +124,12 @@ def table(rows):
 
 
 def number(value):
+    """A key's value as a number; None for anything else (booleans and names included)."""
+    if isinstance(value, bool):
+        return None
     try:
         return float(value)
-    except ValueError:
+    except (TypeError, ValueError):
         return None
 
 
@@ -165,14 +168,19 @@ def svg(rows, file):
     """Success (blue, Wilson 95% bars) and Eq. 8 (orange, mean ± std) against each factor, one
     panel per (method, key)."""
     found = panels(rows)
-    w, h, pad = 320, 240, 48
+    w, h, pad, legend = 320, 240, 48, 24
     columns = min(3, len(found)) or 1
     rows_n = (len(found) + columns - 1) // columns
-    parts = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{columns * w}" height="{rows_n * h}"'
-             f' font-family="DejaVu Sans, sans-serif" font-size="11">',
-             f'<rect width="100%" height="100%" fill="white"/>']
+    parts = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{columns * w}"'
+             f' height="{legend + rows_n * h}" font-family="DejaVu Sans, sans-serif"'
+             f' font-size="11">',
+             '<rect width="100%" height="100%" fill="white"/>',
+             '<circle cx="16" cy="12" r="3.5" fill="#1f77b4"/>',
+             '<text x="24" y="16" fill="#1f77b4">success (bars: Wilson 95%)</text>',
+             '<rect x="203" y="9" width="6" height="6" fill="#ff7f0e"/>',
+             '<text x="214" y="16" fill="#ff7f0e">Eq. 8 (bars: ± std)</text>']
     for i, (method, key, points) in enumerate(found):
-        ox, oy = (i % columns) * w, (i // columns) * h
+        ox, oy = (i % columns) * w, legend + (i // columns) * h
         xs = [math.log2(v) for v, _ in points]
         lo, hi = min(xs), max(xs)
         span = (hi - lo) or 1.0
@@ -210,8 +218,7 @@ def svg(rows, file):
         parts.append(f'<polyline points="{" ".join(success)}" fill="none" stroke="#1f77b4"/>')
         parts.append(f'<polyline points="{" ".join(legibility)}" fill="none" stroke="#ff7f0e"/>')
         parts.append(f'<text x="{ox + w / 2}" y="{oy + h - 12}" text-anchor="middle">{key}'
-                     f' (log scale); <tspan fill="#1f77b4">success</tspan>,'
-                     f' <tspan fill="#ff7f0e">Eq. 8</tspan></text>')
+                     f' (log scale)</text>')
     parts.append("</svg>")
     text = "\n".join(parts) + "\n"
     temporary = file + ".tmp"

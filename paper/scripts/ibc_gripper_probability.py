@@ -6,7 +6,9 @@ own states, grouped by what the demo does there:
 - transit: the demo's gripper open, the end effector more than 8 cm above the target block's
   centre (the reach and the hover);
 - descent: open, 3 cm or less above it (the last steps before the grasp);
-- grasp: the demo's gripper closed (closing and lifting).
+- grasp: the demo's gripper closed (closing and lifting);
+- shut in transit: the transit states with the fingers' opening in both observations set to
+  0 (what the robot sees after closing on nothing at hover height; no demo has it).
 
 A well-shaped energy closes with probability near 0 in transit and near 1 in grasp. A policy
 that draws afresh every control step (IBC's) closes somewhere in a demo's transit with
@@ -76,7 +78,7 @@ def probe(dataset, checkpoint, demos, samples, rng):
     forward = energy(tensors)
     n = {part: (tensors[f"normalizer.{part}.min"], tensors[f"normalizer.{part}.max"])
          for part in ("observation", "goal", "action")}
-    groups = {"transit": [], "descent": [], "grasp": []}
+    groups = {"transit": [], "descent": [], "grasp": [], "shut in transit": []}
     early = []
     with h5py.File(dataset, "r") as file:
         names = sorted(file["data"].keys(), key=lambda name: int(name.split("_")[1]))
@@ -92,19 +94,27 @@ def probe(dataset, checkpoint, demos, samples, rng):
             on = normalize(obs, *n["observation"])
             gn = normalize(goal, *n["goal"])
             stays_open = 1.0
-            for t in range(1, len(obs)):
-                condition = np.concatenate([on[t - 1], on[t], gn, gn])
+            shut = obs.copy()
+            shut[:, 3] = 0.0
+            sn = normalize(shut, *n["observation"])
+
+            def p_close(previous, current):
+                condition = np.concatenate([previous, current, gn, gn])
                 a = rng.uniform(-1.0, 1.0, (samples, actions.shape[1]))
                 x = torch.from_numpy(np.concatenate(
                     [np.repeat(condition[None], samples, 0), a], 1).astype(np.float32))
                 with torch.no_grad():
                     p = torch.softmax(forward(x).double(), 0).numpy()
-                close = float(p[a[:, 3] > 0].sum())
+                return float(p[a[:, 3] > 0].sum())
+
+            for t in range(1, len(obs)):
+                close = p_close(on[t - 1], on[t])
                 height = obs[t, 2] - target[2]
                 if actions[t, 3] > 0:
                     groups["grasp"].append(close)
                 elif height > TRANSIT_M:
                     groups["transit"].append(close)
+                    groups["shut in transit"].append(p_close(sn[t - 1], sn[t]))
                     stays_open *= 1.0 - close
                 elif height <= DESCENT_M:
                     groups["descent"].append(close)
@@ -124,9 +134,9 @@ def main(arguments):
         sys.exit(__doc__)
     torch.set_num_threads(1)
     dataset, checkpoints = arguments[0], arguments[1:]
-    print("| checkpoint | p(close), transit | p(close), descent | p(close), grasp | states |"
-          " a close in the transit |")
-    print("|---|---|---|---|---|---|")
+    print("| checkpoint | p(close), transit | p(close), descent | p(close), grasp |"
+          " p(close), shut in transit | states | a close in the transit |")
+    print("|---|---|---|---|---|---|---|")
     for checkpoint in checkpoints:
         groups, early = probe(dataset, checkpoint, demos, samples, np.random.default_rng(0))
         cells = [f"{np.mean(v):.2f} (median {np.median(v):.2f})" for v in groups.values()]
