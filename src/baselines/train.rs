@@ -111,10 +111,9 @@ pub trait Baseline: Sized {
         rng: &mut ChaCha8Rng,
     ) -> Tensor;
     /// One normalized chunk of actions (K·D_a, K = `window_shape`'s `action_steps`) per
-    /// environment from normalized observation windows
-    /// (B, τ_s, D_o) and goals (B, D_o), environment b drawing only from `rngs[b]`;
-    /// `previous` holds the normalized actions this returned at the previous control step
-    /// (empty at the first).
+    /// environment from normalized observation windows (B, τ_s, D_o) and goals (B, D_o),
+    /// environment b drawing only from `rngs[b]`; `previous` holds the normalized actions this
+    /// returned at the previous control step (empty at the first).
     fn act(
         &self,
         settings: &Self::Settings,
