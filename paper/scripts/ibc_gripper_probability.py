@@ -20,33 +20,18 @@ condition is the training's: [o_{t−1}, o_t, g, g] normalized, g the demo's fin
     python paper/scripts/ibc_gripper_probability.py DATASET CHECKPOINT... [--demos N] [--samples M]
 """
 
-import json
-import struct
 import sys
+from pathlib import Path
 
 import h5py
 import numpy as np
 import torch
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "python"))
+from diffusion_reference import load_safetensors  # noqa: E402
+
 TRANSIT_M = 0.08
 DESCENT_M = 0.03
-
-
-def read_safetensors(path):
-    """name -> numpy array, for the dtypes a legible checkpoint uses."""
-    kinds = {"F32": np.float32, "F64": np.float64, "U8": np.uint8}
-    with open(path, "rb") as handle:
-        size = struct.unpack("<Q", handle.read(8))[0]
-        header = json.loads(handle.read(size))
-        data = handle.read()
-    tensors = {}
-    for name, entry in header.items():
-        if name == "__metadata__":
-            continue
-        start, end = entry["data_offsets"]
-        tensors[name] = np.frombuffer(data[start:end], kinds[entry["dtype"]]).reshape(
-            entry["shape"])
-    return tensors
 
 
 def normalize(x, low, high):
@@ -61,8 +46,8 @@ def energy(tensors):
     """The energy MLP (dense0 .. denseL, ReLU between; no dropout at inference)."""
     layers = sorted({int(name.split(".")[1][5:]) for name in tensors
                      if name.startswith("model.dense")})
-    weights = [(torch.from_numpy(tensors[f"model.dense{i}.weight"].copy()),
-                torch.from_numpy(tensors[f"model.dense{i}.bias"].copy())) for i in layers]
+    weights = [(torch.from_numpy(tensors[f"model.dense{i}.weight"]),
+                torch.from_numpy(tensors[f"model.dense{i}.bias"])) for i in layers]
 
     def forward(x):
         for i, (w, b) in enumerate(weights):
@@ -74,7 +59,7 @@ def energy(tensors):
 
 
 def probe(dataset, checkpoint, demos, samples, rng):
-    tensors = read_safetensors(checkpoint)
+    tensors = load_safetensors(checkpoint)
     forward = energy(tensors)
     n = {part: (tensors[f"normalizer.{part}.min"], tensors[f"normalizer.{part}.max"])
          for part in ("observation", "goal", "action")}
