@@ -2,8 +2,9 @@
 scene's arm, for the oracle's optimizer.
 
 The scene is an MJCF file (e.g. studies/scenes/block_reach.xml) parsed by Drake's MJCF parser.
-The world side of every collision pair is the collision geometry on the world body and on the
-task's scene objects (bodies named by the caller).
+The arm side of every collision pair is the collision geometry of link0 and the bodies below it;
+the world side is that on the world body, on the bodies welded to it (static furniture) and on
+the task's scene objects (bodies named by the caller).
 Batch methods take joint angles q of shape (N, 7) (joint1..joint7, radians; a single (7,) row is
 taken as N = 1) and reuse one Drake context.
 """
@@ -13,7 +14,7 @@ import logging
 import xml.etree.ElementTree as ET
 
 import numpy as np
-from pydrake.geometry import Box, Capsule, QueryObject
+from pydrake.geometry import Box, Capsule, HalfSpace, QueryObject
 from pydrake.math import RigidTransform
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
@@ -23,6 +24,7 @@ from pydrake.systems.framework import DiagramBuilder
 ARM_JOINTS = tuple(f"joint{i}" for i in range(1, 8))
 FINGER_JOINTS = ("finger_joint1", "finger_joint2")
 EE_BODY = "ee"
+ARM_BASE = "link0"
 _ORIGIN = np.zeros(3)
 # A capsule whose core segment is closer than this to a box is treated as deeply penetrating.
 _CORE_CONTACT = 1e-9
@@ -162,10 +164,20 @@ class DrakeArm:
         """Builds the fixed pair list: every (arm geometry, world geometry) pair that SceneGraph
         does not filter (filtered pairs, like the base welded onto the table, never change).
 
-        World geometries, in column order: those on the world body, then each object's, in
-        objects order; within a body in SceneGraph's (stable) geometry order."""
+        Arm geometries: those on link0 and the bodies below it. World geometries, in column
+        order: those on the world body, then on the bodies welded to it (a scene's static
+        furniture, as Franka Kitchen's counters and oven), then each object's, in objects order;
+        within a body in SceneGraph's (stable) geometry order. A moving body that is neither
+        (an object the task does not name) is in no pair, nor is a half space (a floor plane):
+        Drake has no capsule or box distance to one, and a scene's arm must not reach its floor
+        (Franka Kitchen's is 1.8 m below the arm's base)."""
         plant = self._plant
-        world_bodies = [int(plant.world_body().index())] + [int(b.index()) for b in self._objects]
+        arm_bodies = self._arm_subtree()
+        world = plant.world_body()
+        welded = [b for b in plant.GetBodiesWeldedTo(world)
+                  if b.index() != world.index() and int(b.index()) not in arm_bodies]
+        world_bodies = [int(world.index())] + [int(b.index()) for b in welded]
+        world_bodies += [int(b.index()) for b in self._objects if int(b.index()) not in world_bodies]
         arm, on_body = [], {index: [] for index in world_bodies}
         for gid in inspector.GetAllGeometryIds():
             if inspector.GetProximityProperties(gid) is None:
@@ -173,9 +185,11 @@ class DrakeArm:
             body = plant.GetBodyFromFrameId(inspector.GetFrameId(gid))
             name = inspector.GetName(gid).rsplit("::", 1)[-1]  # drop the model-instance scope
             if int(body.index()) in on_body:
-                on_body[int(body.index())].append((name, gid))
-            else:
+                if not isinstance(inspector.GetShape(gid), HalfSpace):
+                    on_body[int(body.index())].append((name, gid))
+            elif int(body.index()) in arm_bodies:
                 arm.append((name, gid, body))
+            # else: a moving body that is not one of the task's objects: not in any pair.
         world = [entry for index in world_bodies for entry in on_body[index]]
         if not world:
             raise ValueError("scene has no collision geometry on the world body or the objects")
@@ -223,6 +237,21 @@ class DrakeArm:
         self._pair_capsule = np.array(capsule)
         self._capsule_pairs = np.flatnonzero(~np.isnan(self._pair_capsule[:, 0]))
         self._drake_pairs = np.flatnonzero(np.isnan(self._pair_capsule[:, 0]))
+
+    def _arm_subtree(self) -> set[int]:
+        """Indices of link0 and every body below it: the arm's bodies."""
+        plant = self._plant
+        children = {}
+        for index in plant.GetJointIndices():
+            joint = plant.get_joint(index)
+            children.setdefault(int(joint.parent_body().index()), []).append(
+                int(joint.child_body().index()))
+        found, stack = set(), [int(plant.GetBodyByName(ARM_BASE).index())]
+        while stack:
+            body = stack.pop()
+            found.add(body)
+            stack.extend(children.get(body, []))
+        return found
 
     def _set_q(self, q: np.ndarray) -> None:
         """Sets the arm joints (7,) in the shared context."""

@@ -34,6 +34,19 @@ class SceneError(ValueError):
     """A scene MuJoCo refuses to load, said as one line naming the file (no traceback)."""
 
 
+def _geom_origin(m: mujoco.MjModel, d: mujoco.MjData, g: int) -> np.ndarray:
+    """World position (3,) of geom g's frame as the file places it. MuJoCo moves a mesh geom's
+    frame to the mesh's own centre and axes (mesh_pos, mesh_quat); that is undone here, so a
+    mesh lies where Drake, which keeps the written frame, puts it. Other geoms: geom_xpos."""
+    if m.geom_type[g] != mujoco.mjtGeom.mjGEOM_MESH:
+        return d.geom_xpos[g].copy()
+    mesh = m.geom_dataid[g]
+    shift = np.zeros(9)
+    mujoco.mju_quat2Mat(shift, m.mesh_quat[mesh])
+    written = d.geom_xmat[g].reshape(3, 3) @ shift.reshape(3, 3).T
+    return d.geom_xpos[g] - written @ m.mesh_pos[mesh]
+
+
 def load_model(mjcf_path: str) -> mujoco.MjModel:
     """The scene's model; MuJoCo's refusal (a keyframe that does not match the bodies, an XML
     error) as a SceneError naming the file."""
@@ -330,6 +343,29 @@ class SceneSim:
             jac[i] = jacp[:, self._arm_dof]
         return pos, jac
 
+    def pair_distances(self, q, pairs, distmax: float = 10.0) -> np.ndarray:
+        """MuJoCo's distance (mj_geomDistance, up to distmax m) of each geom pair "a|b" (as
+        DrakeArm.collision_pairs names them) at each arm configuration q (N, 7), the rest of
+        the scene at the home keyframe: (N, P) m, negative when penetrating. ValueError naming
+        a geom the scene does not have."""
+        q = np.atleast_2d(np.asarray(q, dtype=float))
+        m, d = self.model, self._scratch
+        ids = []
+        for pair in pairs:
+            names = pair.split("|")
+            found = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, name) for name in names]
+            if len(names) != 2 or min(found) < 0:
+                raise ValueError(f"pair {pair!r}: not two geoms of the scene")
+            ids.append(found)
+        out = np.empty((len(q), len(ids)))
+        d.qpos[:] = m.key_qpos[self._home_key]
+        for i, qi in enumerate(q):
+            d.qpos[self._arm_qpos] = qi
+            mujoco.mj_kinematics(m, d)
+            for k, (a, b) in enumerate(ids):
+                out[i, k] = mujoco.mj_geomDistance(m, d, a, b, distmax, None)
+        return out
+
     def handle_path(self, obj: str, geom: str, positions) -> np.ndarray:
         """Where geom `geom` (an object's handle) lies with object `obj`'s first joint at each
         of `positions` (rad or m), the rest of the scene at the home keyframe: (K, 3) world
@@ -353,7 +389,7 @@ class SceneSim:
             if kind in (mujoco.mjtJoint.mjJNT_HINGE, mujoco.mjtJoint.mjJNT_SLIDE):
                 d.qpos[adr] = value
             mujoco.mj_kinematics(m, d)
-            out.append(d.geom_xpos[g].copy())
+            out.append(_geom_origin(m, d, g))
         return np.array(out).reshape(-1, 3)
 
     def scene_geometry(self, q: np.ndarray) -> list[dict]:

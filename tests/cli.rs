@@ -132,6 +132,36 @@ fn scene_check_reports_the_largest_deviation_and_passes() {
     assert_eq!(result["pass"], true);
 }
 
+/// Franka Kitchen's scene from a clone that has never fetched its meshes: `scene check` links
+/// them (fetched into the cache once, python/franka_kitchen.py) and the engines agree, the arm's
+/// distances to the counters and the oven included.
+#[test]
+fn scene_check_of_franka_kitchen_makes_its_assets_ready_and_the_engines_agree() {
+    let scene =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/scenes/franka_kitchen.xml");
+    let clone = tempfile::tempdir().unwrap();
+    let copy = clone.path().join("franka_kitchen.xml");
+    std::fs::copy(&scene, &copy).unwrap();
+    let output = legible()
+        .args(["scene", "check", &copy.display().to_string(), "--json"])
+        .output()
+        .unwrap();
+    let result = common::json_of(output);
+    assert!(
+        clone
+            .path()
+            .join("franka_kitchen_assets/meshes/microdoor.obj")
+            .exists()
+    );
+    assert!(
+        result["distances"]["compared"].as_u64().unwrap() > 10,
+        "{result}"
+    );
+    assert!(result["distances"]["max_distance_error"].as_f64().unwrap() <= 1e-9);
+    assert!(result["max_handle_error"].as_f64().unwrap() <= 1e-9);
+    assert_eq!(result["pass"], true, "{result}");
+}
+
 #[test]
 fn scene_check_of_a_missing_file_names_it() {
     let output = legible()

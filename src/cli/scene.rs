@@ -7,7 +7,7 @@ use anyhow::Context;
 
 use crate::engine::{DrakeArm, MujocoSim};
 use crate::plot::{self, geometry::View, scene_view::SceneView};
-use crate::scene::{compare_engines, compare_handles};
+use crate::scene::{NEAR_PAIRS, compare_distances, compare_engines, compare_handles};
 
 /// `file`: the scene (default: `study`'s); `study`: the study whose task it must hold.
 pub fn check(
@@ -50,14 +50,22 @@ pub fn check(
     let agreement = compare_engines(&drake, &mujoco, configurations, seed)?;
     // Every object's geoms (its handle frames) along its joint's range.
     let handles = compare_handles(file, &drake, &mujoco)?;
+    // The arm against the static scene (no objects: they sit at Drake's defaults, not at the
+    // keyframe MuJoCo starts from; their geoms are compared by `compare_handles`).
+    let distances = compare_distances(&DrakeArm::load(file, &[])?, &mujoco, configurations, seed)?;
+    let worst = agreement
+        .worst()
+        .max(handles)
+        .max(distances.max_distance_error);
     let fit = problems.as_ref().is_none_or(Vec::is_empty);
-    let pass = agreement.worst().max(handles) <= tolerance && fit;
+    let pass = worst <= tolerance && fit;
     if json {
         println!(
             "{}",
             serde_json::json!({
                 "agreement": agreement,
                 "max_handle_error": handles,
+                "distances": distances,
                 "tolerance": tolerance,
                 "task_problems": problems,
                 "pass": pass,
@@ -69,11 +77,15 @@ pub fn check(
              largest end-effector position deviation {:.3e} m\n  \
              largest Jacobian entry deviation        {:.3e}\n  \
              largest object geom position deviation  {handles:.3e} m (each joint across its range)\n  \
+             largest signed-distance deviation       {:.3e} m ({} arm–scene pairs apart by \
+             less than {NEAR_PAIRS} m)\n  \
              {} (tolerance {tolerance:.0e})",
             file.display(),
             agreement.max_position_error,
             agreement.max_jacobian_error,
-            if agreement.worst().max(handles) <= tolerance {
+            distances.max_distance_error,
+            distances.compared,
+            if worst <= tolerance {
                 "agree"
             } else {
                 "DISAGREE"

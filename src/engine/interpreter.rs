@@ -26,6 +26,10 @@ const MODULES: &[(&str, &str)] = &[
         include_str!("../../python/diffusion_reference.py"),
     ),
     (
+        "franka_kitchen",
+        include_str!("../../python/franka_kitchen.py"),
+    ),
+    (
         "bench_diffusion",
         include_str!("../../python/bench_diffusion.py"),
     ),

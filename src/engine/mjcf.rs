@@ -27,6 +27,12 @@ pub enum MjcfError {
         element: &'static str,
         name: &'static str,
     },
+    #[error("scene {path}: its assets ({origin}) could not be made ready: {message}")]
+    Assets {
+        path: PathBuf,
+        origin: String,
+        message: String,
+    },
     #[error("scene {path}, line {line}: <{element}{name}>: {reason}")]
     Element {
         path: PathBuf,
@@ -39,10 +45,12 @@ pub enum MjcfError {
 }
 
 /// Reads `path` and checks that Drake's MJCF parser can take it (see the module doc) and that
-/// it has the robot both engines drive ([`ROBOT_PARTS`]).
+/// it has the robot both engines drive ([`ROBOT_PARTS`]); a scene that names its assets'
+/// source has them made ready first ([`super::scene_assets`]).
 pub fn validate(path: &Path) -> Result<(), MjcfError> {
     let text = read(path)?;
     validate_text(path, &text)?;
+    super::scene_assets::ensure(path, &parse(path, &text)?)?;
     require_files(path, &text)?;
     require_robot(path, &text)
 }

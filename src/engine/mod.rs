@@ -17,6 +17,7 @@ pub mod meshcat;
 pub mod mjcf;
 pub mod mujoco;
 pub mod python_env;
+pub mod scene_assets;
 pub mod torch;
 
 pub use dataset::{Dataset, Demonstration};

@@ -219,6 +219,22 @@ impl MujocoSim {
         call_handle_path(&self.sim, &call, object, handle, positions)
     }
 
+    /// MuJoCo's distance (m, negative when penetrating, at most 10) of each geom pair "a|b"
+    /// (as [`super::DrakeArm::pair_names`] names them) at each configuration, the rest of the
+    /// scene at the home keyframe: row-major (N, P).
+    pub fn pair_distances(&self, q: &[Joints], pairs: &[String]) -> Result<Vec<f64>, EngineError> {
+        let call = format!("{SIM}.pair_distances");
+        let distances = with_python(&call, |py| {
+            Array::extract(
+                &self
+                    .sim
+                    .bind(py)
+                    .call_method1("pair_distances", (arrays::matrix(py, q)?, pairs.to_vec()))?,
+            )
+        })?;
+        distances.expect(&call, &[q.len(), pairs.len()])
+    }
+
     /// MuJoCo's facts about the task's objects, `objects_json` naming them (the JSON in and
     /// out is `SceneSim.task_facts`'s, read by [`crate::scene::fitness`]).
     pub fn task_facts(&self, objects_json: &str) -> Result<String, EngineError> {

@@ -1,5 +1,7 @@
-//! Do Drake and MuJoCo see the same arm? End-effector position and translational Jacobian
-//! compared at seeded random configurations within the joint limits.
+//! Do Drake and MuJoCo see the same arm and scene? End-effector position and translational
+//! Jacobian, and the signed distances between the arm and the scene's static geometry, compared
+//! at seeded random configurations within the joint limits; the objects' geoms along their
+//! joints.
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -35,6 +37,63 @@ pub fn random_configurations(
         .collect()
 }
 
+/// `count` configurations within Drake's joint limits, drawn with `seed`: the same for every
+/// comparison of one check.
+fn seeded_configurations(
+    drake: &DrakeArm,
+    count: usize,
+    seed: u64,
+) -> Result<Vec<Joints>, EngineError> {
+    let (lower, upper) = drake.joint_limits()?;
+    Ok(random_configurations(
+        &lower,
+        &upper,
+        count,
+        &mut ChaCha8Rng::seed_from_u64(seed),
+    ))
+}
+
+/// Signed distances (Drake's, as the oracle uses them) against MuJoCo's `mj_geomDistance`.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct DistanceAgreement {
+    /// Arm–scene pairs (pairs × configurations) compared: those MuJoCo finds apart by less
+    /// than [`NEAR_PAIRS`], where the oracle's constraints act.
+    pub compared: usize,
+    /// max |φ_Drake − φ_MuJoCo| over them (m).
+    pub max_distance_error: f64,
+}
+
+/// Pairs farther apart than this (m) are not compared: SceneGraph answers curved pairs by GJK,
+/// whose error grows with the distance (2 mm at 1.15 m measured on Franka Kitchen), and no
+/// constraint reads them. Penetrating pairs are not compared either: MuJoCo does not return the
+/// least separating translation of a capsule deep in a box (python/test_drake_kinematics.py
+/// checks those by the separating axis theorem).
+pub const NEAR_PAIRS: f64 = 0.1;
+
+/// Compares the signed distances of `drake` (loaded without objects: the arm against the world
+/// and the bodies welded to it) with MuJoCo's at `count` configurations drawn with `seed`.
+pub fn compare_distances(
+    drake: &DrakeArm,
+    mujoco: &MujocoSim,
+    count: usize,
+    seed: u64,
+) -> Result<DistanceAgreement, EngineError> {
+    let configurations = seeded_configurations(drake, count, seed)?;
+    let from_drake = drake.signed_distances(&configurations)?;
+    let from_mujoco = mujoco.pair_distances(&configurations, drake.pair_names())?;
+    let mut agreement = DistanceAgreement {
+        compared: 0,
+        max_distance_error: 0.0,
+    };
+    for (d, m) in from_drake.distance.iter().zip(&from_mujoco) {
+        if *m > 0.0 && *m < NEAR_PAIRS {
+            agreement.compared += 1;
+            agreement.max_distance_error = agreement.max_distance_error.max((d - m).abs());
+        }
+    }
+    Ok(agreement)
+}
+
 /// Compares FK and Jacobians of the two engines at `count` configurations drawn with `seed`.
 pub fn compare_engines(
     drake: &DrakeArm,
@@ -42,9 +101,7 @@ pub fn compare_engines(
     count: usize,
     seed: u64,
 ) -> Result<EngineAgreement, EngineError> {
-    let (lower, upper) = drake.joint_limits()?;
-    let configurations =
-        random_configurations(&lower, &upper, count, &mut ChaCha8Rng::seed_from_u64(seed));
+    let configurations = seeded_configurations(drake, count, seed)?;
     let from_drake = drake.fk_jacobian(&configurations)?;
     let from_mujoco = mujoco.fk_jacobian(&configurations)?;
     let mut agreement = EngineAgreement {

@@ -4,4 +4,7 @@
 pub mod agreement;
 pub mod fitness;
 
-pub use agreement::{EngineAgreement, compare_engines, compare_handles, random_configurations};
+pub use agreement::{
+    DistanceAgreement, EngineAgreement, NEAR_PAIRS, compare_distances, compare_engines,
+    compare_handles, random_configurations,
+};

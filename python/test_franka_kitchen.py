@@ -1,0 +1,139 @@
+"""Franka Kitchen's own scene (studies/scenes/franka_kitchen.xml, python/franka_kitchen.py): the
+STL conversion, the committed file against what `compose` makes of the pinned wheel, the kitchen
+as the package has it (bodies, joints, masses), and both engines on it.
+
+The wheel is fetched once into the cache (26 MB from the package index), as `legible` does."""
+
+import os
+import struct
+import sys
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+
+import franka_kitchen
+from drake_kinematics import DrakeArm
+from mujoco_sim import SceneSim
+
+ROOT = Path(__file__).resolve().parent.parent
+SCENE = ROOT / "studies" / "scenes" / "franka_kitchen.xml"
+
+
+def binary_stl(triangles) -> bytes:
+    """A binary STL of triangles (T, 3, 3), written field by field as the format lays it out."""
+    out = b"legible test".ljust(80, b"\0") + struct.pack("<I", len(triangles))
+    for t in triangles:
+        out += struct.pack("<3f", 0, 0, 0) + struct.pack("<9f", *np.ravel(t)) + b"\0\0"
+    return out
+
+
+def read_obj(text: str):
+    vertices = [list(map(float, line.split()[1:])) for line in text.splitlines()
+                if line.startswith("v ")]
+    faces = [list(map(int, line.split()[1:])) for line in text.splitlines()
+             if line.startswith("f ")]
+    return np.array(vertices), np.array(faces)
+
+
+def test_stl_to_obj_merges_shared_vertices_and_keeps_each_triangle():
+    # Two triangles of a unit square sharing an edge: 4 distinct vertices, 2 faces.
+    square = [[[0, 0, 0], [1, 0, 0], [1, 1, 0]], [[0, 0, 0], [1, 1, 0], [0, 1, 0.5]]]
+    vertices, faces = read_obj(franka_kitchen.stl_to_obj(binary_stl(square), "square.stl"))
+    assert vertices.shape == (4, 3) and faces.shape == (2, 3)
+    np.testing.assert_array_equal(vertices[faces - 1], np.array(square, dtype=np.float32))
+
+
+def test_stl_to_obj_refuses_ascii_and_truncated_files():
+    with pytest.raises(ValueError, match="ASCII STL is not read"):
+        franka_kitchen.stl_to_obj(b"solid x\n" + b" " * 200, "x.stl")
+    with pytest.raises(ValueError, match="shorter than a binary STL header"):
+        franka_kitchen.stl_to_obj(b"\0" * 10, "x.stl")
+
+
+@pytest.fixture(scope="module")
+def assets():
+    folder = franka_kitchen.assets_folder(sys.executable)
+    franka_kitchen.ensure_assets(str(SCENE), franka_kitchen.SOURCE, sys.executable)
+    return folder
+
+
+def test_the_committed_scene_is_what_compose_makes_of_the_pinned_wheel(assets):
+    made = franka_kitchen.compose(assets / "package", ROOT / "studies" / "scenes" / "kitchen.xml")
+    assert made == SCENE.read_text(), "run: python python/franka_kitchen.py compose > " \
+                                      "studies/scenes/franka_kitchen.xml"
+
+
+def test_the_assets_are_linked_beside_the_scene_and_a_wrong_source_is_refused(assets):
+    link = SCENE.parent / franka_kitchen.ASSETS_LINK
+    assert link.is_symlink() and Path(os.readlink(link)) == assets
+    assert len(list((assets / "meshes").glob("*.obj"))) == 33  # the kitchen's own (the robot's 20 are not used)
+    with pytest.raises(ValueError, match="this legible converts"):
+        franka_kitchen.ensure_assets(str(SCENE), "gymnasium-robotics==0.1", sys.executable)
+
+
+def test_the_kitchen_is_the_packages_body_for_body(assets):
+    """Every body of Franka Kitchen but its robot: same place, same mass; every joint of its
+    objects: same type, axis and range, in the same qpos order after the study's arm."""
+    original = mujoco.MjModel.from_xml_path(
+        str(assets / "package" / "kitchen_assets" / "kitchen_env_model.xml"))
+    ours = mujoco.MjModel.from_xml_path(str(SCENE))
+    compared = 0
+    for b in range(1, original.nbody):
+        name = original.body(b).name
+        if not name or name.startswith("panda0"):
+            continue
+        mine = ours.body(name.replace(" ", "_"))
+        np.testing.assert_allclose(mine.pos, original.body(b).pos, atol=1e-12)
+        np.testing.assert_allclose(mine.mass, original.body_mass[b], rtol=1e-12)
+        compared += 1
+    assert compared == 32
+    robot_joints = 9  # Franka Kitchen's 7 + 2 fingers, ours likewise
+    for j in range(robot_joints, original.njnt):
+        mine = ours.joint(original.joint(j).name)
+        assert ours.jnt_type[mine.id] == original.jnt_type[j]
+        np.testing.assert_allclose(ours.jnt_axis[mine.id], original.jnt_axis[j])
+        np.testing.assert_allclose(ours.jnt_range[mine.id], original.jnt_range[j])
+        assert ours.jnt_qposadr[mine.id] == original.jnt_qposadr[j]
+    np.testing.assert_allclose(ours.key("home").qpos[robot_joints:],
+                               original.key_qpos[0][robot_joints:])
+
+
+def test_the_arm_stands_where_franka_kitchens_panda_stands_and_touches_the_kitchen(assets):
+    sim = SceneSim(str(SCENE), n_envs=1)
+    m, d = sim.model, mujoco.MjData(sim.model)
+    mujoco.mj_resetDataKeyframe(m, d, m.key("home").id)
+    mujoco.mj_kinematics(m, d)
+    np.testing.assert_allclose(d.body("link0").xpos, [0, 0, 1.8])
+    # Yawed 1.57 rad: the arm's x axis points along the world's y, toward the counter.
+    np.testing.assert_allclose(d.body("link0").xmat.reshape(3, 3)[:, 0],
+                               [np.cos(1.57), np.sin(1.57), 0], atol=1e-12)
+    hand, handle = m.geom("hand").id, m.geom("microdoorroot_geom8").id
+    collides = lambda a, b: bool(m.geom_contype[a] & m.geom_conaffinity[b]
+                                 or m.geom_contype[b] & m.geom_conaffinity[a])
+    assert collides(hand, handle), "the arm must be able to push the microwave's handle"
+    assert not collides(hand, m.geom("link7").id), "the arm does not collide with itself"
+
+
+def test_both_engines_agree_on_the_objects_and_the_arms_distances_to_the_kitchen(assets):
+    sim, arm = SceneSim(str(SCENE), n_envs=1), DrakeArm(str(SCENE))
+    m = sim.model
+    # Every geom of the microwave door, meshes included (MuJoCo re-centres a mesh; the
+    # position compared is the frame the file writes), across the hinge's range.
+    low, high = m.jnt_range[m.joint("microwave").id]
+    for g in range(m.ngeom):
+        if m.geom_bodyid[g] == m.body("microdoorroot").id:
+            positions = np.linspace(low, high, 5)
+            np.testing.assert_allclose(sim.handle_path("microdoorroot", m.geom(g).name, positions),
+                                       arm.handle_path("microdoorroot", m.geom(g).name, positions),
+                                       atol=1e-12)
+    # The arm against the counters, oven, walls and cabinets: the bodies welded to the world.
+    pairs = arm.collision_pairs()
+    assert any(p.startswith("hand|counters_geom") for p in pairs)
+    assert not any("floor" in p for p in pairs), "Drake has no capsule distance to a plane"
+    q = np.random.default_rng(5).uniform(*sim.joint_limits(), (60, 7))
+    drake, reference = arm.signed_distances(q)[0], sim.pair_distances(q, pairs)
+    near = (reference > 0) & (reference < 0.1)
+    assert near.sum() > 10
+    np.testing.assert_allclose(drake[near], reference[near], atol=1e-9)
