@@ -10,11 +10,13 @@ L = (t_max − min(t_o*, t_max)) / t_max if o* is done and strictly before o⁻,
     python paper/scripts/kitchen_rollouts.py [--t-max N] [--against LABEL] LABEL=FILE.jsonl[@N] [...]
 
 `@N` keeps the seeds below N (a 50-seed reference against a 20-seed experiment). Prints one
-Markdown row per file: | label | n | Eq. 9 | objects | o* first |; std is the sample's, as
+Markdown row per file: | label | n | Eq. 9 | objects | o* first | the objects most often done
+first |; std is the sample's, as
 the report's. `--against LABEL` adds Welch's two-sided p (scipy) of every row's Eq. 9 and
 object count against that row's.
 """
 
+import collections
 import json
 import statistics
 import sys
@@ -42,6 +44,11 @@ def summary(path: str, seeds: int | None = None, t_max: int = 375) -> dict:
         star, minus = done[line["o_star"]], done[line["o_minus"]]
         return star is not None and (minus is None or star < minus)
 
+    def opener(line):
+        done = {name: step for name, step in line["completions"].items() if step is not None}
+        return min(done, key=done.get) if done else "none"
+
+    openers = collections.Counter(opener(line) for line in lines).most_common(2)
     return {
         "scores": scores,
         "objects_done": objects,
@@ -49,6 +56,7 @@ def summary(path: str, seeds: int | None = None, t_max: int = 375) -> dict:
         "eq9": (statistics.mean(scores), statistics.stdev(scores)),
         "objects": (statistics.mean(objects), statistics.stdev(objects)),
         "o_star_first": sum(first(line) for line in lines),
+        "openers": ", ".join(f"{name} {count}" for name, count in openers),
     }
 
 
@@ -75,11 +83,12 @@ def main(arguments: list[str]) -> None:
     if against and base is None:
         sys.exit(f"--against {against}: no row has that label")
     extra = f" p Eq. 9 vs {against} | p objects vs {against} |" if base else ""
-    print("| run | n | Eq. 9 | objects done | o* first |" + extra)
-    print("|---|---|---|---|---|" + ("---|---|" if base else ""))
+    print("| run | n | Eq. 9 | objects done | o* first | first object done (the two most often) |"
+          + extra)
+    print("|---|---|---|---|---|---|" + ("---|---|" if base else ""))
     for label, s in rows:
         cells = (f"| {label} | {s['n']} | {s['eq9'][0]:.3f} ± {s['eq9'][1]:.3f} | "
-                 f"{s['objects'][0]:.2f} ± {s['objects'][1]:.2f} | {s['o_star_first']} / {s['n']} |")
+                 f"{s['objects'][0]:.2f} ± {s['objects'][1]:.2f} | {s['o_star_first']} / {s['n']} | {s['openers']} |")
         if base:
             cells += (f" {welch(s['scores'], base['scores']):.2g} |"
                       f" {welch(s['objects_done'], base['objects_done']):.2g} |")
