@@ -14,7 +14,9 @@ beside the scene as `franka_kitchen_assets` (git ignores it). The scene names th
 What `compose` changes, and nothing else (studies/README.md, "Franka Kitchen's own scene"):
 - The robot is the study's Panda of studies/scenes/kitchen.xml (its primitive links, joint
   names, actuators and end-effector body, which every stage drives), placed where Franka
-  Kitchen's Panda stands (base at (0, 0, 1.8), yawed 1.57 rad) on its pedestal cylinder.
+  Kitchen's Panda stands (base at (0, 0, 1.8), yawed 1.57 rad) on its pedestal cylinder, which
+  is drawn but does not collide (a simplification: the arm folded below its base could touch
+  its side, and Drake's distance to a cylinder is GJK's, not exact).
   Franka Kitchen's own chain is the same Panda with joint 6 re-zeroed by π/2 and its hand
   yawed; it is left out with its actuators and keyframe.
 - Every `<include>` is inlined and every asset reference made a plain file name, so the scene
