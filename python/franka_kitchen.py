@@ -313,12 +313,12 @@ def compose(mjcf_folder: pathlib.Path, arm_scene: pathlib.Path) -> str:
         for index, geom in enumerate(body.findall("geom")):
             if geom.get("name") is None:
                 geom.set("name", f"{owner}_geom{index}")
+    arm_joints = {id(joint) for joint in link0.iter("joint")}
     for joint in root.iter("joint"):
-        if joint.get("name") is None or joint.get("name") in {f"joint{i}" for i in range(1, 8)} | {"finger_joint1", "finger_joint2"}:
+        if id(joint) in arm_joints or joint.get("name") is None:
             continue
         j = original.joint(joint.get("name"))
-        joint.set("type", {int(mujoco.mjtJoint.mjJNT_HINGE): "hinge",
-                           int(mujoco.mjtJoint.mjJNT_SLIDE): "slide"}[int(j.type[0])])
+        joint.set("type", mujoco.mjtJoint(int(j.type[0])).name.removeprefix("mjJNT_").lower())
         if original.jnt_limited[j.id]:
             joint.set("range", " ".join(f"{v:.9g}" for v in original.jnt_range[j.id]))
 

@@ -132,9 +132,9 @@ fn scene_check_reports_the_largest_deviation_and_passes() {
     assert_eq!(result["pass"], true);
 }
 
-/// Franka Kitchen's scene from a clone that has never fetched its meshes: `scene check` links
-/// them (fetched into the cache once, python/franka_kitchen.py) and the engines agree, the arm's
-/// distances to the counters and the oven included.
+/// Franka Kitchen's scene copied into a folder with no assets beside it: `scene check` links
+/// them (fetched and converted into the cache on a machine's first use, python/franka_kitchen.py)
+/// and the engines agree, the arm's distances to the counters and the oven included.
 #[test]
 fn scene_check_of_franka_kitchen_makes_its_assets_ready_and_the_engines_agree() {
     let scene =

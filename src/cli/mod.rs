@@ -308,9 +308,9 @@ pub enum SceneCommand {
     /// Load FILE in Drake and MuJoCo and compare end-effector position and Jacobian at random
     /// configurations, every object geom along its joint, and the arm's signed distances to the
     /// static scene (pairs within 0.1 m); fetch and link the scene's meshes first if it names
-    /// their source (Franka Kitchen's); with --study, also check that the study's task can use the scene (its
-    /// objects' joint ranges and goals, the arm's reach, overlaps, objects at rest); exit 1 if
-    /// the engines differ by more than the tolerance or the task cannot use it.
+    /// their source (Franka Kitchen's); with --study, also check that the study's task can use
+    /// the scene (its objects' joint ranges and goals, the arm's reach, overlaps, objects at
+    /// rest); exit 1 if the engines differ by more than the tolerance or the task cannot use it.
     Check {
         /// The scene (default: the one --study names).
         #[arg(required_unless_present = "study")]
