@@ -29,8 +29,12 @@ What `compose` changes, and nothing else (studies/README.md, "Franka Kitchen's o
   named `<body>_geom<i>` (`world_geom<i>` on the world body), so both engines call it the same
   and `legible scene check` and the collision pairs can name it; every
   joint states its `type` and `range`, so the task reads them without MuJoCo's defaults.
-- The `home` keyframe: the arm's home pose from kitchen.xml, then the objects as Franka
-  Kitchen's own keyframe has them.
+- The `home` keyframe: the arm at `HOME_ARM_Q`, its end effector in front of the knobs pointing
+  at the kitchen (the orientation the controller holds), the fingers open as in kitchen.xml,
+  then the objects as Franka Kitchen's own keyframe has them.
+- `<custom><text name="legible:controller" data="clamp-limits"/>`: the controller holds a
+  joint at its limit and moves the others (mujoco_sim), where the table scenes' controller
+  scales its whole step back.
 - `<option>`: the study's (kitchen.xml's timestep 0.002 s, implicitfast, elliptic cones,
   impratio 10), which its controller is tuned for; Franka Kitchen's default is the same step.
 
@@ -64,6 +68,16 @@ ASSETS_LINK = "franka_kitchen_assets"
 # Franka Kitchen's robot base (kitchen_env_model.xml's robot body).
 BASE_POS = "0 0 1.8"
 BASE_EULER = "0 0 1.57"
+# The arm's home (joint1..joint7, rad): the end effector at (-0.25, 0.35, 2.2), in front of the
+# stove's knobs, pointing at the kitchen (+y) with the fingers closing along x, the orientation
+# the controller holds (mujoco_sim.SceneSim: the end effector's at home). Found by least squares
+# on MuJoCo's kinematics from (0, -0.785, 0, -2.356, 0, 3.14, 0.785) (that orientation higher
+# up), rounded to 1e-4 rad: 1.3e-5 m and 1e-5 off. Gripper down, the table scenes' pose, cannot
+# reach the burner knobs, the light switch or the cabinets (studies/README.md).
+HOME_ARM_Q = "-0.4154 -1.327 1.4848 -2.9754 0.6005 3.4726 1.6014"
+# The controller's mode for this scene (mujoco_sim.CLAMP_LIMITS): a joint at its limit is held
+# there while the others go on; here the handles lie near the edge of the arm's reach.
+CONTROLLER = "clamp-limits"
 
 
 def cache_root() -> pathlib.Path:
@@ -346,13 +360,17 @@ def compose(mjcf_folder: pathlib.Path, arm_scene: pathlib.Path) -> str:
     root.insert(1, copy.deepcopy(arm["option"]))
     custom = ET.Element("custom")
     ET.SubElement(custom, "text", {"name": "legible:assets", "data": SOURCE})
+    ET.SubElement(custom, "text", {"name": "legible:controller", "data": CONTROLLER})
     root.insert(2, custom)
 
-    # The home keyframe: our arm, then Franka Kitchen's objects as its keyframe has them.
+    # The home keyframe: our arm at HOME_ARM_Q with the study's open fingers, then Franka
+    # Kitchen's objects as its keyframe has them.
     objects = [f"{v:.9g}" for v in original.key_qpos[0][9:]]
+    home = HOME_ARM_Q.split()
     keyframe = ET.SubElement(root, "keyframe")
-    ET.SubElement(keyframe, "key", {"name": "home", "qpos": " ".join(arm["qpos"] + objects),
-                                    "ctrl": " ".join(arm["ctrl"])})
+    ET.SubElement(keyframe, "key", {"name": "home",
+                                    "qpos": " ".join(home + arm["qpos"][7:9] + objects),
+                                    "ctrl": " ".join(home + arm["ctrl"][7:])})
     ET.indent(root, space="  ")
     header = ("<!--\n  Franka Kitchen (Gupta et al. 2019; D4RL's kitchen) as gymnasium-robotics "
               f"{VERSION} ships it,\n  with the study's Panda: made by python/franka_kitchen.py "

@@ -16,6 +16,8 @@ FINGER_JOINTS = ("finger_joint1", "finger_joint2")
 EE_BODY = "ee"
 GRIPPER_ACTUATOR = "gripper"
 HOME_KEY = "home"
+CONTROLLER_TEXT = "legible:controller"
+CLAMP_LIMITS = "clamp-limits"
 
 
 def versions() -> dict:
@@ -45,6 +47,15 @@ def _geom_origin(m: mujoco.MjModel, d: mujoco.MjData, g: int) -> np.ndarray:
     mujoco.mju_quat2Mat(shift, m.mesh_quat[mesh])
     written = d.geom_xmat[g].reshape(3, 3) @ shift.reshape(3, 3).T
     return d.geom_xpos[g] - written @ m.mesh_pos[mesh]
+
+
+def _custom_text(m: mujoco.MjModel, name: str) -> str | None:
+    """The data of the scene's <custom><text name=name>, None if it has none."""
+    index = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_TEXT, name)
+    if index < 0:
+        return None
+    start = m.text_adr[index]
+    return bytes(m.text_data[start:start + m.text_size[index] - 1]).decode()
 
 
 def load_model(mjcf_path: str) -> mujoco.MjModel:
@@ -131,10 +142,18 @@ class SceneSim:
 
         self._lower, self._upper = m.jnt_range[[m.joint(n).id for n in ARM_JOINTS]].T
         self._home_q = m.key_qpos[self._home_key][self._arm_qpos].copy()
-        # Orientation the controller holds: the end effector's at home (gripper down).
+        # Orientation the controller holds: the end effector's at home (gripper down in the
+        # table scenes, pointing at the kitchen in franka_kitchen.xml).
         mujoco.mj_resetDataKeyframe(m, self._scratch, self._home_key)
         mujoco.mj_kinematics(m, self._scratch)
         self._R_hold = self._scratch.xmat[self._ee_body].reshape(3, 3).copy()
+        # The scene's controller mode (<custom><text name="legible:controller" data=…/>):
+        # "clamp-limits" holds a joint at its limit and moves the others (_clamped_step).
+        mode = _custom_text(m, CONTROLLER_TEXT)
+        if mode not in (None, CLAMP_LIMITS):
+            raise SceneError(f"{mjcf_path}: {CONTROLLER_TEXT} is {mode!r}; the only mode is "
+                             f"{CLAMP_LIMITS!r} (none: the step is scaled back at a limit)")
+        self.clamp_limits = mode == CLAMP_LIMITS
 
     def _object_layout(self, mjcf_path: str, objects: list) -> list:
         """Per object: (first column in observe()'s "objects", free?, body id, qpos address of
@@ -257,10 +276,11 @@ class SceneSim:
         datas (N MjData, at least mj_kinematics + mj_comPos done) at arm angles q (N, 7).
 
         Position error clipped to MAX_STEP, stacked with the orientation error to the held
-        (gripper-down) orientation, weighted by ROT_WEIGHT; increment
+        orientation (the end effector's at home), weighted by ROT_WEIGHT; increment
         J^T (J J^T + lambda^2 I)^-1 e plus NULL_GAIN of the way to home projected on the null
         space of J, scaled back so that q + increment stays within the joint limits less
-        LIMIT_MARGIN.
+        LIMIT_MARGIN (or, in the scene's clamp-limits mode, re-solved with the crossing joints
+        held at their limits: _clamped_step).
         """
         n, m = len(datas), self.model
         J = np.empty((n, 6, 7))
@@ -278,7 +298,9 @@ class SceneSim:
         e_p = targets - p
         dist = np.linalg.norm(e_p, axis=1, keepdims=True)
         e_p *= np.minimum(1.0, self.MAX_STEP / np.maximum(dist, 1e-12))
-        e_r = 0.5 * np.cross(R, self._R_hold, axis=1).sum(axis=2)  # small-angle rotation error
+        # Small-angle rotation error, 1/2 sum_j R_j x R*_j over the columns j of both (R*[None]:
+        # axis 1 of a 3-D array is its rows, so both are crossed column by column).
+        e_r = 0.5 * np.cross(R, self._R_hold[None], axis=1).sum(axis=2)
         e = np.concatenate([e_p, self.ROT_WEIGHT * e_r], axis=1)
 
         Jt = np.swapaxes(J, 1, 2)
@@ -291,7 +313,35 @@ class SceneSim:
         hi = self._upper - self.LIMIT_MARGIN - q
         with np.errstate(divide="ignore", invalid="ignore"):
             room = np.where(dq > 0, hi / dq, np.where(dq < 0, lo / dq, np.inf))
-        return dq * np.clip(room.min(axis=1, keepdims=True), 0.0, 1.0)
+        scale = np.clip(room.min(axis=1, keepdims=True), 0.0, 1.0)
+        if self.clamp_limits:
+            for i in np.flatnonzero(scale[:, 0] < 1.0):
+                dq[i] = self._clamped_step(J[i], e[i], q[i], lo[i], hi[i])
+                scale[i] = 1.0
+        return dq * scale
+
+    def _clamped_step(self, J: np.ndarray, e: np.ndarray, q: np.ndarray, lo: np.ndarray,
+                      hi: np.ndarray) -> np.ndarray:
+        """The increment (7,) of _ik_step for one arm whose step would cross a joint limit, in
+        the scene's `clamp-limits` mode: each joint that would cross is held at its limit and
+        the task (J (6, 7), e (6,)) and the posture pull are solved again with the joints left,
+        until none crosses. The default mode instead scales the whole step back, which stops
+        the arm as soon as one joint reaches its limit."""
+        free = np.ones(7, dtype=bool)
+        dq = np.zeros(7)
+        while free.any():
+            Jf = J[:, free]
+            rest = e - J[:, ~free] @ dq[~free]
+            step = Jf.T @ np.linalg.solve(Jf @ Jf.T + self.DAMPING ** 2 * np.eye(6), rest)
+            null = np.eye(free.sum()) - np.linalg.pinv(Jf) @ Jf
+            step += null @ (self.NULL_GAIN * (self._home_q - q)[free])
+            dq[free] = step
+            crossing = free & ((dq > hi) | (dq < lo))
+            if not crossing.any():
+                break
+            dq[crossing] = np.clip(dq[crossing], lo[crossing], hi[crossing])
+            free &= ~crossing
+        return np.clip(dq, lo, hi)
 
     def observe(self) -> dict:
         """Observation of every environment, numpy arrays:
@@ -419,7 +469,8 @@ class SceneSim:
     def solve_ik(self, ee_targets: np.ndarray, q_init: np.ndarray | None = None,
                  iterations: int = 300, tol: float = 1e-7) -> np.ndarray:
         """Arm configurations that put the end effector at the targets with the controller's
-        held (gripper-down) orientation, by iterating the controller's IK step kinematically.
+        held orientation (the end effector's at home), by iterating the controller's IK step
+        kinematically.
 
         ee_targets: (N, 3); q_init: (N, 7) or (7,), home if None. Returns q (N, 7).
         """
@@ -451,7 +502,7 @@ class SceneSim:
                         "limited": whether MuJoCo enforces its range, "range": [lo, hi],
                         "initial": its state at home, "point": its point at home,
                         "goal_point": its point at its goal state (null without a goal),
-                        "reach_error": how far the controller's IK (gripper down) stays from
+                        "reach_error": how far the controller's IK (home's orientation) stays from
                         the point, "goal_reach_error": from the goal point (null)}],
            "penetrations": [{"a", "b", "geoms": [g1, g2], "depth": m}]: contacts deeper than
                            1 mm at home between an object and anything not part of it,

@@ -224,6 +224,60 @@ def test_joint_limits_hold_for_unreachable_targets():
         assert (obs["qpos_arm"] >= lower - 1e-3).all() and (obs["qpos_arm"] <= upper + 1e-3).all()
 
 
+def _variant(tmp_path, home_arm: str | None = None, controller: str | None = None) -> str:
+    """block_reach.xml with another arm home (7 angles) and/or a legible:controller text."""
+    text = Path(SCENE).read_text()
+    if home_arm is not None:
+        key = text[text.index('<key name="home"'):]
+        qpos = key[key.index('qpos="') + 6:]
+        old = " ".join(qpos[:qpos.index('"')].split()[:7])
+        text = text.replace(" ".join(old.split()), home_arm, 2)
+    if controller is not None:
+        text = text.replace("<worldbody>", f'<custom><text name="legible:controller" '
+                                           f'data="{controller}"/></custom>\n  <worldbody>', 1)
+    path = tmp_path / "variant.xml"
+    path.write_text(text)
+    return str(path)
+
+
+def test_a_held_orientation_that_is_not_symmetric_is_held(tmp_path):
+    # Joint 6 at 3.14 points the gripper forward (+x), joint 7 at 0 turns its fingers 45 deg: a rotation
+    # matrix that is not its own transpose, which the controller once crossed row by column,
+    # so that it held the transpose instead.
+    scene = _variant(tmp_path, home_arm="0 -0.785 0 -2.356 0 3.14 0")
+    sim = SceneSim(scene, n_envs=1)
+    start = sim.reset([0])["ee_pos"][0]
+    held = sim._R_hold.copy()
+    assert np.abs(held - held.T).max() > 0.5
+    target = start + np.array([-0.1, 0.1, -0.15])
+    obs = run(sim, target[None], OPEN, 2.0)[-1]
+    np.testing.assert_allclose(obs["ee_pos"][0], target, atol=2e-3)
+    d = sim.data[0]
+    np.testing.assert_allclose(d.xmat[sim.model.body("ee").id].reshape(3, 3), held, atol=5e-3)
+
+
+def test_clamp_limits_mode_moves_on_where_the_default_stops_at_a_limit(tmp_path):
+    # Joint 4 starts 0.2 rad from its upper limit (-0.07): a target that straightens the elbow
+    # drives it there first. Scaling the whole step stops every joint with it; clamping holds
+    # joint 4 and moves the rest on.
+    home = "0 -0.3 0 -0.3 0 1.571 0.785"
+    default = SceneSim(_variant(tmp_path, home_arm=home), n_envs=1)
+    clamped = SceneSim(_variant(tmp_path, home_arm=home, controller="clamp-limits"), n_envs=1)
+    assert not default.clamp_limits and clamped.clamp_limits
+    misses = []
+    for sim in (default, clamped):
+        start = sim.reset([0])["ee_pos"][0]
+        target = start + np.array([0.25, 0.0, -0.05])
+        obs = run(sim, target[None], OPEN, 3.0)
+        lower, upper = sim.joint_limits()
+        for o in obs:
+            assert (o["qpos_arm"] >= lower - 1e-3).all() and (o["qpos_arm"] <= upper + 1e-3).all()
+        misses.append(np.linalg.norm(obs[-1]["ee_pos"][0] - target))
+    assert misses[1] < 0.5 * misses[0], misses
+    with pytest.raises(ValueError, match="legible:controller is 'clamp'"):
+        SceneSim(_variant(tmp_path, controller="clamp"), n_envs=1)
+
+
 def test_solve_ik_points_the_gripper_down():
     sim = SceneSim(SCENE, n_envs=1)
     targets = np.array([[0.45, 0.0, 0.02], [0.55, 0.1, 0.2], [0.3, -0.3, 0.4]])

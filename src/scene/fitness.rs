@@ -7,7 +7,7 @@
 //! | a hinge's or slide's range is enforced | MuJoCo does not limit the joint (`range="0 0"` is its "none"; `limited`, or the compiler's `autolimits` with a range) |
 //! | the object starts within its range | its keyframe state outside `[lo, hi]` |
 //! | the goal lies within its range | a goal state the joint cannot reach |
-//! | the arm reaches it | the controller's IK (gripper down) ends more than [`REACH_TOLERANCE`] from the object's point (its handle, or its origin), at home or at its goal |
+//! | the arm reaches it | the controller's IK (holding home's orientation) ends more than [`REACH_TOLERANCE`] from the object's point (its handle, or its origin), at home or at its goal |
 //! | nothing overlaps | a contact deeper than 1 mm at home between an object and anything not part of it (another object, the arm, the support) |
 //! | free objects rest on a support | one that moves more than [`SETTLE_LIMIT`] in its first [`SETTLE_S`] of physics (floating, or pushed out of an overlap) |
 

@@ -9,6 +9,7 @@
   <option timestep="0.002" integrator="implicitfast" cone="elliptic" impratio="10" />
   <custom>
     <text name="legible:assets" data="gymnasium-robotics==1.4.2" />
+    <text name="legible:controller" data="clamp-limits" />
   </custom>
   <asset>
     <texture name="skybox" type="skybox" builtin="gradient" rgb1=".08 .09 .10" rgb2="0 0 0" width="800" height="800" mark="random" markrgb=".8 .8 .8" />
@@ -528,6 +529,6 @@
     <position name="gripper" tendon="finger_split" kp="800" kv="20" ctrlrange="0 0.04" forcerange="-40 40" />
   </actuator>
   <keyframe>
-    <key name="home" qpos="0 -0.785 0 -2.356 0 1.571 0.785 0.04 0.04 1.25561e-05 1.57437e-07 1.25561e-05 1.57437e-07 1.25561e-05 1.57437e-07 1.25561e-05 1.57437e-07 8.24417e-05 9.48283e-05 0 0 0 0 -0.269 0.35 1.61523 0.999999999 1.34939e-19 -3.51612e-05 -7.50168e-19" ctrl="0 -0.785 0 -2.356 0 1.571 0.785 0.04" />
+    <key name="home" qpos="-0.4154 -1.327 1.4848 -2.9754 0.6005 3.4726 1.6014 0.04 0.04 1.25561e-05 1.57437e-07 1.25561e-05 1.57437e-07 1.25561e-05 1.57437e-07 1.25561e-05 1.57437e-07 8.24417e-05 9.48283e-05 0 0 0 0 -0.269 0.35 1.61523 0.999999999 1.34939e-19 -3.51612e-05 -7.50168e-19" ctrl="-0.4154 -1.327 1.4848 -2.9754 0.6005 3.4726 1.6014 0.04" />
   </keyframe>
 </mujoco>
