@@ -257,7 +257,7 @@ def test_a_held_orientation_that_is_not_symmetric_is_held(tmp_path):
 
 
 def test_clamp_limits_mode_moves_on_where_the_default_stops_at_a_limit(tmp_path):
-    # Joint 4 starts 0.2 rad from its upper limit (-0.07): a target that straightens the elbow
+    # Joint 4 starts 0.23 rad from its upper limit (-0.07): a target that straightens the elbow
     # drives it there first. Scaling the whole step stops every joint with it; clamping holds
     # joint 4 and moves the rest on.
     home = "0 -0.3 0 -0.3 0 1.571 0.785"
