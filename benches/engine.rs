@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use legible::engine::{DrakeArm, MujocoSim};
+use legible::engine::{DrakeArm, MujocoSim, action};
 use legible::scene::random_configurations;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -31,14 +31,13 @@ fn engine(c: &mut Criterion) {
     let sim = MujocoSim::load(&scene, &objects, environments, 20.0, 0.0).unwrap();
     let seeds: Vec<u64> = (0..environments as u64).collect();
     let start = sim.reset(&seeds).unwrap();
-    let targets: Vec<[f64; 3]> = start
+    let actions: Vec<Vec<f64>> = start
         .ee_position
         .iter()
-        .map(|p| [p[0] + 0.05, p[1], p[2]])
+        .map(|p| action([p[0] + 0.05, p[1], p[2]], -1.0, None))
         .collect();
-    let gripper = vec![-1.0; environments];
     c.bench_function("mujoco step, 50 environments", |b| {
-        b.iter(|| sim.step(&targets, &gripper).unwrap())
+        b.iter(|| sim.step(&actions).unwrap())
     });
 }
 

@@ -32,9 +32,10 @@ What `compose` changes, and nothing else (studies/README.md, "Franka Kitchen's o
 - The `home` keyframe: the arm at `HOME_ARM_Q`, its end effector in front of the knobs pointing
   at the kitchen (the orientation the controller holds), the fingers open as in kitchen.xml,
   then the objects as Franka Kitchen's own keyframe has them.
-- `<custom><text name="legible:controller" data="clamp-limits"/>`: the controller holds a
-  joint at its limit and moves the others (mujoco_sim), where the table scenes' controller
-  scales its whole step back.
+- `<custom><text name="legible:controller" data="clamp-limits wrist"/>`: the controller holds
+  a joint at its limit and moves the others (mujoco_sim), where the table scenes' controller
+  scales its whole step back; and its action has a fifth number, the wrist angle, which turns
+  the held orientation about the approach axis.
 - `<option>`: the study's (kitchen.xml's timestep 0.002 s, implicitfast, elliptic cones,
   impratio 10), which its controller is tuned for; Franka Kitchen's default is the same step.
 
@@ -75,9 +76,12 @@ BASE_EULER = "0 0 1.57"
 # up), rounded to 1e-4 rad: 1.3e-5 m and 1e-5 off. Gripper down, the table scenes' pose, cannot
 # reach the burner knobs, the light switch or the cabinets (studies/README.md).
 HOME_ARM_Q = "-0.4154 -1.327 1.4848 -2.9754 0.6005 3.4726 1.6014"
-# The controller's mode for this scene (mujoco_sim.CLAMP_LIMITS): a joint at its limit is held
-# there while the others go on; here the handles lie near the edge of the arm's reach.
-CONTROLLER = "clamp-limits"
+# The controller's modes for this scene (mujoco_sim): "clamp-limits", a joint at its limit is
+# held there while the others go on (here the handles lie near the edge of the arm's reach);
+# "wrist", the action's fifth number turns the held orientation about the approach axis (the
+# knobs are pinched with the fingers closing along x, the kettle's handle, a bar along x, with
+# them closing along z).
+CONTROLLER = "clamp-limits wrist"
 
 
 def cache_root() -> pathlib.Path:

@@ -18,6 +18,7 @@ GRIPPER_ACTUATOR = "gripper"
 HOME_KEY = "home"
 CONTROLLER_TEXT = "legible:controller"
 CLAMP_LIMITS = "clamp-limits"
+WRIST = "wrist"
 
 
 def versions() -> dict:
@@ -147,13 +148,17 @@ class SceneSim:
         mujoco.mj_resetDataKeyframe(m, self._scratch, self._home_key)
         mujoco.mj_kinematics(m, self._scratch)
         self._R_hold = self._scratch.xmat[self._ee_body].reshape(3, 3).copy()
-        # The scene's controller mode (<custom><text name="legible:controller" data=…/>):
-        # "clamp-limits" holds a joint at its limit and moves the others (_clamped_step).
-        mode = _custom_text(m, CONTROLLER_TEXT)
-        if mode not in (None, CLAMP_LIMITS):
-            raise SceneError(f"{mjcf_path}: {CONTROLLER_TEXT} is {mode!r}; the only mode is "
-                             f"{CLAMP_LIMITS!r} (none: the step is scaled back at a limit)")
-        self.clamp_limits = mode == CLAMP_LIMITS
+        # The scene's controller modes (<custom><text name="legible:controller" data=…/>, a
+        # space-separated set): "clamp-limits" holds a joint at its limit and moves the others
+        # (_clamped_step); "wrist" makes the action's fifth number a wrist angle (step).
+        modes = (_custom_text(m, CONTROLLER_TEXT) or "").split()
+        unknown = [mode for mode in modes if mode not in (CLAMP_LIMITS, WRIST)]
+        if unknown:
+            raise SceneError(f"{mjcf_path}: {CONTROLLER_TEXT} names {unknown[0]!r}; its modes are "
+                             f"{CLAMP_LIMITS!r} and {WRIST!r} (none: the step is scaled back at "
+                             "a limit, and the action has no wrist angle)")
+        self.clamp_limits = CLAMP_LIMITS in modes
+        self.wrist = WRIST in modes
 
     def _object_layout(self, mjcf_path: str, objects: list) -> list:
         """Per object: (first column in observe()'s "objects", free?, body id, qpos address of
@@ -228,16 +233,42 @@ class SceneSim:
             mujoco.mj_forward(self.model, d)
         return self.observe()
 
-    def step(self, ee_targets: np.ndarray, gripper: np.ndarray) -> dict:
+    def action_dim(self) -> int:
+        """D_a of the scene's action: end-effector position (3) and gripper (1), and the wrist
+        angle (1) where the scene's controller has the "wrist" mode."""
+        return 5 if self.wrist else 4
+
+    def held_orientations(self, wrist: np.ndarray) -> np.ndarray:
+        """The orientations (N, 3, 3) the controller holds at wrist angles (N,) rad: home's
+        end-effector orientation turned by each angle about its own z axis (the approach axis;
+        what joint 7 turns), R_home Rz(wrist)."""
+        c, s = np.cos(wrist), np.sin(wrist)
+        turn = np.zeros((len(wrist), 3, 3))
+        turn[:, 0, 0], turn[:, 0, 1], turn[:, 1, 0], turn[:, 1, 1] = c, -s, s, c
+        turn[:, 2, 2] = 1.0
+        return self._R_hold[None] @ turn
+
+    def step(self, ee_targets: np.ndarray, gripper: np.ndarray,
+             wrist: np.ndarray | None = None) -> dict:
         """One control step toward end-effector position targets.
 
-        ee_targets: (N, 3) world positions (m); gripper: (N,) in [-1, 1], -1 open, +1 closed.
-        Each arm's joint targets move by one damped-least-squares step from its current
-        configuration (see _ik_step); then the physics runs one control period. Returns observe().
+        ee_targets: (N, 3) world positions (m); gripper: (N,) in [-1, 1], -1 open, +1 closed;
+        wrist: (N,) rad, the held orientation turned about the approach axis
+        (held_orientations), required where the scene's controller has the "wrist" mode and
+        refused where it has not. Each arm's joint targets move by one damped-least-squares
+        step from its current configuration (see _ik_step); then the physics runs one control
+        period. Returns observe().
         """
+        if self.wrist != (wrist is not None):
+            raise ValueError("this scene's controller takes a wrist angle (its legible:controller "
+                             "has 'wrist')" if self.wrist else
+                             "this scene's controller takes no wrist angle")
+        held = None
+        if wrist is not None:
+            held = self.held_orientations(np.asarray(wrist, dtype=float).reshape(self.n_envs))
         ee_targets = np.asarray(ee_targets, dtype=float).reshape(self.n_envs, 3)
         q = np.array([d.qpos[self._arm_qpos] for d in self.data])
-        return self.step_joints(q + self._ik_step(self.data, q, ee_targets), gripper)
+        return self.step_joints(q + self._ik_step(self.data, q, ee_targets, held), gripper)
 
     def step_joints(self, q_targets: np.ndarray, gripper: np.ndarray,
                     qd_targets: np.ndarray | None = None) -> dict:
@@ -271,12 +302,14 @@ class SceneSim:
         lo, hi = self._gripper_range
         return hi + (lo - hi) * (np.clip(command, -1.0, 1.0) + 1.0) / 2.0
 
-    def _ik_step(self, datas: list, q: np.ndarray, targets: np.ndarray) -> np.ndarray:
+    def _ik_step(self, datas: list, q: np.ndarray, targets: np.ndarray,
+                 held: np.ndarray | None = None) -> np.ndarray:
         """Joint increments (N, 7) toward end-effector targets (N, 3), from the kinematics in
         datas (N MjData, at least mj_kinematics + mj_comPos done) at arm angles q (N, 7).
 
         Position error clipped to MAX_STEP, stacked with the orientation error to the held
-        orientation (the end effector's at home), weighted by ROT_WEIGHT; increment
+        orientation (held (N, 3, 3); None: the end effector's at home), weighted by ROT_WEIGHT;
+        increment
         J^T (J J^T + lambda^2 I)^-1 e plus NULL_GAIN of the way to home projected on the null
         space of J, scaled back so that q + increment stays within the joint limits less
         LIMIT_MARGIN (or, in the scene's clamp-limits mode, re-solved with the crossing joints
@@ -300,7 +333,8 @@ class SceneSim:
         e_p *= np.minimum(1.0, self.MAX_STEP / np.maximum(dist, 1e-12))
         # Small-angle rotation error, 1/2 sum_j R_j x R*_j over the columns j of both (R*[None]:
         # axis 1 of a 3-D array is its rows, so both are crossed column by column).
-        e_r = 0.5 * np.cross(R, self._R_hold[None], axis=1).sum(axis=2)
+        held = self._R_hold[None] if held is None else held
+        e_r = 0.5 * np.cross(R, held, axis=1).sum(axis=2)
         e = np.concatenate([e_p, self.ROT_WEIGHT * e_r], axis=1)
 
         Jt = np.swapaxes(J, 1, 2)

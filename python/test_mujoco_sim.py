@@ -274,8 +274,33 @@ def test_clamp_limits_mode_moves_on_where_the_default_stops_at_a_limit(tmp_path)
             assert (o["qpos_arm"] >= lower - 1e-3).all() and (o["qpos_arm"] <= upper + 1e-3).all()
         misses.append(np.linalg.norm(obs[-1]["ee_pos"][0] - target))
     assert misses[1] < 0.5 * misses[0], misses
-    with pytest.raises(ValueError, match="legible:controller is 'clamp'"):
+    with pytest.raises(ValueError, match="legible:controller names 'clamp'"):
         SceneSim(_variant(tmp_path, controller="clamp"), n_envs=1)
+
+
+def test_the_wrist_mode_turns_the_held_orientation_about_the_approach_axis(tmp_path):
+    plain = SceneSim(SCENE, n_envs=1)
+    assert plain.action_dim() == 4
+    plain.reset([0])
+    with pytest.raises(ValueError, match="takes no wrist angle"):
+        plain.step(np.zeros((1, 3)), np.array([OPEN]), np.array([0.5]))
+    sim = SceneSim(_variant(tmp_path, controller="clamp-limits wrist"), n_envs=2)
+    assert sim.action_dim() == 5 and sim.wrist and sim.clamp_limits
+    start = sim.reset([0, 0])["ee_pos"]
+    with pytest.raises(ValueError, match="takes a wrist angle"):
+        sim.step(start, np.full(2, OPEN))
+    home = sim._R_hold.copy()
+    wrist = np.array([0.0, -0.8])
+    target = start + np.array([0.0, 0.05, -0.05])
+    for _ in range(40):
+        obs = sim.step(target, np.full(2, OPEN), wrist)
+    np.testing.assert_allclose(obs["ee_pos"], target, atol=2e-3)
+    for env, angle in enumerate(wrist):
+        R = sim.data[env].xmat[sim.model.body("ee").id].reshape(3, 3)
+        # The approach axis (z) is kept; x and y are turned by the angle about it.
+        np.testing.assert_allclose(R[:, 2], home[:, 2], atol=5e-3)
+        turned = home[:, 0] * np.cos(angle) + home[:, 1] * np.sin(angle)
+        np.testing.assert_allclose(R[:, 0], turned, atol=5e-3)
 
 
 def test_solve_ik_points_the_gripper_down():

@@ -165,7 +165,7 @@ fn toy_demo(index: usize, rng: &mut ChaCha8Rng) -> Demonstration {
             } else {
                 (0.0, 0.5 * sign)
             };
-            [x + noise(), y + noise(), 0.3, -1.0]
+            vec![x + noise(), y + noise(), 0.3, -1.0]
         })
         .collect();
     Demonstration {
@@ -245,7 +245,7 @@ fn sampled_actions<M: Baseline + 'static>(
     checkpoint: &Path,
     demos: &Dataset,
     arm: &str,
-) -> Vec<[f64; 4]>
+) -> Vec<Vec<f64>>
 where
     Trained<M>: TrainedMethod,
 {
@@ -269,14 +269,14 @@ where
         )
         .unwrap();
     assert!(actions.iter().all(|chunk| chunk.len() == 1));
-    actions.into_iter().map(|chunk| chunk[0]).collect()
+    actions.into_iter().map(|chunk| chunk[0].clone()).collect()
 }
 
 /// What goal A's samples look like: the shares with x beyond +0.25 and beyond −0.25 (both
 /// with |y| < 0.2, goal A's y), and the share in the gap between the modes, |x| < 0.1, where a
 /// unimodal regression would put its mean.
-fn mode_shares(actions: &[[f64; 4]]) -> [f64; 3] {
-    let share = |keep: &dyn Fn(&[f64; 4]) -> bool| {
+fn mode_shares(actions: &[Vec<f64>]) -> [f64; 3] {
+    let share = |keep: &dyn Fn(&[f64]) -> bool| {
         actions.iter().filter(|a| keep(a)).count() as f64 / actions.len() as f64
     };
     [
@@ -472,7 +472,7 @@ fn ibc_warm_start_final_temperature_shrink_and_action_steps_do_what_they_say() {
         steps(&s).0
     };
     let (two, full, half) = (at(2, 1.0), at(3, 1.0), at(3, 0.5));
-    let flat = |chunks: &[Vec<[f64; 4]>]| -> Vec<f64> {
+    let flat = |chunks: &[Vec<Vec<f64>>]| -> Vec<f64> {
         chunks.iter().flatten().flatten().copied().collect()
     };
     let (two, full, half) = (flat(&two), flat(&full), flat(&half));

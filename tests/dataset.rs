@@ -21,7 +21,7 @@ fn demo(steps: usize, seed: u64, target: &str) -> Demonstration {
     let actions = (0..steps)
         .map(|_| {
             let [x, y, z] = row();
-            [x, y, z, if x > 0.0 { 1.0 } else { -1.0 }]
+            vec![x, y, z, if x > 0.0 { 1.0 } else { -1.0 }]
         })
         .collect();
     Demonstration {
@@ -68,6 +68,38 @@ fn a_dataset_round_trips_exactly() {
     let back = dataset::read(&path, &DatasetKeys::default()).unwrap();
     assert_eq!(back, written);
     assert_eq!(listing(&folder), ["dataset.hdf5"]);
+}
+
+#[test]
+fn actions_with_a_wrist_angle_round_trip_and_other_widths_are_refused() {
+    let folder = folder();
+    let path = folder.join("wrist.hdf5");
+    let mut written = dataset();
+    for demo in &mut written.demos {
+        for (t, action) in demo.actions.iter_mut().enumerate() {
+            action.push(-0.1 * t as f64);
+        }
+    }
+    dataset::write(&path, &written).unwrap();
+    let back = dataset::read(&path, &DatasetKeys::default()).unwrap();
+    assert_eq!(back, written);
+    assert_eq!(back.demos[1].actions[7].len(), 5);
+
+    let mut narrow = dataset();
+    for demo in &mut narrow.demos {
+        for action in &mut demo.actions {
+            action.truncate(3);
+        }
+    }
+    let path = folder.join("narrow.hdf5");
+    dataset::write(&path, &narrow).unwrap();
+    let error = dataset::read(&path, &DatasetKeys::default())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        error.contains("demo for \"block_left\": actions have 3 columns; an action is the end-effector position, the gripper command and possibly a wrist angle (4 or 5)"),
+        "{error}"
+    );
 }
 
 #[test]

@@ -574,7 +574,7 @@ fn reach(index: usize, steps: usize) -> Demonstration {
     let actions = (0..steps)
         .map(|t| {
             let next = ee[(t + 1).min(steps - 1)];
-            [
+            vec![
                 next[0],
                 next[1],
                 next[2],

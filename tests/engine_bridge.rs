@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use legible::engine::{DrakeArm, EngineError, Joints, MjcfError, MujocoSim};
+use legible::engine::{DrakeArm, EngineError, Joints, MjcfError, MujocoSim, action};
 use legible::scene::{compare_engines, random_configurations};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -146,7 +146,8 @@ fn a_batch_steps_every_environment_and_seeds_repeat() {
     assert_ne!(first.objects[0], first.objects[1]);
     let start = first.ee_position[0];
     let target = [start[0], start[1] + 0.05, start[2]];
-    let after = sim.step(&[target; 3], &[-1.0; 3]).unwrap();
+    assert_eq!(sim.action_dim(), 4, "block reach has no wrist");
+    let after = sim.step(&vec![action(target, -1.0, None); 3]).unwrap();
     for env in 0..3 {
         assert!(
             (after.time[env] - 0.05).abs() < 1e-9,
@@ -157,8 +158,14 @@ fn a_batch_steps_every_environment_and_seeds_repeat() {
             "moved toward +y"
         );
     }
-    let wrong = sim.step(&[target; 2], &[-1.0; 2]).unwrap_err();
+    let wrong = sim.step(&vec![action(target, -1.0, None); 2]).unwrap_err();
     assert!(matches!(wrong, EngineError::Input { .. }), "{wrong}");
+    let wide = sim.step(&vec![action(target, -1.0, Some(0.3)); 3]).unwrap_err();
+    assert!(
+        wide.to_string()
+            .contains("an action of 5 numbers, where this scene's have 4"),
+        "{wide}"
+    );
 }
 
 fn write_scene(name: &str, text: &str) -> PathBuf {

@@ -405,7 +405,7 @@ fn demos() -> Vec<Demonstration> {
                 objects: vec![[LEFT, RIGHT].concat(); steps],
                 actions: ee_position
                     .iter()
-                    .map(|p| [p[0], p[1], p[2], -1.0])
+                    .map(|p| vec![p[0], p[1], p[2], -1.0])
                     .collect(),
                 ee_position,
                 goal: None,

@@ -1,17 +1,17 @@
 """Can the study's controller do each of Franka Kitchen's seven tasks? One scripted
 manipulation per object on studies/scenes/franka_kitchen.xml, through mujoco_sim.SceneSim
-(the controller every demo and rollout uses: end-effector position targets, the orientation
-of home held, clamp-limits mode), judged as D4RL judges it: the object's elements of qpos
+(the controller every demo and rollout uses: end-effector position targets, a gripper command
+and, in this scene, a wrist angle that turns home's orientation about the approach axis;
+clamp-limits mode), judged as D4RL judges it: the object's elements of qpos
 within BONUS_THRESH = 0.3 (L2) of OBS_ELEMENT_GOALS.
 
 The six jointed objects are grasped at a handle from the front with the gripper pointing at
 the kitchen (home's orientation) and dragged along the handle's path (the scene's own
 kinematics at each joint position, as the primitive kitchen's demonstrator does):
 approach to `BACK` m in front of the handle, in, close, drag to `overshoot` × the goal
-(clipped to the joint's range), open, back out. The kettle is lifted by its handle from above
-with the fingers closing across it and set down toward its goal: that needs a second held
-orientation (gripper down, fingers along y), which the script sets on the controller
-directly; the study's action has no orientation yet (issue #33).
+(clipped to the joint's range), open, back out. The kettle's handle, a bar along x, is pinched
+from the front with the wrist turned by -pi/2 (the action's fifth number in this scene: the
+fingers then close along z), lifted, carried toward its goal and set down.
 
 Usage: python paper/scripts/franka_kitchen_manipulation.py (from the repository root, with
 the study's Python environment; the scene's assets must be linked: `legible scene check
@@ -54,6 +54,8 @@ DRAGS = {
     "hinge cabinet": ("hingerightdoor", "hingerightdoor_geom4", 1.45, 1.1, 0.0),
 }
 BACK = 0.1  # m in front of the handle where the approach ends
+KETTLE_WRIST = -np.pi / 2  # rad: joint 7 has 1.3 rad left that way from home, 1.6 the other
+KETTLE_TO_Y = 0.70  # m: where the kettle's handle is carried (its goal centre is at y 0.75)
 OPEN, CLOSED = -1.0, 1.0
 
 
@@ -67,6 +69,7 @@ class Script:
 
     def __init__(self, sim: mujoco_sim.SceneSim):
         self.sim = sim
+        self.wrist = 0.0  # rad, the action's wrist angle (mujoco_sim.SceneSim.step)
         self.observation = sim.reset([0])
 
     def at(self) -> np.ndarray:
@@ -76,7 +79,8 @@ class Script:
         """steps control steps along the line from here to `to`; returns the miss (m)."""
         start, to = self.at().copy(), np.asarray(to, dtype=float)
         for u in np.linspace(0.0, 1.0, steps + 1)[1:]:
-            self.observation = self.sim.step((start + u * (to - start))[None], np.array([gripper]))
+            self.observation = self.sim.step((start + u * (to - start))[None], np.array([gripper]),
+                                            np.array([self.wrist]))
         return float(np.linalg.norm(self.at() - to))
 
     def hold(self, gripper: float, steps: int) -> None:
@@ -84,7 +88,8 @@ class Script:
 
     def follow(self, path: np.ndarray, gripper: float) -> float:
         for point in path:
-            self.observation = self.sim.step(point[None], np.array([gripper]))
+            self.observation = self.sim.step(point[None], np.array([gripper]),
+                                            np.array([self.wrist]))
         return float(np.linalg.norm(self.at() - path[-1]))
 
 
@@ -110,28 +115,24 @@ def drag(sim: mujoco_sim.SceneSim, name: str) -> dict:
 
 
 def lift_kettle(sim: mujoco_sim.SceneSim) -> dict:
-    """The kettle by its handle from above, fingers across the handle, onto its goal."""
-    held = sim._R_hold.copy()
-    tilt = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]])  # 90 deg down about x
-    roll = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])  # 90 deg about the approach
-    sim._R_hold = tilt @ held @ roll
+    """The kettle by its handle (a bar along x) from the front, the wrist turned -pi/2 so that
+    the fingers close across it (along z), lifted, carried toward its goal and set down."""
     m = sim.model
     script = Script(sim)
     d = sim.data[0]
     bar = d.geom_xpos[m.geom("kettleroot_geom8").id].copy()
-    above = bar + np.array([0.0, 0.0, 0.15])
-    goal = np.array([bar[0], 0.75, bar[2] + 0.005])
-    miss = {"approach": script.move(above, OPEN, 30)}
-    script.hold(OPEN, 15)
+    script.wrist = KETTLE_WRIST
+    miss = {"approach": script.move(bar - np.array([0.0, 0.12, 0.0]), OPEN, 30)}
+    script.hold(OPEN, 10)
     miss["grasp"] = script.move(bar, OPEN, 12)
     script.hold(CLOSED, 6)
-    script.move(bar + np.array([0.0, 0.0, 0.08]), CLOSED, 20)
-    script.move(goal + np.array([0.0, 0.0, 0.08]), CLOSED, 20)
-    miss["carry"] = script.move(goal, CLOSED, 20)
+    script.move(bar + np.array([0.0, 0.0, 0.08]), CLOSED, 15)
+    script.move(np.array([bar[0], KETTLE_TO_Y, bar[2] + 0.08]), CLOSED, 30)
+    miss["carry"] = script.move(np.array([bar[0], KETTLE_TO_Y, bar[2] + 0.01]), CLOSED, 12)
     script.hold(OPEN, 6)
-    script.move(script.at() + np.array([0.0, 0.0, 0.15]), OPEN, 10)
+    script.move(script.at() - np.array([0.0, 0.12, 0.0]), OPEN, 10)
+    script.wrist = 0.0
     script.hold(OPEN, 10)
-    sim._R_hold = held
     return {"state": d.qpos[23:26].round(3).tolist(), "miss": miss, "qpos": d.qpos.copy()}
 
 
@@ -143,7 +144,7 @@ def main() -> int:
     done = 0
     for name in ELEMENTS:
         if name == "kettle":
-            result, how = lift_kettle(sim), "lifted from above, fingers along y"
+            result, how = lift_kettle(sim), "handle pinched, wrist -pi/2, carried"
         else:
             result, how = drag(sim, name), "grasped from the front, dragged"
         distance = d4rl_distance(name, result["qpos"])

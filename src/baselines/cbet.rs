@@ -16,8 +16,7 @@ use tch::{Kind, Tensor, nn};
 
 use super::gpt::{Gpt, GptShape};
 use super::kmeans;
-use super::train::Optimization;
-use crate::engine::ACTION_DIM;
+use super::train::{Dims, Optimization};
 use crate::learning::LearningError;
 use crate::learning::checkpoint::TensorFile;
 use crate::learning::data::{WindowShape, Windows};
@@ -221,7 +220,7 @@ impl super::train::Baseline for BehaviorTransformer {
     /// row, which visits every step once).
     fn fresh(
         settings: &CBetSettings,
-        observation_dim: usize,
+        dims: Dims,
         windows: &Windows,
         path: &nn::Path,
         rng: &mut ChaCha8Rng,
@@ -232,7 +231,7 @@ impl super::train::Baseline for BehaviorTransformer {
             .to_kind(Kind::Double)
             .to_device(tch::Device::Cpu);
         let values: Vec<f64> = Vec::try_from(actions.flatten(0, -1)).expect("doubles");
-        let points: Vec<Vec<f64>> = values.chunks(ACTION_DIM).map(<[f64]>::to_vec).collect();
+        let points: Vec<Vec<f64>> = values.chunks(dims.action).map(<[f64]>::to_vec).collect();
         if points.len() < settings.bins {
             return Err(LearningError::Input(format!(
                 "c_bet.bins = {}: more bins than the dataset's {} actions",
@@ -243,12 +242,12 @@ impl super::train::Baseline for BehaviorTransformer {
         let initial = kmeans::initial_centres(&points, settings.bins, rng);
         let (centres, _) = kmeans::lloyd(&points, initial, settings.kmeans_iterations, rng);
         let centres = Tensor::from_slice(&centres.concat())
-            .reshape([settings.bins as i64, ACTION_DIM as i64])
+            .reshape([settings.bins as i64, dims.action as i64])
             .to_kind(path.kind())
             .to_device(path.device());
         Ok(Self::new(
             path,
-            shape_of(settings, observation_dim),
+            shape_of(settings, dims.observation),
             centres,
             settings.dropout,
             rng,
@@ -257,11 +256,11 @@ impl super::train::Baseline for BehaviorTransformer {
 
     fn restored(
         settings: &CBetSettings,
-        observation_dim: usize,
+        dims: Dims,
         file: &TensorFile,
         path: &nn::Path,
     ) -> Result<Self, LearningError> {
-        let shape = [settings.bins as i64, ACTION_DIM as i64];
+        let shape = [settings.bins as i64, dims.action as i64];
         let centres = Tensor::from_slice(&file.values(CENTRES, &shape)?)
             .reshape(shape)
             .to_kind(path.kind())
@@ -269,7 +268,7 @@ impl super::train::Baseline for BehaviorTransformer {
         let mut rng = random::generator(settings.seed, random::Stream::Weights);
         Ok(Self::new(
             path,
-            shape_of(settings, observation_dim),
+            shape_of(settings, dims.observation),
             centres,
             settings.dropout,
             &mut rng,

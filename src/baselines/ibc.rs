@@ -18,8 +18,7 @@ use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use tch::{Kind, Tensor, nn};
 
-use super::train::Optimization;
-use crate::engine::ACTION_DIM;
+use super::train::{Dims, Optimization};
 use crate::learning::LearningError;
 use crate::learning::checkpoint::TensorFile;
 use crate::learning::data::{WindowShape, Windows, global_condition, global_condition_dim};
@@ -36,6 +35,8 @@ pub struct EnergyMlp {
     hidden: Vec<Linear>,
     output: Linear,
     dropout: f64,
+    /// Its input width: the condition's and the K actions' (D_a each).
+    inputs: i64,
 }
 
 impl EnergyMlp {
@@ -59,6 +60,7 @@ impl EnergyMlp {
             hidden,
             output,
             dropout,
+            inputs,
         }
     }
 
@@ -269,22 +271,22 @@ impl super::train::Baseline for EnergyMlp {
 
     fn fresh(
         settings: &IbcSettings,
-        observation_dim: usize,
+        dims: Dims,
         _windows: &Windows,
         path: &nn::Path,
         rng: &mut ChaCha8Rng,
     ) -> Result<Self, LearningError> {
-        Ok(Self::of(settings, observation_dim, path, rng))
+        Ok(Self::of(settings, dims, path, rng))
     }
 
     fn restored(
         settings: &IbcSettings,
-        observation_dim: usize,
+        dims: Dims,
         _file: &TensorFile,
         path: &nn::Path,
     ) -> Result<Self, LearningError> {
         let mut rng = random::generator(settings.seed, random::Stream::Weights);
-        Ok(Self::of(settings, observation_dim, path, &mut rng))
+        Ok(Self::of(settings, dims, path, &mut rng))
     }
 
     fn extra_tensors(&self) -> Vec<(String, Tensor)> {
@@ -334,23 +336,19 @@ impl super::train::Baseline for EnergyMlp {
     ) -> Vec<Vec<f64>> {
         let condition = global_condition(observations, Some(goals));
         let previous = if settings.warm_start { previous } else { &[] };
-        let dim = ACTION_DIM * settings.action_steps;
+        // D_a K: the input width less the condition's.
+        let dim = (self.inputs - condition.size()[1]) as usize;
         sample_actions(self, &condition, dim, Dfo::of(settings), previous, rngs)
     }
 }
 
 impl EnergyMlp {
-    /// The MLP of `settings` over τ_s observations and goals of D_o and K actions.
-    fn of(
-        settings: &IbcSettings,
-        observation_dim: usize,
-        path: &nn::Path,
-        rng: &mut ChaCha8Rng,
-    ) -> Self {
-        let condition = global_condition_dim(settings.observation_steps, observation_dim);
+    /// The MLP of `settings` over τ_s observations and goals of D_o and K actions of D_a.
+    fn of(settings: &IbcSettings, dims: Dims, path: &nn::Path, rng: &mut ChaCha8Rng) -> Self {
+        let condition = global_condition_dim(settings.observation_steps, dims.observation);
         Self::new(
             path,
-            (condition + ACTION_DIM * settings.action_steps) as i64,
+            (condition + dims.action * settings.action_steps) as i64,
             settings.width as i64,
             settings.layers,
             settings.dropout,

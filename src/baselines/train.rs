@@ -30,7 +30,7 @@ use tch::{Device, Kind, Tensor, nn};
 
 use crate::engine::{ACTION_DIM, Dataset, Demonstration};
 use crate::learning::checkpoint::{self, DatasetRecord, TensorFile, normalizer_tensors};
-use crate::learning::data::{WindowShape, Windows, fit_normalizer, observation_dim};
+use crate::learning::data::{WindowShape, Windows, action_dim, fit_normalizer, observation_dim};
 use crate::learning::optim::{AdamW, clip_grad_norm, cosine_with_warmup};
 use crate::learning::parameters::Parameters;
 use crate::learning::random::{self, Stream};
@@ -81,11 +81,11 @@ pub trait Baseline: Sized {
     fn optimization(settings: &Self::Settings) -> Optimization;
     /// The training windows: τ_s (or W) observations and the actions at the same steps.
     fn window_shape(settings: &Self::Settings) -> WindowShape;
-    /// A fresh model on `path` for observations of D_o = `observation_dim`, drawing its
+    /// A fresh model on `path` for observations and actions of `dims`, drawing its
     /// weights, and whatever it fits to the data first, from `rng`.
     fn fresh(
         settings: &Self::Settings,
-        observation_dim: usize,
+        dims: Dims,
         windows: &Windows,
         path: &nn::Path,
         rng: &mut ChaCha8Rng,
@@ -93,7 +93,7 @@ pub trait Baseline: Sized {
     /// The model `file` holds, built on `path` (its weights are loaded afterwards).
     fn restored(
         settings: &Self::Settings,
-        observation_dim: usize,
+        dims: Dims,
         file: &TensorFile,
         path: &nn::Path,
     ) -> Result<Self, LearningError>;
@@ -140,6 +140,23 @@ pub struct BaselineMeta {
     pub dataset: DatasetRecord,
 }
 
+impl BaselineMeta {
+    /// The model's D_o and D_a.
+    pub fn dims(&self) -> Dims {
+        Dims {
+            observation: self.observation_dim,
+            action: self.action_dim,
+        }
+    }
+}
+
+/// D_o and D_a of a model's observations and actions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Dims {
+    pub observation: usize,
+    pub action: usize,
+}
+
 /// A model and its parameters.
 pub struct Model<M> {
     pub model: M,
@@ -149,13 +166,13 @@ pub struct Model<M> {
 impl<M: Baseline> Model<M> {
     fn fresh(
         settings: &M::Settings,
-        observation_dim: usize,
+        dims: Dims,
         windows: &Windows,
         device: Device,
     ) -> Result<Self, LearningError> {
         let store = Parameters::store(device, Kind::Float);
         let mut rng = random::generator(M::optimization(settings).seed, Stream::Weights);
-        let model = M::fresh(settings, observation_dim, windows, &store.root(), &mut rng)?;
+        let model = M::fresh(settings, dims, windows, &store.root(), &mut rng)?;
         Ok(Self {
             model,
             parameters: Parameters::of(store),
@@ -164,12 +181,12 @@ impl<M: Baseline> Model<M> {
 
     fn restored(
         settings: &M::Settings,
-        observation_dim: usize,
+        dims: Dims,
         file: &TensorFile,
         device: Device,
     ) -> Result<Self, LearningError> {
         let store = Parameters::store(device, Kind::Float);
-        let model = M::restored(settings, observation_dim, file, &store.root())?;
+        let model = M::restored(settings, dims, file, &store.root())?;
         let parameters = Parameters::of(store);
         parameters.load(file, "model.")?;
         Ok(Self { model, parameters })
@@ -196,7 +213,7 @@ impl<M: Baseline> Trained<M> {
         let Model {
             model,
             mut parameters,
-        } = Model::<M>::restored(&settings, meta.observation_dim, &file, device)?;
+        } = Model::<M>::restored(&settings, meta.dims(), &file, device)?;
         parameters.freeze();
         Ok(Self {
             model,
@@ -260,7 +277,10 @@ pub fn train<M: Baseline>(
     let device = crate::learning::device(&study.training.device)?;
     let sha256 = file_sha256(dataset_path)?;
     let path = out.join(M::CHECKPOINT);
-    let dim = dataset.demos.first().map_or(0, observation_dim);
+    let dims = Dims {
+        observation: dataset.demos.first().map_or(0, observation_dim),
+        action: dataset.demos.first().map_or(ACTION_DIM, action_dim),
+    };
     let demos: Vec<&Demonstration> = dataset.demos.iter().collect();
     let no_demos = || LearningError::Dataset {
         path: dataset_path.to_path_buf(),
@@ -280,9 +300,9 @@ pub fn train<M: Baseline>(
             Some(file) => {
                 let meta = read_meta(&file, M::NAME)?;
                 check_same_run::<M>(&file, &meta, settings, &sha256, dataset_path)?;
-                let normalizer = file.normalizer(dim, ACTION_DIM)?;
+                let normalizer = file.normalizer(dims.observation, dims.action)?;
                 let windows = windows_of(&normalizer);
-                let model = Model::<M>::restored(settings, dim, &file, device)?;
+                let model = Model::<M>::restored(settings, dims, &file, device)?;
                 let optimizer = optimizer_of(&model.parameters, &optimization);
                 let named = model.parameters.named();
                 let progress = Progress::restore(&file, named, optimizer, meta.step)?;
@@ -298,7 +318,7 @@ pub fn train<M: Baseline>(
                         message: "no training window: every demo is too short".into(),
                     });
                 }
-                let model = Model::<M>::fresh(settings, dim, &windows, device)?;
+                let model = Model::<M>::fresh(settings, dims, &windows, device)?;
                 let optimizer = optimizer_of(&model.parameters, &optimization);
                 let rng = random::generator(optimization.seed, Stream::Batches);
                 let state = State {
@@ -329,8 +349,8 @@ pub fn train<M: Baseline>(
             legible_version: env!("CARGO_PKG_VERSION").into(),
             method: M::NAME.into(),
             settings: serde_json::to_value(settings).expect("settings serialize"),
-            observation_dim: dim,
-            action_dim: ACTION_DIM,
+            observation_dim: dims.observation,
+            action_dim: dims.action,
             step: state.progress.step,
             dataset: record.clone(),
         };

@@ -122,15 +122,16 @@ pub struct ChunkBench {
 }
 
 /// Times `repeats` of each side on the CPU, the sides taking turns after two untimed rounds.
-/// `observation_dim`: D_o of the study's task.
+/// `observation_dim`, `action_dim`: D_o and D_a of the study's task.
 pub fn bench_diffusion(
     settings: &TrainingSettings,
     observation_dim: usize,
+    action_dim: usize,
     batch: usize,
     environments: usize,
     repeats: usize,
 ) -> Result<DiffusionBench, LearningError> {
-    let config = network_config(settings, observation_dim);
+    let config = network_config(settings, observation_dim, action_dim);
     let mut rng = ChaCha8Rng::seed_from_u64(0);
     let network = Network::new(&config, Device::Cpu, Kind::Float, &mut rng);
     let horizon = settings.horizon as i64;

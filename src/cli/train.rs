@@ -89,6 +89,7 @@ pub fn bench(
     let bench = crate::bench::diffusion::bench_diffusion(
         &study.training,
         task.observation_dim(),
+        task.action_dim(),
         batch,
         environments,
         repeats,

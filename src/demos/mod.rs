@@ -152,7 +152,8 @@ pub fn play_scripts(
             .unwrap_or(0),
         Playing::Steps(steps) => steps,
     };
-    let action = |script: &[crate::engine::Action], step: usize| script[step.min(script.len() - 1)];
+    let action =
+        |script: &[crate::engine::Action], step: usize| script[step.min(script.len() - 1)].clone();
     for step in 0..steps {
         for (env, record) in records.iter_mut().enumerate() {
             if playing != Playing::UntilTheLastEnds || step < scripts[env].len() {
@@ -161,9 +162,7 @@ pub fn play_scripts(
         }
         let actions: Vec<crate::engine::Action> =
             scripts.iter().map(|script| action(script, step)).collect();
-        let targets: Vec<[f64; 3]> = actions.iter().map(|a| [a[0], a[1], a[2]]).collect();
-        let grippers: Vec<f64> = actions.iter().map(|a| a[3]).collect();
-        observation = sim.step(&targets, &grippers)?;
+        observation = sim.step(&actions)?;
     }
     Ok(())
 }

@@ -27,11 +27,11 @@ use super::checkpoint::{CheckpointMeta, FILE_NAME, FORMAT, meta_tensor, read_met
 use super::network::Network;
 use super::schedule::NoiseSchedule;
 use super::unet::UnetConfig;
-use crate::engine::ACTION_DIM;
-use crate::engine::{Dataset, Demonstration};
+use crate::engine::{ACTION_DIM, Dataset, Demonstration};
 use crate::learning::checkpoint::{self, DatasetRecord, TensorFile, normalizer_tensors};
 use crate::learning::data::{
-    WindowShape, Windows, fit_normalizer, global_condition, global_condition_dim, observation_dim,
+    WindowShape, Windows, action_dim, fit_normalizer, global_condition, global_condition_dim,
+    observation_dim,
 };
 use crate::learning::optim::{AdamW, cosine_with_warmup, ema_decay, ema_update};
 use crate::learning::random::{self, Stream, gaussian};
@@ -123,8 +123,10 @@ impl<'a> Session<'a> {
         device: Device,
     ) -> Result<Self, LearningError> {
         let observation_dim = dataset.demos.first().map_or(0, observation_dim);
+        let action_dim = dataset.demos.first().map_or(ACTION_DIM, action_dim);
         let (normalizer, record) = start(dataset, dataset_path, String::new(), settings)?;
-        let state = fresh(&network_config(settings, observation_dim), settings, device);
+        let config = network_config(settings, observation_dim, action_dim);
+        let state = fresh(&config, settings, device);
         Self::new(
             state,
             &record,
@@ -213,14 +215,15 @@ pub fn train(
     let sha256 = file_sha256(dataset_path)?;
     let checkpoint_path = out.join(FILE_NAME);
     let observation_dim = dataset.demos.first().map_or(0, observation_dim);
-    let config = network_config(settings, observation_dim);
+    let action_dim = dataset.demos.first().map_or(ACTION_DIM, action_dim);
+    let config = network_config(settings, observation_dim, action_dim);
 
     let (state, normalizer, record, resumed_from) =
         match existing_checkpoint(&checkpoint_path, options)? {
             Some(file) => {
                 let meta = read_meta(&file)?;
                 check_same_run(&file, &meta, settings, action_steps, &sha256, dataset_path)?;
-                let normalizer = file.normalizer(observation_dim, ACTION_DIM)?;
+                let normalizer = file.normalizer(observation_dim, action_dim)?;
                 let state = restore(&file, &meta, &config, device)?;
                 (state, normalizer, meta.dataset, Some(meta.step))
             }
@@ -247,7 +250,7 @@ pub fn train(
             action_steps,
             network: config.clone(),
             observation_dim,
-            action_dim: ACTION_DIM,
+            action_dim,
             step: session.state.progress.step,
             dataset: record.clone(),
         };
@@ -308,9 +311,13 @@ pub fn train(
 
 /// The U-Net of `settings` for D_a-wide chunks conditioned on τ_s observations of D_o
 /// (`observation_dim`) and the goal.
-pub fn network_config(settings: &TrainingSettings, observation_dim: usize) -> UnetConfig {
+pub fn network_config(
+    settings: &TrainingSettings,
+    observation_dim: usize,
+    action_dim: usize,
+) -> UnetConfig {
     UnetConfig {
-        input_dim: ACTION_DIM as i64,
+        input_dim: action_dim as i64,
         global_cond_dim: global_condition_dim(settings.observation_steps, observation_dim) as i64,
         diffusion_step_embed_dim: settings.diffusion_step_embed_dim as i64,
         down_dims: settings.down_dims.iter().map(|&d| d as i64).collect(),
@@ -554,7 +561,7 @@ mod tests {
             ee_position: (0..6).map(|t| [end * t as f64, 1.0, 0.0]).collect(),
             gripper_opening: vec![0.04; 6],
             objects: vec![vec![0.5, 0.5, 0.5]; 6],
-            actions: (0..6).map(|t| [t as f64, 0.0, 0.0, -1.0]).collect(),
+            actions: (0..6).map(|t| vec![t as f64, 0.0, 0.0, -1.0]).collect(),
             goal: None,
         };
         let demos = [demo(1.0), demo(2.0)];

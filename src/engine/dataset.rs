@@ -7,7 +7,8 @@
 //!     obs/robot0_eef_pos       (T, 3)  end-effector position (m)
 //!     obs/robot0_gripper_qpos  (T, 1)  gripper opening (m)
 //!     obs/object               (T, D)  the task's scene objects' states, in its order
-//!     actions                  (T, 4)  end-effector position target (m), gripper command
+//!     actions                  (T, D_a) end-effector position target (m), gripper command,
+//!                                       and the wrist angle (rad) where the scene has one
 //! mask/<target>         names of the demos with that target
 //! ```
 //!
@@ -41,8 +42,9 @@ pub struct Demonstration {
     pub gripper_opening: Vec<f64>,
     /// (T, D_obj) the scene objects' states ([`super::Observation::objects`]).
     pub objects: Vec<Vec<f64>>,
-    /// (T, 4) actions: end-effector position target (m), gripper command (−1 open, +1 closed).
-    pub actions: Vec<[f64; 4]>,
+    /// (T, D_a) actions ([`super::Action`]): end-effector position target (m), gripper command
+    /// (−1 open, +1 closed), and the wrist angle (rad) where the scene has one.
+    pub actions: Vec<super::Action>,
     /// The goal observation the learned methods are conditioned on in training (D_o), where
     /// the task builds it (the kitchen: the authors' masked goal); `None`: the demo's final
     /// observation (`crate::learning::data::goal`). Not stored in the dataset: the task fills
@@ -117,7 +119,7 @@ pub fn write(path: &Path, dataset: &Dataset) -> Result<(), EngineError> {
             }
             let entry = PyDict::new(py);
             entry.set_item("obs", obs)?;
-            entry.set_item("actions", arrays::matrix(py, &demo.actions)?)?;
+            entry.set_item("actions", object_matrix(py, &demo.actions)?)?;
             entry.set_item("attrs", attrs)?;
             demos.append(entry)?;
         }
@@ -148,7 +150,7 @@ pub fn read(path: &Path, keys: &DatasetKeys) -> Result<Dataset, EngineError> {
             (
                 path.to_string_lossy().as_ref(),
                 obs_keys,
-                (&keys.actions, 4),
+                (&keys.actions, None::<usize>),
                 &keys.target_attribute,
                 keys.target_masks.clone(),
             ),
@@ -201,6 +203,19 @@ impl RawDemo {
         let steps = self.actions.shape.first().copied().unwrap_or(0);
         let width = self.objects.shape.get(1).copied().unwrap_or(0);
         let objects = self.objects.expect(call, &[steps, width])?;
+        let action_dim = self.actions.shape.get(1).copied().unwrap_or(0);
+        if ![super::ACTION_DIM, super::ACTION_DIM + 1].contains(&action_dim) {
+            return Err(EngineError::Input {
+                call: call.to_string(),
+                message: format!(
+                    "demo for {:?}: actions have {action_dim} columns; an action is the \
+                     end-effector position, the gripper command and possibly a wrist angle \
+                     (4 or 5)",
+                    self.target
+                ),
+            });
+        }
+        let actions = self.actions.expect(call, &[steps, action_dim])?;
         Ok(Demonstration {
             target: self.target,
             mode: self.mode,
@@ -210,13 +225,13 @@ impl RawDemo {
                 0 => vec![Vec::new(); steps],
                 _ => objects.chunks(width).map(<[f64]>::to_vec).collect(),
             },
-            actions: self.actions.expect_rows(call, steps)?,
+            actions: actions.chunks(action_dim).map(<[f64]>::to_vec).collect(),
             goal: None,
         })
     }
 }
 
-/// `(T, D)` rows as a float64 numpy matrix (`(T, 0)` when there are no objects).
+/// `(T, D)` rows as a float64 numpy matrix (`(T, 0)` when there are no objects or actions).
 fn object_matrix<'py>(py: Python<'py>, rows: &[Vec<f64>]) -> PyResult<Bound<'py, PyAny>> {
     let width = rows.first().map_or(0, Vec::len);
     let flat: Vec<f64> = rows.iter().flatten().copied().collect();

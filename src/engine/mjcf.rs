@@ -310,6 +310,20 @@ fn missing_part(document: &roxmltree::Document<'_>) -> Option<(&'static str, &'s
     })
 }
 
+/// The name of the `<custom><text>` that sets the controller's modes (`python/mujoco_sim.py`:
+/// `clamp-limits`, `wrist`).
+pub const CONTROLLER_TEXT: &str = "legible:controller";
+
+/// D_a of the scene's actions: [`super::ACTION_DIM`], one more where the controller has the
+/// `wrist` mode (its action's wrist angle).
+pub fn action_dim(path: &Path) -> Result<usize, MjcfError> {
+    let text = read(path)?;
+    let document = parse(path, &text)?;
+    let modes = super::scene_assets::custom_text(&document, CONTROLLER_TEXT).unwrap_or_default();
+    let wrist = modes.split_whitespace().any(|mode| mode == "wrist");
+    Ok(super::ACTION_DIM + usize::from(wrist))
+}
+
 /// The scene file's text.
 fn read(path: &Path) -> Result<String, MjcfError> {
     std::fs::read_to_string(path).map_err(|source| MjcfError::Read {
@@ -372,6 +386,26 @@ mod tests {
 
     fn check(text: &str) -> Result<(), MjcfError> {
         validate_text(Path::new("scene.xml"), text)
+    }
+
+    #[test]
+    fn a_scene_whose_controller_has_the_wrist_has_actions_of_five() {
+        let scene = |name: &str| {
+            Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("studies/scenes")
+                .join(name)
+        };
+        assert_eq!(action_dim(&scene("franka_kitchen.xml")).unwrap(), 5);
+        assert_eq!(action_dim(&scene("block_reach.xml")).unwrap(), 4);
+        assert_eq!(action_dim(&scene("kitchen.xml")).unwrap(), 4);
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("scene.xml");
+        std::fs::write(
+            &path,
+            "<mujoco><custom><text name=\"legible:controller\" data=\"clamp-limits\"/></custom></mujoco>",
+        )
+        .unwrap();
+        assert_eq!(action_dim(&path).unwrap(), 4, "clamp-limits alone adds nothing");
     }
 
     #[test]

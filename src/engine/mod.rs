@@ -30,10 +30,23 @@ pub use mujoco::{MujocoSim, Observation, SceneGeometry};
 /// The arm's joint count (the Franka Panda's chain).
 pub const ARM_JOINTS: usize = 7;
 pub type Joints = [f64; ARM_JOINTS];
-/// D_a of the controller's action: the end-effector position target (m) and the gripper
-/// command (−1 open, +1 closed).
+/// One action of the controller, D_a numbers: the end-effector position target (m), the
+/// gripper command (−1 open, +1 closed), and where the scene's controller has the `wrist`
+/// mode ([`MujocoSim::action_dim`]) a wrist angle (rad, home's orientation turned about the
+/// approach axis). Every action of a dataset, a network and a rollout has the scene's D_a.
+pub type Action = Vec<f64>;
+/// D_a of a scene without the wrist: position and gripper.
 pub const ACTION_DIM: usize = 4;
-pub type Action = [f64; ACTION_DIM];
+/// Index of the gripper command in an [`Action`], and of the wrist angle where there is one.
+pub const GRIPPER: usize = 3;
+pub const WRIST: usize = 4;
+
+/// The action of `position` and `gripper`, and `wrist` where the scene has one.
+pub fn action(position: Vec3, gripper: f64, wrist: Option<f64>) -> Action {
+    let mut action = vec![position[0], position[1], position[2], gripper];
+    action.extend(wrist);
+    action
+}
 /// A point or vector in the world frame (metres).
 pub type Vec3 = [f64; 3];
 /// A 3×7 translational Jacobian, row-major: `jacobian[row][joint]`.

@@ -14,7 +14,7 @@ use pyo3::types::PyDict;
 use super::arrays::{self, Array};
 use super::drake::{EndEffectorKinematics, call_handle_path, read_kinematics};
 use super::interpreter::{import, with_python};
-use super::{EngineError, Joints, Vec3, mjcf};
+use super::{ACTION_DIM, Action, EngineError, GRIPPER, Joints, Vec3, WRIST, mjcf};
 
 /// The Python class behind [`MujocoSim`], as calls are named in errors.
 pub const SIM: &str = "mujoco_sim.SceneSim";
@@ -27,6 +27,8 @@ pub struct MujocoSim {
     object_widths: Vec<usize>,
     /// Width of each scene object's pose ([`Observation::object_poses`]).
     object_pose_widths: Vec<usize>,
+    /// D_a ([`Self::action_dim`]).
+    action_dim: usize,
 }
 
 /// What every environment shows after a reset or a step; each field has N entries.
@@ -85,11 +87,13 @@ impl MujocoSim {
             )?;
             let object_widths = sim.call_method0("object_widths")?.extract()?;
             let object_pose_widths = sim.call_method0("object_pose_widths")?.extract()?;
+            let action_dim = sim.call_method0("action_dim")?.extract()?;
             Ok(Self {
                 sim: sim.unbind(),
                 environments,
                 object_widths,
                 object_pose_widths,
+                action_dim,
             })
         })
     }
@@ -112,16 +116,42 @@ impl MujocoSim {
         })
     }
 
-    /// One control step toward end-effector targets `(N, 3)` with gripper commands `(N,)`.
-    pub fn step(&self, ee_targets: &[Vec3], gripper: &[f64]) -> Result<Observation, EngineError> {
-        self.check_batch("step", ee_targets.len())?;
-        self.check_batch("step", gripper.len())?;
+    /// D_a of the scene's actions: 4 (end-effector position, gripper), 5 where the scene's
+    /// controller has the `wrist` mode (`SceneSim.action_dim`).
+    pub fn action_dim(&self) -> usize {
+        self.action_dim
+    }
+
+    /// One control step: each environment's action (`N` actions of [`Self::action_dim`]
+    /// numbers: end-effector target, gripper command, and the wrist angle where the scene has
+    /// one).
+    pub fn step(&self, actions: &[Action]) -> Result<Observation, EngineError> {
+        self.check_batch("step", actions.len())?;
+        if let Some(action) = actions.iter().find(|a| a.len() != self.action_dim) {
+            return Err(EngineError::Input {
+                call: format!("{SIM}.step"),
+                message: format!(
+                    "an action of {} numbers, where this scene's have {} (end-effector \
+                     position, gripper{})",
+                    action.len(),
+                    self.action_dim,
+                    if self.action_dim > ACTION_DIM { ", wrist" } else { "" }
+                ),
+            });
+        }
+        let targets: Vec<Vec3> = actions.iter().map(|a| [a[0], a[1], a[2]]).collect();
+        let grippers: Vec<f64> = actions.iter().map(|a| a[GRIPPER]).collect();
+        let wrists: Option<Vec<f64>> = (self.action_dim > ACTION_DIM)
+            .then(|| actions.iter().map(|a| a[WRIST]).collect());
         self.call_observing("step", |py| {
-            Ok(
-                (arrays::matrix(py, ee_targets)?, arrays::vector(py, gripper))
+            let targets = arrays::matrix(py, &targets)?;
+            let grippers = arrays::vector(py, &grippers);
+            Ok(match &wrists {
+                Some(wrists) => (targets, grippers, arrays::vector(py, wrists))
                     .into_pyobject(py)?
                     .into_any(),
-            )
+                None => (targets, grippers).into_pyobject(py)?.into_any(),
+            })
         })
     }
 

@@ -17,6 +17,11 @@ pub const MARKER: &str = "legible:assets";
 
 /// The scene's asset source, if its text names one.
 pub fn source(document: &roxmltree::Document<'_>) -> Option<String> {
+    custom_text(document, MARKER)
+}
+
+/// The data of the scene's `<custom><text name="NAME" data=…/>`, if it has one.
+pub fn custom_text(document: &roxmltree::Document<'_>, name: &str) -> Option<String> {
     document
         .descendants()
         .filter(|node| node.tag_name().name() == "text")
@@ -24,7 +29,7 @@ pub fn source(document: &roxmltree::Document<'_>) -> Option<String> {
             node.parent_element()
                 .is_some_and(|p| p.tag_name().name() == "custom")
         })
-        .find(|node| node.attribute("name") == Some(MARKER))
+        .find(|node| node.attribute("name") == Some(name))
         .and_then(|node| node.attribute("data"))
         .map(str::to_string)
 }

@@ -5,7 +5,7 @@ use indicatif::ProgressBar;
 
 use super::Recording;
 use super::schedule::{EpisodeSpec, Target};
-use crate::engine::{Action, EngineError, MujocoSim, Observation, Vec3};
+use crate::engine::{Action, EngineError, MujocoSim, Observation};
 use crate::policy::{Goals, Policy};
 use crate::settings::Study;
 
@@ -101,13 +101,12 @@ pub fn rollout_policy(
                     past.push(observed(&observation, env));
                 }
             }
-            let actions: Vec<Action> = chunk.iter().map(|actions| actions[offset]).collect();
+            let actions: Vec<Action> =
+                chunk.iter().map(|actions| actions[offset].clone()).collect();
             for (env, recording) in recordings.iter_mut().enumerate() {
-                recording.push(&observation, env, actions[env]);
+                recording.push(&observation, env, actions[env].clone());
             }
-            let positions: Vec<Vec3> = actions.iter().map(|a| [a[0], a[1], a[2]]).collect();
-            let grippers: Vec<f64> = actions.iter().map(|a| a[3]).collect();
-            observation = sim.step(&positions, &grippers)?;
+            observation = sim.step(&actions)?;
             step += 1;
             progress.set_position(step as u64);
         }

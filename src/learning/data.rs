@@ -3,8 +3,9 @@
 //!
 //! Observation (D_o = 4 + D_obj, the task's layout, `crate::tasks`): end-effector position
 //! (3, m), gripper opening (1, m), then the task's objects' states (block reach: each block's
-//! centre, 3 m each; D_o = 10 for two blocks). Action (D_a = 4): end-effector position target
-//! (m), gripper command.
+//! centre, 3 m each; D_o = 10 for two blocks). Action (D_a = 4, the dataset's): end-effector
+//! position target (m), gripper command, and a wrist angle (rad, D_a = 5) where the scene has
+//! one (`crate::engine::Action`).
 //! Goal: a demo's final observation. The condition of a chunk (the paper, Sec. IV-B):
 //! `[s_{t−τ_s+1}, …, s_t, g, …, g]`, τ_s observations then τ_s repetitions of the goal, all
 //! normalized; the null token ∅ is the goal part set to zeros.
@@ -33,6 +34,12 @@ pub fn observation_dim(demo: &Demonstration) -> usize {
     4 + demo.objects.first().map_or(0, Vec::len)
 }
 
+/// D_a of a demo's actions (4, or 5 with the wrist angle); [`ACTION_DIM`] for a demo of no
+/// steps.
+pub fn action_dim(demo: &Demonstration) -> usize {
+    demo.actions.first().map_or(ACTION_DIM, Vec::len)
+}
+
 /// (T, D_o) observations of a demo.
 pub fn observations(demo: &Demonstration) -> Vec<Vec<f64>> {
     (0..demo.steps())
@@ -57,16 +64,17 @@ pub fn goal(demo: &Demonstration) -> Vec<f64> {
     }
 }
 
-/// Fits observation, goal and action ranges on `demos` (of one D_o).
+/// Fits observation, goal and action ranges on `demos` (of one D_o and one D_a).
 pub fn fit_normalizer(demos: &[&Demonstration]) -> Option<Normalizer> {
     let dim = observation_dim(demos.first()?);
+    let action_dim = action_dim(demos.first()?);
     let observations: Vec<Vec<f64>> = demos.iter().flat_map(|demo| observations(demo)).collect();
     let goals: Vec<Vec<f64>> = demos.iter().map(|demo| goal(demo)).collect();
     let actions: Vec<&Action> = demos.iter().flat_map(|demo| &demo.actions).collect();
     Some(Normalizer {
         observation: MinMax::fit(observations.iter().map(|r| r.as_slice()), dim)?,
         goal: MinMax::fit(goals.iter().map(|r| r.as_slice()), dim)?,
-        action: MinMax::fit(actions.iter().map(|r| r.as_slice()), ACTION_DIM)?,
+        action: MinMax::fit(actions.iter().map(|r| r.as_slice()), action_dim)?,
     })
 }
 
@@ -133,7 +141,7 @@ impl Windows {
                     observation_rows.extend_from_slice(&demo_observations[row(start + offset)]);
                 }
                 for offset in 0..shape.horizon as isize {
-                    action_rows.extend(demo.actions[row(start + offset)]);
+                    action_rows.extend_from_slice(&demo.actions[row(start + offset)]);
                 }
                 goal_rows.extend(goal(demo));
             }
@@ -156,7 +164,7 @@ impl Windows {
             ),
             actions: tensor(
                 &action_rows,
-                &[count, horizon, ACTION_DIM as i64],
+                &[count, horizon, normalizer.action.dim() as i64],
                 &normalizer.action,
             ),
             goals: tensor(&goal_rows, &[count, dim as i64], &normalizer.goal),
@@ -192,7 +200,7 @@ mod tests {
             ee_position: (0..5).map(|t| [t as f64, 0.0, 0.0]).collect(),
             gripper_opening: vec![0.04; 5],
             objects: vec![vec![0.0, 0.0, 0.0, 1.0, 1.0, 1.0]; 5],
-            actions: (0..5).map(|t| [t as f64, 0.0, 0.0, -1.0]).collect(),
+            actions: (0..5).map(|t| vec![t as f64, 0.0, 0.0, -1.0]).collect(),
             goal: None,
         };
         let normalizer = fit_normalizer(&[&demo]).unwrap();

@@ -16,7 +16,7 @@ use super::{Goals, Policy, PolicyError};
 use crate::arms::Arm;
 use crate::baselines::train::acting_settings;
 use crate::baselines::{Baseline, BehaviorTransformer, EnergyMlp, Trained};
-use crate::engine::{ACTION_DIM, Action, Dataset};
+use crate::engine::{Action, Dataset};
 use crate::learning::{TrainOptions, TrainingReport};
 use crate::settings::Study;
 
@@ -175,8 +175,9 @@ impl<M: Baseline> Policy for BaselinePolicy<'_, M> {
             &self.previous,
             &mut self.rngs,
         );
+        let action_dim = trained.meta.action_dim;
         let actions = trained.normalizer.action.unnormalize(
-            &tensor(self.previous.concat(), &[-1, ACTION_DIM as i64]).to_kind(Kind::Double),
+            &tensor(self.previous.concat(), &[-1, action_dim as i64]).to_kind(Kind::Double),
         );
         let rows: Vec<f64> = Vec::try_from(actions.flatten(0, -1)).expect("doubles");
         let chunk = rows.len() / batch as usize;
@@ -184,8 +185,8 @@ impl<M: Baseline> Policy for BaselinePolicy<'_, M> {
             .chunks(chunk)
             .map(|environment| {
                 environment
-                    .chunks(ACTION_DIM)
-                    .map(|row| row.try_into().expect("D_a values"))
+                    .chunks(action_dim)
+                    .map(<[f64]>::to_vec)
                     .collect()
             })
             .collect())

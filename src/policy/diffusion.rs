@@ -101,7 +101,7 @@ impl Policy for GuidedDiffusion<'_> {
                 chunk
                     .executed(b, steps, executed)
                     .into_iter()
-                    .map(|action| std::array::from_fn(|i| action[i]))
+                    .map(<[f64]>::to_vec)
                     .collect()
             })
             .collect())

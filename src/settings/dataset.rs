@@ -16,7 +16,8 @@ pub struct DatasetKeys {
     /// each block's centre, m). Also read as `blocks`, its name before tasks.
     #[serde(alias = "blocks")]
     pub objects: String,
-    /// `<key>`: actions, end-effector position target and gripper command, (T, 4).
+    /// `<key>`: actions, end-effector position target, gripper command and the wrist angle where
+    /// the scene has one, (T, 4) or (T, 5).
     pub actions: String,
     /// The attribute of `data/demo_N` naming its target block.
     pub target_attribute: String,

@@ -79,12 +79,16 @@ pub use crate::engine::ACTION_DIM;
 /// A study's task, built from its scene by its registry entry; it derefs to its
 /// [`TaskKind`].
 #[derive(Debug, Clone)]
-pub struct Task(Arc<dyn TaskKind>);
+pub struct Task {
+    kind: Arc<dyn TaskKind>,
+    /// D_a of the scene's controller ([`crate::engine::mjcf::action_dim`]).
+    action_dim: usize,
+}
 
 impl std::ops::Deref for Task {
     type Target = dyn TaskKind;
     fn deref(&self) -> &Self::Target {
-        &*self.0
+        &*self.kind
     }
 }
 
@@ -499,7 +503,10 @@ impl Task {
             name: study.scene.task.clone(),
             known: registry::names(),
         })?;
-        Ok(Self(Arc::from((entry.build)(study)?)))
+        Ok(Self {
+            kind: Arc::from((entry.build)(study)?),
+            action_dim: crate::engine::mjcf::action_dim(&study.scene.mjcf)?,
+        })
     }
 
     /// D_o: the robot's state and every object's.
@@ -507,9 +514,10 @@ impl Task {
         ROBOT_STATE_DIM + self.objects_dim()
     }
 
-    /// D_a.
+    /// D_a: the end-effector position and the gripper, and the wrist angle where the
+    /// scene's controller has one.
     pub fn action_dim(&self) -> usize {
-        ACTION_DIM
+        self.action_dim
     }
 
     /// The rollouts `legible sweep` evaluates ([`TaskKind::sweep_group_index`]).

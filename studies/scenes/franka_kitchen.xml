@@ -9,7 +9,7 @@
   <option timestep="0.002" integrator="implicitfast" cone="elliptic" impratio="10" />
   <custom>
     <text name="legible:assets" data="gymnasium-robotics==1.4.2" />
-    <text name="legible:controller" data="clamp-limits" />
+    <text name="legible:controller" data="clamp-limits wrist" />
   </custom>
   <asset>
     <texture name="skybox" type="skybox" builtin="gradient" rgb1=".08 .09 .10" rgb2="0 0 0" width="800" height="800" mark="random" markrgb=".8 .8 .8" />

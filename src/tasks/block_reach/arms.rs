@@ -316,7 +316,7 @@ mod tests {
             ee_position: vec![[0.0; 3], end],
             gripper_opening: vec![0.08, 0.05],
             objects: vec![objects.clone(), objects],
-            actions: vec![[0.0, 0.0, 0.0, -1.0]; 2],
+            actions: vec![vec![0.0, 0.0, 0.0, -1.0]; 2],
             goal: None,
         }
     }

@@ -7,7 +7,7 @@ use std::collections::BTreeMap;
 
 use super::script::{GRIPPER_OPEN, grasp_and_lift};
 use super::{Blocks, Criteria, Target, positions};
-use crate::engine::{Action, EngineError, Joints, MujocoSim};
+use crate::engine::{Action, EngineError, Joints, MujocoSim, action};
 use crate::eval::Recording;
 use crate::legibility::ScoreNormalization;
 use crate::settings::Study;
@@ -58,20 +58,17 @@ pub fn execute_reach(
                 observation
                     .ee_position
                     .iter()
-                    .map(|&[x, y, z]| [x, y, z, GRIPPER_OPEN])
+                    .map(|&position| action(position, GRIPPER_OPEN, None))
                     .collect()
             }
             Reach::Actions(script) => {
-                let action = script[step];
-                observation = sim.step(
-                    &vec![[action[0], action[1], action[2]]; n],
-                    &vec![action[3]; n],
-                )?;
-                vec![action; n]
+                let actions = vec![script[step].clone(); n];
+                observation = sim.step(&actions)?;
+                actions
             }
         };
         for (env, recording) in recordings.iter_mut().enumerate() {
-            recording.push(&before, env, actions[env]);
+            recording.push(&before, env, actions[env].clone());
         }
     }
     let scripts: Vec<Vec<Action>> = (0..n)
@@ -81,13 +78,11 @@ pub fn execute_reach(
         })
         .collect();
     for step in 0..scripts[0].len() {
-        let actions: Vec<Action> = scripts.iter().map(|script| script[step]).collect();
+        let actions: Vec<Action> = scripts.iter().map(|script| script[step].clone()).collect();
         for (env, recording) in recordings.iter_mut().enumerate() {
-            recording.push(&observation, env, actions[env]);
+            recording.push(&observation, env, actions[env].clone());
         }
-        let targets: Vec<[f64; 3]> = actions.iter().map(|a| [a[0], a[1], a[2]]).collect();
-        let grippers: Vec<f64> = actions.iter().map(|a| a[3]).collect();
-        observation = sim.step(&targets, &grippers)?;
+        observation = sim.step(&actions)?;
     }
     Ok(recordings)
 }

@@ -107,7 +107,7 @@ mod tests {
             ee_position: vec![[0.0; 3]; steps],
             gripper_opening: vec![0.08; steps],
             objects,
-            actions: vec![[0.0; 4]; steps],
+            actions: vec![vec![0.0; 4]; steps],
             goal: None,
         }
     }

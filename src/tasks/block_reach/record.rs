@@ -189,10 +189,7 @@ fn run_batch(
                     dt,
                     &mut attempt.rng,
                 ),
-                None => {
-                    let [x, y, z] = start.ee_position;
-                    vec![[x, y, z, GRIPPER_OPEN]]
-                }
+                None => vec![crate::engine::action(start.ee_position, GRIPPER_OPEN, None)],
             }
         })
         .collect();

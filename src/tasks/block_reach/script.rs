@@ -22,7 +22,7 @@ use super::{Mode, Target, opposing};
 use crate::demos::noise::correlated_noise;
 use crate::demos::timing::{minimum_jerk_steps, steps_of, via_bump};
 use crate::demos::{lerp, uniform};
-use crate::engine::{Action, Vec3};
+use crate::engine::{Action, Vec3, action};
 use crate::settings::DemoSettings;
 
 /// Gripper commands (robomimic's convention).
@@ -95,9 +95,7 @@ pub fn script(
     );
 
     let mut actions = Vec::new();
-    let mut act = |position: Vec3, gripper: f64| {
-        actions.push([position[0], position[1], position[2], gripper]);
-    };
+    let mut act = |position: Vec3, gripper: f64| actions.push(action(position, gripper, None));
     for (k, u) in minimum_jerk_steps(transit.steps).enumerate() {
         let fade = (std::f64::consts::PI * (k + 1) as f64 / transit.steps as f64).sin();
         let offset = transit.bump(u);
@@ -122,9 +120,7 @@ pub fn grasp_and_lift(block: Vec3, settings: &DemoSettings, control_dt: f64) -> 
     let grasp = above(settings.grasp_height_m);
     let lifted = above(settings.grasp_height_m + settings.lift_height_m);
     let mut actions = Vec::new();
-    let mut act = |position: Vec3, gripper: f64| {
-        actions.push([position[0], position[1], position[2], gripper]);
-    };
+    let mut act = |position: Vec3, gripper: f64| actions.push(action(position, gripper, None));
     for u in minimum_jerk_steps(steps_of(settings.descend_s, control_dt)) {
         act(lerp(pregrasp, grasp, u), GRIPPER_OPEN);
     }
@@ -208,7 +204,7 @@ mod tests {
         assert!(gripper[..closing].iter().all(|&g| g == GRIPPER_OPEN));
         assert!(gripper[closing..].iter().all(|&g| g == GRIPPER_CLOSED));
         // Closes at the grasp pose: on the right block's centre.
-        let grasp = actions[closing];
+        let grasp = &actions[closing];
         assert!((grasp[0] - 0.55).abs() < 1e-12 && (grasp[1] + 0.10).abs() < 1e-12);
         assert!((grasp[2] - 0.025).abs() < 1e-12);
         let last = actions.last().unwrap();

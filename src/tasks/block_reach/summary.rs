@@ -182,7 +182,7 @@ mod tests {
             ee_position: path.to_vec(),
             gripper_opening: vec![0.08; 4],
             objects: vec![vec![0.4, 0.0, 0.025, 0.4, -0.2, 0.025]; 4],
-            actions: vec![[0.0; 4]; 4],
+            actions: vec![vec![0.0; 4]; 4],
             goal: None,
         };
         let deviation = midway_lateral_deviation(&demo, Target(0)).unwrap();

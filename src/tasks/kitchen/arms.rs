@@ -312,7 +312,7 @@ pub fn reach_actions(ee_path: &[Vec3], plan_dt: f64, dt: f64) -> Vec<Action> {
             let at = (k as f64 * dt / plan_dt).min(segments as f64);
             let i = (at.floor() as usize).min(segments - 1);
             let point = crate::demos::lerp(ee_path[i], ee_path[i + 1], at - i as f64);
-            [point[0], point[1], point[2], GRIPPER_OPEN]
+            crate::engine::action(point, GRIPPER_OPEN, None)
         })
         .collect()
 }
@@ -351,7 +351,7 @@ pub fn oracle_rollouts(
             let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
             let mut handle_path = handle_path_of(kitchen, sim);
             let rest = script(kitchen, &order, &start, study, &mut handle_path, &mut rng)?;
-            Ok(reach.iter().copied().chain(rest).collect())
+            Ok(reach.iter().cloned().chain(rest).collect())
         },
     )
 }

@@ -185,7 +185,7 @@ pub fn steps_for(duration_s: f64, distance_m: f64, dt: f64) -> usize {
 }
 
 fn push(actions: &mut Vec<Action>, point: Vec3, gripper: f64) {
-    actions.push([point[0], point[1], point[2], gripper]);
+    actions.push(crate::engine::action(point, gripper, None));
 }
 
 fn distance(a: Vec3, b: Vec3) -> f64 {
