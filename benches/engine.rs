@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use legible::engine::{DrakeArm, MujocoSim, action};
+use legible::engine::{DrakeArm, MujocoSim, SceneObject, action};
 use legible::scene::random_configurations;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -28,7 +28,14 @@ fn engine(c: &mut Criterion) {
     });
 
     let environments = 50;
-    let sim = MujocoSim::load(&scene, &objects, environments, 20.0, 0.0).unwrap();
+    let sim = MujocoSim::load(
+        &scene,
+        &SceneObject::bodies(&objects),
+        environments,
+        20.0,
+        0.0,
+    )
+    .unwrap();
     let seeds: Vec<u64> = (0..environments as u64).collect();
     let start = sim.reset(&seeds).unwrap();
     let actions: Vec<Vec<f64>> = start

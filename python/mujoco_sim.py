@@ -50,6 +50,16 @@ def _geom_origin(m: mujoco.MjModel, d: mujoco.MjData, g: int) -> np.ndarray:
     return d.geom_xpos[g] - written @ m.mesh_pos[mesh]
 
 
+def _moves_with(m: mujoco.MjModel, geom_body: int, body: int) -> bool:
+    """Whether a geom of `geom_body` is rigidly on `body`: it is that body, or a descendant
+    welded to it (no joint on the way up)."""
+    while geom_body != body:
+        if m.body_jntnum[geom_body] or geom_body == 0:
+            return False
+        geom_body = int(m.body_parentid[geom_body])
+    return True
+
+
 def _custom_text(m: mujoco.MjModel, name: str) -> str | None:
     """The data of the scene's <custom><text name=name>, None if it has none."""
     index = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_TEXT, name)
@@ -94,14 +104,36 @@ def _object_root(m: mujoco.MjModel, body: int, objects: dict) -> str:
     return "the world"
 
 
+class _Object:
+    """One observed object: its first column in observe()'s "objects", whether its body's
+    first joint is free, the body id, that joint's qpos address, and the (qpos address, width)
+    of each joint its state is made of (None: the body's own state)."""
+
+    def __init__(self, column: int, free: bool, body: int, adr: int, joints):
+        self.column, self.free, self.body, self.adr, self.joints = column, free, body, adr, joints
+
+    def width(self) -> int:
+        if self.joints is not None:
+            return sum(width for _, width in self.joints)
+        return 3 if self.free else 1
+
+    def pose_width(self) -> int:
+        if self.joints is not None:
+            return self.width()
+        return 7 if self.free else 1
+
+
 class SceneSim:
     """n_envs copies of an MJCF scene.
 
     mjcf_path: the scene; control_hz: control rate (must divide the physics rate);
-    objects: names of the task's scene objects (bodies of the model), in the task's order; an
-    object's state is its world position (3 numbers) if its first joint is free, the joint's
-    position (1 number) if hinge or slide. jitter_m: half-width of the uniform jitter of each
-    free object's x and y at reset (m).
+    objects: the task's scene objects, in the task's order, each a body of the model (its
+    name) or a body with the joints whose positions are its state ((name, [joint, ...]), as
+    D4RL's OBS_ELEMENT_INDICES pick them). A named body's state is its world position (3
+    numbers) if its first joint is free, the joint's position (1 number) if hinge or slide;
+    with joints, their positions concatenated (a free joint's 7: position and quaternion
+    w, x, y, z). jitter_m: half-width of the uniform jitter of each free object's (or free
+    joint's) x and y at reset (m).
     """
 
     # Task-space controller, per control step (see _ik_step):
@@ -131,7 +163,9 @@ class SceneSim:
         self._finger_qpos = np.array([m.joint(n).qposadr[0] for n in FINGER_JOINTS])
         self._objects = self._object_layout(mjcf_path, list(objects))
         # qpos addresses of the free objects' joints (x, y, z first), in objects order.
-        self._free_qpos = [adr for _, free, _, adr in self._objects if free]
+        self._free_qpos = [adr for o in self._objects
+                           for adr in ([o.adr] if o.joints is None and o.free
+                                       else [a for a, width in o.joints or () if width == 7])]
         self._ee_body = m.body(EE_BODY).id
         self._arm_act = np.array([self._actuator_for(n) for n in ARM_JOINTS])
         # kv / kp of each arm servo (s): a position actuator's gain is kp, its bias
@@ -161,14 +195,16 @@ class SceneSim:
         self.wrist = WRIST in modes
 
     def _object_layout(self, mjcf_path: str, objects: list) -> list:
-        """Per object: (first column in observe()'s "objects", free?, body id, qpos address of
-        its first joint); raises ValueError for a name that is no body or a body without a
-        free, hinge or slide first joint."""
+        """Per object, an _Object; raises ValueError for a name that is no body, a body
+        without a free, hinge or slide first joint, or a joint the model lacks."""
         m = self.model
-        if len(set(objects)) != len(objects):
-            raise ValueError(f"{mjcf_path}: objects {objects} name a body twice")
+        names = [entry if isinstance(entry, str) else entry[0] for entry in objects]
+        if len(set(names)) != len(names):
+            raise ValueError(f"{mjcf_path}: objects {names} name a body twice")
         layout, column = [], 0
-        for name in objects:
+        for entry in objects:
+            name, joint_names = (entry, None) if isinstance(entry, str) else (entry[0],
+                                                                              list(entry[1]))
             body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, name)
             if body < 0:
                 jointed = [m.body(b).name for b in range(m.nbody) if m.body_jntnum[b]]
@@ -182,20 +218,31 @@ class SceneSim:
                 raise ValueError(f"{mjcf_path}: object body {name!r} has {what}; an object needs "
                                  "a free, hinge or slide (first) joint")
             free = kind == mujoco.mjtJoint.mjJNT_FREE
-            layout.append((column, free, body, int(m.jnt_qposadr[m.body_jntadr[body]])))
-            column += 3 if free else 1
+            joints = None
+            if joint_names:
+                joints = []
+                for joint in joint_names:
+                    index = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, joint)
+                    if index < 0:
+                        raise ValueError(f"{mjcf_path}: object {name!r}: no joint {joint!r}")
+                    width = 7 if m.jnt_type[index] == mujoco.mjtJoint.mjJNT_FREE else 1
+                    joints.append((int(m.jnt_qposadr[index]), width))
+            layout.append(_Object(column, free, body, int(m.jnt_qposadr[m.body_jntadr[body]]),
+                                  joints))
+            column += layout[-1].width()
         return layout
 
     def object_widths(self) -> list[int]:
         """Width of each object's state in observe()'s "objects", in objects order: 3 for a
-        free body (world position), 1 for a hinge or slide joint (its position)."""
-        return [3 if free else 1 for _, free, _, _ in self._objects]
+        free body (world position), 1 for a hinge or slide joint (its position); with joints,
+        the sum of theirs (7 a free joint, 1 a hinge or slide)."""
+        return [o.width() for o in self._objects]
 
     def object_pose_widths(self) -> list[int]:
         """Width of each object's pose in observe()'s "object_poses", in objects order: 7 for a
         free body (world position x, y, z and orientation quaternion w, x, y, z), 1 for a hinge
-        or slide joint (its position)."""
-        return [7 if free else 1 for _, free, _, _ in self._objects]
+        or slide joint (its position); with joints, their positions as in its state."""
+        return [o.pose_width() for o in self._objects]
 
     def _actuator_for(self, joint_name: str) -> int:
         """Index of the actuator driving a joint."""
@@ -389,8 +436,13 @@ class SceneSim:
         poses = np.empty((self.n_envs, sum(self.object_pose_widths())))
         for row, pose, d in zip(objects, poses, self.data):
             at = 0
-            for column, free, body, adr in self._objects:
-                if free:
+            for o in self._objects:
+                column, body, adr = o.column, o.body, o.adr
+                if o.joints is not None:
+                    state = np.concatenate([d.qpos[a:a + width] for a, width in o.joints])
+                    row[column:column + len(state)] = pose[at:at + len(state)] = state
+                    at += len(state)
+                elif o.free:
                     row[column:column + 3] = d.xpos[body]
                     pose[at:at + 7] = np.concatenate([d.xpos[body], d.xquat[body]])
                     at += 7
@@ -450,12 +502,19 @@ class SceneSim:
                 out[i, k] = mujoco.mj_geomDistance(m, d, a, b, distmax, None)
         return out
 
+    def handle_offset(self, obj: str, geom: str) -> np.ndarray:
+        """Where geom `geom` (a free object's handle) sits from body `obj`'s origin at the home
+        keyframe, in world axes: (3,) m. Raises ValueError as handle_path."""
+        m, d = self.model, self._scratch
+        point = self.handle_path(obj, geom, [0.0])[0]
+        return point - d.xpos[m.body(obj).id]
+
     def handle_path(self, obj: str, geom: str, positions) -> np.ndarray:
         """Where geom `geom` (an object's handle) lies with object `obj`'s first joint at each
         of `positions` (rad or m), the rest of the scene at the home keyframe: (K, 3) world
         positions of the geom's centre. For a free object, positions are ignored but their
         count: its handle at home. Raises ValueError naming an unknown body or geom, or a geom
-        not on that body."""
+        not on that body (or on a body welded to it)."""
         m, d = self.model, self._scratch
         body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, obj)
         if body < 0:
@@ -463,7 +522,7 @@ class SceneSim:
         g = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, geom)
         if g < 0:
             raise ValueError(f"no geom {geom!r}")
-        if m.geom_bodyid[g] != body:
+        if not _moves_with(m, int(m.geom_bodyid[g]), body):
             raise ValueError(f"geom {geom!r} is not on body {obj!r}")
         kind = _first_joint_type(m, body)
         adr = int(m.jnt_qposadr[m.body_jntadr[body]]) if kind is not None else None

@@ -137,3 +137,32 @@ def test_both_engines_agree_on_the_objects_and_the_arms_distances_to_the_kitchen
     near = (reference > 0) & (reference < 0.1)
     assert near.sum() > 10
     np.testing.assert_allclose(drake[near], reference[near], atol=1e-9)
+
+
+def test_objects_observed_by_their_joints_are_d4rls_elements(assets):
+    # D4RL's OBS_ELEMENT_INDICES: the kettle's free joint (7), a knob and its burner (2).
+    objects = [("kettle", ["kettle"]), ("knob_2", ["knob_Joint_2", "bottom_left_burner"]),
+               "microdoorroot"]
+    sim = SceneSim(str(SCENE), n_envs=2, control_hz=12.5, objects=objects, jitter_m=0.01)
+    assert sim.object_widths() == [7, 2, 1] and sim.object_pose_widths() == [7, 2, 1]
+    obs = sim.reset([0, 1])
+    d = sim.data[0]
+    np.testing.assert_array_equal(obs["objects"][0, :7], d.qpos[23:30])
+    np.testing.assert_array_equal(obs["objects"][0, 7:9], d.qpos[11:13])
+    assert obs["objects"][0, 9] == d.qpos[22]
+    # The kettle's free joint is jittered like a free body: x and y only, per seed.
+    assert not np.array_equal(obs["objects"][0, :2], obs["objects"][1, :2])
+    np.testing.assert_array_equal(obs["objects"][0, 2:7], obs["objects"][1, 2:7])
+    # Its handle, on a body welded under it, sits 0.259 m above its origin (the keyframe's
+    # kettle leans by 3.5e-5 rad: 1.8e-5 m across).
+    np.testing.assert_allclose(sim.handle_offset("kettle", "kettleroot_geom8"), [0, 0, 0.259],
+                               atol=5e-5)
+    with pytest.raises(ValueError, match="object 'knob_2': no joint 'knob_joint_2'"):
+        SceneSim(str(SCENE), n_envs=1, objects=[("knob_2", ["knob_joint_2"])])
+
+
+def test_the_manipulation_script_does_all_seven_objects_as_d4rl_judges_them(assets):
+    import subprocess
+    result = subprocess.run([sys.executable, str(ROOT / "paper/scripts/franka_kitchen_manipulation.py")],
+                            capture_output=True, text=True, check=True)
+    assert "7 of 7 within D4RL's threshold 0.3" in result.stdout, result.stdout

@@ -162,6 +162,67 @@ fn scene_check_of_franka_kitchen_makes_its_assets_ready_and_the_engines_agree() 
     assert_eq!(result["pass"], true, "{result}");
 }
 
+/// Franka Kitchen's study records its demos: seven (one of each of the first seven subsets), every
+/// one done by D4RL's threshold, their actions five numbers wide (the wrist), with the
+/// completions figure. Slow-ish: one batch of seven environments, about 15 s.
+#[test]
+fn franka_kitchens_demos_do_their_four_objects_with_the_wrist_in_the_action() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(root.join("studies/franka_kitchen.toml"))
+        .unwrap()
+        .replace(
+            "mjcf = \"scenes/franka_kitchen.xml\"",
+            &format!(
+                "mjcf = \"{}\"",
+                root.join("studies/scenes/franka_kitchen.xml").display()
+            ),
+        )
+        .replace("environments = 21", "environments = 7");
+    let dir = tempfile::tempdir().unwrap();
+    let study = dir.path().join("franka_kitchen.toml");
+    std::fs::write(&study, text).unwrap();
+    let out = dir.path().join("demos");
+    let output = legible()
+        .args([
+            "demos",
+            &study.display().to_string(),
+            "--demos",
+            "7",
+            "--quiet",
+            "--json",
+        ])
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let report = common::json_of(output);
+    assert_eq!(report["demos"], 7, "{report}");
+    assert_eq!(report["attempts"], 7, "no demo dropped: {report}");
+    assert!(out.join("figures/demo_completions.png").exists());
+    let dataset = legible::engine::dataset::read(
+        &out.join("dataset.hdf5"),
+        &legible::settings::DatasetKeys::default(),
+    )
+    .unwrap();
+    for demo in &dataset.demos {
+        assert_eq!(demo.actions[0].len(), 5, "position, gripper, wrist");
+        assert_eq!(demo.objects[0].len(), 17, "D4RL's elements");
+        assert_eq!(demo.target.split('+').count(), 4);
+    }
+    // The kettle's demos turn the wrist to -pi/2 for it.
+    let kettle = dataset
+        .demos
+        .iter()
+        .find(|demo| demo.target.contains("kettle"))
+        .unwrap();
+    assert!(
+        kettle
+            .actions
+            .iter()
+            .any(|a| (a[4] + std::f64::consts::FRAC_PI_2).abs() < 1e-4)
+    );
+}
+
 #[test]
 fn scene_check_of_a_missing_file_names_it() {
     let output = legible()

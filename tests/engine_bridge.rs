@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use legible::engine::{DrakeArm, EngineError, Joints, MjcfError, MujocoSim, action};
+use legible::engine::{DrakeArm, EngineError, Joints, MjcfError, MujocoSim, SceneObject, action};
 use legible::scene::{compare_engines, random_configurations};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -15,8 +15,14 @@ use common::{block_reach_objects, block_reach_scene};
 #[test]
 fn drake_and_mujoco_agree_on_kinematics_to_1e_9() {
     let drake = DrakeArm::load(&block_reach_scene(), &block_reach_objects()).unwrap();
-    let mujoco =
-        MujocoSim::load(&block_reach_scene(), &block_reach_objects(), 1, 20.0, 0.0).unwrap();
+    let mujoco = MujocoSim::load(
+        &block_reach_scene(),
+        &SceneObject::bodies(&block_reach_objects()),
+        1,
+        20.0,
+        0.0,
+    )
+    .unwrap();
     let agreement = compare_engines(&drake, &mujoco, 100, 7).unwrap();
     assert_eq!(agreement.configurations, 100);
     // DESIGN.md's target, not a rounding bound: two engines' chains of seven transforms are
@@ -140,7 +146,14 @@ fn home_is_clear_of_the_world() {
 
 #[test]
 fn a_batch_steps_every_environment_and_seeds_repeat() {
-    let sim = MujocoSim::load(&block_reach_scene(), &block_reach_objects(), 3, 20.0, 0.02).unwrap();
+    let sim = MujocoSim::load(
+        &block_reach_scene(),
+        &SceneObject::bodies(&block_reach_objects()),
+        3,
+        20.0,
+        0.02,
+    )
+    .unwrap();
     let first = sim.reset(&[1, 2, 1]).unwrap();
     assert_eq!(first.objects[0], first.objects[2]);
     assert_ne!(first.objects[0], first.objects[1]);
@@ -160,7 +173,9 @@ fn a_batch_steps_every_environment_and_seeds_repeat() {
     }
     let wrong = sim.step(&vec![action(target, -1.0, None); 2]).unwrap_err();
     assert!(matches!(wrong, EngineError::Input { .. }), "{wrong}");
-    let wide = sim.step(&vec![action(target, -1.0, Some(0.3)); 3]).unwrap_err();
+    let wide = sim
+        .step(&vec![action(target, -1.0, Some(0.3)); 3])
+        .unwrap_err();
     assert!(
         wide.to_string()
             .contains("an action of 5 numbers, where this scene's have 4"),

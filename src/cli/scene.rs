@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 
-use crate::engine::{DrakeArm, MujocoSim};
+use crate::engine::{DrakeArm, MujocoSim, SceneObject};
 use crate::plot::{self, geometry::View, scene_view::SceneView};
 use crate::scene::{NEAR_PAIRS, compare_distances, compare_engines, compare_handles};
 
@@ -46,7 +46,7 @@ pub fn check(
     };
     let objects = crate::engine::mjcf::free_bodies(file)?;
     let drake = DrakeArm::load(file, &objects)?;
-    let mujoco = MujocoSim::load(file, &objects, 1, 20.0, 0.0)?;
+    let mujoco = MujocoSim::load(file, &SceneObject::bodies(&objects), 1, 20.0, 0.0)?;
     let agreement = compare_engines(&drake, &mujoco, configurations, seed)?;
     // Every object's geoms (its handle frames) along its joint's range.
     let handles = compare_handles(file, &drake, &mujoco)?;
@@ -115,7 +115,7 @@ pub fn check(
 pub fn show(file: &Path, out: &Path, json: bool) -> anyhow::Result<ExitCode> {
     let objects = crate::engine::mjcf::free_bodies(file)?;
     let drake = DrakeArm::load(file, &objects)?;
-    let mujoco = MujocoSim::load(file, &objects, 1, 20.0, 0.0)?;
+    let mujoco = MujocoSim::load(file, &SceneObject::bodies(&objects), 1, 20.0, 0.0)?;
     let geometry = mujoco.scene_geometry(&drake.home()?)?;
     let name = file
         .file_stem()

@@ -176,8 +176,9 @@ pub fn draw_dataset(
     title: String,
     out: &std::path::Path,
 ) -> Result<[std::path::PathBuf; 2], DemosError> {
+    // Every geom is drawn; the simulator need observe no object for that.
     let geometry =
-        crate::engine::MujocoSim::load(&study.scene.mjcf, objects, 1, study.scene.control_hz, 0.0)?
+        crate::engine::MujocoSim::load(&study.scene.mjcf, &[], 1, study.scene.control_hz, 0.0)?
             .scene_geometry(&[0.0; crate::engine::ARM_JOINTS])?;
     let figure = crate::plot::dataset_view::DatasetView {
         demos,

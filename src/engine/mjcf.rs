@@ -214,6 +214,59 @@ pub struct JointedBody {
     pub range: Option<[f64; 2]>,
     /// The names of its own geoms (not its children's).
     pub geoms: Vec<String>,
+    /// The names of the geoms of its descendants welded to it (no joint on the way down),
+    /// which move with it (Franka Kitchen's kettle handle, on `kettleroot` under `kettle`).
+    pub welded_geoms: Vec<String>,
+}
+
+/// The geoms of `body`'s descendants that are welded to it: child bodies without a joint,
+/// and theirs in turn.
+fn welded_geoms(body: roxmltree::Node<'_, '_>) -> Vec<String> {
+    let mut found = Vec::new();
+    for child in body.children().filter(|c| c.tag_name().name() == "body") {
+        let jointed = child
+            .children()
+            .any(|c| matches!(c.tag_name().name(), "joint" | "freejoint"));
+        if jointed {
+            continue;
+        }
+        found.extend(
+            child
+                .children()
+                .filter(|c| c.tag_name().name() == "geom")
+                .filter_map(|geom| geom.attribute("name").map(str::to_string)),
+        );
+        found.extend(welded_geoms(child));
+    }
+    found
+}
+
+/// The kind of every named joint of the scene (`<joint>` by its `type`, `<freejoint>` free),
+/// in document order.
+pub fn joint_kinds(path: &Path) -> Result<Vec<(String, JointKind)>, MjcfError> {
+    let text = read(path)?;
+    let document = parse(path, &text)?;
+    Ok(document
+        .descendants()
+        .filter_map(|node| {
+            let kind = match node.tag_name().name() {
+                "freejoint" => JointKind::Free,
+                "joint" => joint_kind(node.attribute("type")),
+                _ => return None,
+            };
+            Some((node.attribute("name")?.to_string(), kind))
+        })
+        .collect())
+}
+
+/// A `<joint>`'s kind from its `type` (MuJoCo's default, hinge, when left out).
+fn joint_kind(kind: Option<&str>) -> JointKind {
+    match kind.unwrap_or("hinge") {
+        "free" => JointKind::Free,
+        "hinge" => JointKind::Hinge,
+        "slide" => JointKind::Slide,
+        _ => JointKind::Other,
+    }
 }
 
 /// The scene's named bodies with a joint, in document order.
@@ -230,12 +283,7 @@ pub fn jointed_bodies(path: &Path) -> Result<Vec<JointedBody>, MjcfError> {
             elements().find(|child| matches!(child.tag_name().name(), "freejoint" | "joint"));
         let kind = joint.map(|joint| match joint.tag_name().name() {
             "freejoint" => JointKind::Free,
-            _ => match joint.attribute("type").unwrap_or("hinge") {
-                "free" => JointKind::Free,
-                "hinge" => JointKind::Hinge,
-                "slide" => JointKind::Slide,
-                _ => JointKind::Other,
-            },
+            _ => joint_kind(joint.attribute("type")),
         });
         let range = joint
             .and_then(|joint| joint.attribute("range"))
@@ -256,6 +304,7 @@ pub fn jointed_bodies(path: &Path) -> Result<Vec<JointedBody>, MjcfError> {
                     .filter(|child| child.tag_name().name() == "geom")
                     .filter_map(|geom| geom.attribute("name").map(str::to_string))
                     .collect(),
+                welded_geoms: welded_geoms(body),
             });
         }
     }
@@ -405,7 +454,11 @@ mod tests {
             "<mujoco><custom><text name=\"legible:controller\" data=\"clamp-limits\"/></custom></mujoco>",
         )
         .unwrap();
-        assert_eq!(action_dim(&path).unwrap(), 4, "clamp-limits alone adds nothing");
+        assert_eq!(
+            action_dim(&path).unwrap(),
+            4,
+            "clamp-limits alone adds nothing"
+        );
     }
 
     #[test]

@@ -24,7 +24,7 @@ pub use dataset::{Dataset, Demonstration};
 pub use drake::{DrakeArm, EndEffectorKinematics, SignedDistances};
 pub use error::EngineError;
 pub use mjcf::MjcfError;
-pub use mujoco::{MujocoSim, Observation, SceneGeometry};
+pub use mujoco::{MujocoSim, Observation, SceneGeometry, SceneObject};
 
 /// Joint angles of the arm's 7 revolute joints (radians), `joint1..joint7`.
 /// The arm's joint count (the Franka Panda's chain).

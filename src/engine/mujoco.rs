@@ -67,23 +67,49 @@ pub struct SceneGeometry {
     pub collides: bool,
 }
 
+/// One object the simulator observes: a body of the scene and the joints whose positions
+/// are its state (D4RL's `OBS_ELEMENT_INDICES`); none: the body's own state (its position if
+/// its first joint is free, else that joint's position). `SceneSim`'s objects.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SceneObject {
+    pub body: String,
+    pub joints: Vec<String>,
+}
+
+impl SceneObject {
+    /// Bodies observed by their own state.
+    pub fn bodies(names: &[String]) -> Vec<Self> {
+        names
+            .iter()
+            .map(|name| Self {
+                body: name.clone(),
+                joints: Vec::new(),
+            })
+            .collect()
+    }
+}
+
 impl MujocoSim {
     /// Validates the MJCF and loads `environments` copies of it, controlled at `control_hz`,
-    /// observing the bodies `objects` (a task's scene objects, in its order), the free ones
-    /// jittered by up to ±`jitter_m` in x and y at each reset.
+    /// observing `objects` (a task's scene objects, in its order), the free ones jittered by
+    /// up to ±`jitter_m` in x and y at each reset.
     pub fn load(
         scene: &Path,
-        objects: &[String],
+        objects: &[SceneObject],
         environments: usize,
         control_hz: f64,
         jitter_m: f64,
     ) -> Result<Self, EngineError> {
         mjcf::validate(scene)?;
         let path = scene.to_string_lossy().into_owned();
+        let objects: Vec<(String, Vec<String>)> = objects
+            .iter()
+            .map(|object| (object.body.clone(), object.joints.clone()))
+            .collect();
         with_python(SIM, |py| {
             let sim = import(py, "mujoco_sim")?.call_method1(
                 "SceneSim",
-                (path, environments, control_hz, objects.to_vec(), jitter_m),
+                (path, environments, control_hz, objects, jitter_m),
             )?;
             let object_widths = sim.call_method0("object_widths")?.extract()?;
             let object_pose_widths = sim.call_method0("object_pose_widths")?.extract()?;
@@ -135,14 +161,18 @@ impl MujocoSim {
                      position, gripper{})",
                     action.len(),
                     self.action_dim,
-                    if self.action_dim > ACTION_DIM { ", wrist" } else { "" }
+                    if self.action_dim > ACTION_DIM {
+                        ", wrist"
+                    } else {
+                        ""
+                    }
                 ),
             });
         }
         let targets: Vec<Vec3> = actions.iter().map(|a| [a[0], a[1], a[2]]).collect();
         let grippers: Vec<f64> = actions.iter().map(|a| a[GRIPPER]).collect();
-        let wrists: Option<Vec<f64>> = (self.action_dim > ACTION_DIM)
-            .then(|| actions.iter().map(|a| a[WRIST]).collect());
+        let wrists: Option<Vec<f64>> =
+            (self.action_dim > ACTION_DIM).then(|| actions.iter().map(|a| a[WRIST]).collect());
         self.call_observing("step", |py| {
             let targets = arrays::matrix(py, &targets)?;
             let grippers = arrays::vector(py, &grippers);
@@ -247,6 +277,21 @@ impl MujocoSim {
     ) -> Result<Vec<Vec3>, EngineError> {
         let call = format!("{SIM}.handle_path");
         call_handle_path(&self.sim, &call, object, handle, positions)
+    }
+
+    /// Where the geom `handle` sits from the origin of the free body `object` at home, in
+    /// world axes (m; `SceneSim.handle_offset`).
+    pub fn handle_offset(&self, object: &str, handle: &str) -> Result<Vec3, EngineError> {
+        let call = format!("{SIM}.handle_offset");
+        let offset = with_python(&call, |py| {
+            let offset = self
+                .sim
+                .bind(py)
+                .call_method1("handle_offset", (object, handle))?;
+            Array::extract(&offset)
+        })?
+        .expect(&call, &[3])?;
+        Ok([offset[0], offset[1], offset[2]])
     }
 
     /// MuJoCo's distance (m, negative when penetrating, at most 10) of each geom pair "a|b"

@@ -32,7 +32,7 @@ pub struct RolloutGoals<'a> {
 /// episode, observing `objects`); returns the simulator too, for the task's scoring.
 pub fn rollout_in_scene(
     study: &Study,
-    objects: &[String],
+    objects: &[crate::engine::SceneObject],
     policy: &mut dyn Policy,
     task: &RolloutGoals<'_>,
     specs: &[EpisodeSpec],
@@ -101,8 +101,10 @@ pub fn rollout_policy(
                     past.push(observed(&observation, env));
                 }
             }
-            let actions: Vec<Action> =
-                chunk.iter().map(|actions| actions[offset].clone()).collect();
+            let actions: Vec<Action> = chunk
+                .iter()
+                .map(|actions| actions[offset].clone())
+                .collect();
             for (env, recording) in recordings.iter_mut().enumerate() {
                 recording.push(&observation, env, actions[env].clone());
             }

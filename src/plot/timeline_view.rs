@@ -24,12 +24,15 @@ pub struct TimelineView {
     pub panels: Vec<TimelinePanel>,
     /// The objects, in sequence order, with their colours.
     pub objects: Vec<(String, RGBColor)>,
-    /// Indices of o* and o⁻ in `objects`.
-    pub o_star: usize,
-    pub o_minus: usize,
+    /// Indices of o* and o⁻ in `objects` (none: no object is drawn apart, as for demos).
+    pub o_star: Option<usize>,
+    pub o_minus: Option<usize>,
     /// The x axis' end (control steps): the episode's length.
     pub steps: usize,
-    /// Eq. 9's t_max, drawn dashed: o* done at or after it scores 0.
+    /// What a row is (`rollout`, `demo`): the y axis' name.
+    pub row_name: &'static str,
+    /// Drawn dashed: Eq. 9's t_max (o* done at or after it scores 0), or for demos the episode's
+    /// limit.
     pub t_max: usize,
 }
 
@@ -69,7 +72,7 @@ impl Figure for TimelineView {
             chart
                 .configure_mesh()
                 .x_desc("control step of the first completion")
-                .y_desc("rollout")
+                .y_desc(self.row_name)
                 .label_style((FONT, 13))
                 .y_labels(panel.rows.len().clamp(1, 11))
                 .x_label_formatter(&|x| format!("{x:.0}"))
@@ -91,14 +94,14 @@ impl Figure for TimelineView {
                     let Some(step) = *step else { continue };
                     let colour = self.objects[object].1;
                     let at = (step as f64, y);
-                    if object == self.o_star {
+                    if Some(object) == self.o_star {
                         chart
                             .draw_series([
                                 Circle::new(at, 5, colour.filled()),
                                 Circle::new(at, 5, BLACK.stroke_width(2)),
                             ])
                             .map_err(text)?;
-                    } else if object == self.o_minus {
+                    } else if Some(object) == self.o_minus {
                         chart
                             .draw_series([Cross::new(at, 5, colour.stroke_width(3))])
                             .map_err(text)?;
@@ -113,8 +116,8 @@ impl Figure for TimelineView {
                 for (index, (name, colour)) in self.objects.iter().enumerate() {
                     let colour = *colour;
                     let label = match index {
-                        i if i == self.o_star => format!("{name} (o*)"),
-                        i if i == self.o_minus => format!("{name} (o⁻)"),
+                        i if Some(i) == self.o_star => format!("{name} (o*)"),
+                        i if Some(i) == self.o_minus => format!("{name} (o⁻)"),
                         _ => name.clone(),
                     };
                     chart

@@ -88,7 +88,7 @@ pub fn plan_csv(
 fn home_opening(study: &Study, task: &Task) -> Result<f64, TaskError> {
     let sim = MujocoSim::load(
         &study.scene.mjcf,
-        task.objects(),
+        &task.observed_objects(),
         1,
         study.scene.control_hz,
         0.0,

@@ -91,7 +91,8 @@ pub enum FitnessError {
 pub fn check(study: &Study, task: &str, objects: &[TaskObject]) -> Result<(), FitnessError> {
     let scene = &study.scene.mjcf;
     let names: Vec<String> = objects.iter().map(|o| o.name.clone()).collect();
-    let sim = MujocoSim::load(scene, &names, 1, study.scene.control_hz, 0.0)?;
+    let observed = crate::engine::SceneObject::bodies(&names);
+    let sim = MujocoSim::load(scene, &observed, 1, study.scene.control_hz, 0.0)?;
     let json = serde_json::to_string(objects).expect("objects serialize");
     let text = sim.task_facts(&json)?;
     let facts: Facts = serde_json::from_str(&text).map_err(|error| EngineError::Input {
@@ -150,8 +151,8 @@ fn problems(objects: &[TaskObject], facts: &Facts) -> Vec<String> {
             .map_or("its origin".to_string(), |geom| format!("geom {geom}"));
         if fact.reach_error > REACH_TOLERANCE {
             found.push(format!(
-                "object {name}: {point} at {} is out of the arm's reach (the gripper, pointing \
-                 down, stays {:.3} m from it)",
+                "object {name}: {point} at {} is out of the arm's reach (the gripper, held as \
+                 at home, stays {:.3} m from it)",
                 position(fact.point),
                 fact.reach_error
             ));
@@ -161,7 +162,7 @@ fn problems(objects: &[TaskObject], facts: &Facts) -> Vec<String> {
         {
             found.push(format!(
                 "object {name}: at its goal, {point} at {} is out of the arm's reach (the \
-                 gripper, pointing down, stays {error:.3} m from it)",
+                 gripper, held as at home, stays {error:.3} m from it)",
                 position(goal_point)
             ));
         }

@@ -114,7 +114,7 @@ impl Task {
         };
         let (sim, recordings) = crate::eval::policy_rollout::rollout_in_scene(
             study,
-            self.objects(),
+            &self.observed_objects(),
             policy,
             &rollout,
             specs,
@@ -142,6 +142,12 @@ pub trait TaskKind: std::fmt::Debug + Send + Sync {
 
     /// The scene objects the simulator observes, in observation order.
     fn objects(&self) -> &[String];
+
+    /// The objects as the simulator observes them, in [`TaskKind::objects`]'s order: by
+    /// default each by its body's own state.
+    fn observed_objects(&self) -> Vec<crate::engine::SceneObject> {
+        crate::engine::SceneObject::bodies(self.objects())
+    }
 
     /// The objects as the task uses them, for [`crate::scene::fitness`]: by default each
     /// observed object, its origin the point the robot goes for, with no goal state.

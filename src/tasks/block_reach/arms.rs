@@ -265,7 +265,7 @@ fn run_open_loop(
     }
     let sim = MujocoSim::load(
         &study.scene.mjcf,
-        blocks.names(),
+        &crate::engine::SceneObject::bodies(blocks.names()),
         seeds.len(),
         study.scene.control_hz,
         study.scene.jitter_m,

@@ -103,7 +103,7 @@ pub fn plan_study(
     )?;
     let sim = MujocoSim::load(
         &study.scene.mjcf,
-        blocks.names(),
+        &crate::engine::SceneObject::bodies(blocks.names()),
         1,
         study.scene.control_hz,
         0.0,

@@ -55,7 +55,7 @@ pub fn record(
     let scene = &study.scene;
     let sim = MujocoSim::load(
         &scene.mjcf,
-        blocks.names(),
+        &crate::engine::SceneObject::bodies(blocks.names()),
         settings.environments,
         scene.control_hz,
         scene.jitter_m,

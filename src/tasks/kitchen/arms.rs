@@ -65,14 +65,18 @@ pub fn grasp_points(
         .collect()
 }
 
-/// The scene's handle paths as the script asks for them (object index, joint positions).
-fn handle_path_of<'a>(
+/// The scene's handle paths as the script asks for them ([`super::script::HandlePath`]:
+/// object index, joint positions; a free object's handle offset).
+pub(super) fn handle_path_of<'a>(
     kitchen: &'a Kitchen,
     sim: &'a MujocoSim,
 ) -> impl FnMut(usize, &[f64]) -> Result<Vec<Vec3>, EngineError> + 'a {
     move |index, positions| {
         let object = &kitchen.objects()[index];
-        sim.handle_path(&object.name, &object.handle, positions)
+        if object.free {
+            return Ok(vec![sim.handle_offset(&object.body, &object.handle)?]);
+        }
+        sim.handle_path(&object.body, &object.handle, positions)
     }
 }
 
@@ -83,7 +87,7 @@ fn simulator(
 ) -> Result<MujocoSim, EngineError> {
     MujocoSim::load(
         &study.scene.mjcf,
-        kitchen.names(),
+        &kitchen.observed(),
         environments,
         study.scene.control_hz,
         study.scene.jitter_m,

@@ -61,6 +61,8 @@ impl Failure {
 pub struct KitchenDemosReport {
     pub dataset: PathBuf,
     pub figures: [PathBuf; 2],
+    /// `figures/demo_completions.png|svg` ([`draw_completions`]).
+    pub completions: [PathBuf; 2],
     pub demos: usize,
     /// Attempts judged, and the failures among them by kind.
     pub attempts: usize,
@@ -100,7 +102,8 @@ impl std::fmt::Display for KitchenDemosReport {
             self.mean_steps, self.longest_steps
         )?;
         writeln!(f, "dataset: {}", self.dataset.display())?;
-        write!(f, "figure: {}", self.figures[0].display())
+        writeln!(f, "figure: {}", self.figures[0].display())?;
+        write!(f, "figure: {}", self.completions[0].display())
     }
 }
 
@@ -187,7 +190,7 @@ pub fn run(
     let settings = &study.demos;
     let sim = MujocoSim::load(
         &study.scene.mjcf,
-        kitchen.names(),
+        &kitchen.observed(),
         settings.environments,
         study.scene.control_hz,
         study.scene.jitter_m,
@@ -281,9 +284,11 @@ pub fn run(
         dataset.demos.len()
     );
     let figures = crate::demos::draw_dataset(study, kitchen.names(), &by_first, title, out)?;
+    let completions = draw_completions(kitchen, study, &dataset.demos, out)?;
     Ok(KitchenDemosReport {
         dataset: dataset_path,
         figures,
+        completions,
         demos: lengths.len(),
         attempts,
         failures,
@@ -292,6 +297,54 @@ pub fn run(
         mean_steps: lengths.iter().sum::<usize>() as f64 / lengths.len().max(1) as f64,
         recording_seconds,
     })
+}
+
+/// `figures/demo_completions.png|svg` of the run directory `out`: each kept demo a row, in
+/// recording order, with a mark at each object's first completion (control step), coloured by
+/// object; the episode's limit (`scene.t_max_s`) dashed, which every demo must end before for a
+/// policy to repeat it.
+fn draw_completions(
+    kitchen: &Kitchen,
+    study: &Study,
+    demos: &[Demonstration],
+    out: &Path,
+) -> Result<[PathBuf; 2], DemosError> {
+    use crate::plot::timeline_view::{TimelinePanel, TimelineRow, TimelineView};
+    let names = kitchen.names();
+    let rows = demos
+        .iter()
+        .map(|demo| TimelineRow {
+            completions: kitchen.completions(&demo.objects),
+        })
+        .collect();
+    let limit = study.scene.max_steps();
+    let longest = demos.iter().map(Demonstration::steps).max().unwrap_or(0);
+    let view = TimelineView {
+        title: format!(
+            "{} kitchen demos: each object's first completion; dashed: the episode's limit",
+            demos.len()
+        ),
+        panels: vec![TimelinePanel {
+            title: "demos, in recording order (control steps)".into(),
+            rows,
+        }],
+        objects: names
+            .iter()
+            .map(|name| {
+                let colour = crate::plot::rollouts_view::target_colour(names, name);
+                (name.clone(), colour)
+            })
+            .collect(),
+        o_star: None,
+        o_minus: None,
+        steps: longest.max(limit),
+        row_name: "demo",
+        t_max: limit,
+    };
+    Ok(crate::plot::save(
+        &view,
+        &crate::run_dir::RunDir::new(out).figure("demo_completions"),
+    )?)
 }
 
 /// Runs the attempts side by side, one per environment (spare environments hold still), each
@@ -307,10 +360,7 @@ fn run_batch(
         .map(|env| batch.get(env).map_or(0, |attempt| attempt.reset_seed))
         .collect();
     let observation = sim.reset(&seeds)?;
-    let mut handle_path = |index: usize, positions: &[f64]| {
-        let object = &kitchen.objects()[index];
-        sim.handle_path(&object.name, &object.handle, positions)
-    };
+    let mut handle_path = super::arms::handle_path_of(kitchen, sim);
     let mut scripts: Vec<Vec<Action>> = Vec::with_capacity(environments);
     for env in 0..environments {
         let start = Start {
@@ -326,7 +376,7 @@ fn run_batch(
                 &mut handle_path,
                 &mut attempt.rng,
             )?,
-            None => vec![crate::engine::action(start.ee_position, GRIPPER_OPEN, None)],
+            None => vec![kitchen.action(start.ee_position, GRIPPER_OPEN, 0.0)],
         });
     }
     let mut demos: Vec<Demonstration> = batch

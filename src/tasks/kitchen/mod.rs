@@ -32,17 +32,31 @@ pub use settings::{DemoOrder, KitchenSettings, ObjectSettings};
 /// One object of the kitchen, checked against the scene.
 #[derive(Debug, Clone, PartialEq)]
 pub struct KitchenObject {
-    /// Its body in the scene.
+    /// Its name (`kitchen.sequence`).
     pub name: String,
+    /// The scene body its handle is on (`body`, else its name).
+    pub body: String,
+    /// The joints whose positions are its state (`joints`; empty: the body's own state).
+    pub joints: Vec<String>,
     /// The geom the gripper closes on.
     pub handle: String,
     /// A free body (the kettle: picked and placed) or a joint (dragged by its handle).
     pub free: bool,
-    /// Its goal state (1 value for a joint, 3 for a free body).
+    /// Its goal state (its state's width: 1 for a joint, 3 for a free body, or its joints').
     pub goal: Vec<f64>,
     pub tolerance: f64,
     /// Its first column in an observation's object part.
     pub column: usize,
+    /// Where in its state the body's first joint is (the one dragged; a free body: its
+    /// position's first number).
+    pub dragged: usize,
+    /// The demonstrator's grasp offset along the approach (m), overshoot past the goal and
+    /// wrist angle (rad).
+    pub grasp_offset_m: f64,
+    pub overshoot: f64,
+    pub wrist: f64,
+    /// The demonstrator pushes it, this far behind its handle (`push_lead`; 0: grasps).
+    pub push_lead: f64,
 }
 
 impl KitchenObject {
@@ -88,6 +102,8 @@ pub struct Difficulty {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Kitchen {
     objects: Vec<KitchenObject>,
+    /// Whether the scene's controller takes a wrist angle (its actions have 5 numbers).
+    wrist: bool,
     names: Vec<String>,
     difficulties: Vec<Difficulty>,
     settings: KitchenSettings,
@@ -114,6 +130,22 @@ pub enum KitchenError {
         handle: String,
         scene: String,
         geoms: Vec<String>,
+    },
+    #[error(
+        "kitchen.objects.{name}.joints: {joint:?} is not a free, hinge or slide joint of {scene}"
+    )]
+    NoJoint {
+        name: String,
+        joint: String,
+        scene: String,
+    },
+    #[error(
+        "kitchen.objects.{name}.joints: they must include {joint:?}, the joint of body {body:?} that the demonstrator moves"
+    )]
+    DraggedUnobserved {
+        name: String,
+        joint: String,
+        body: String,
     },
     #[error("kitchen.objects.{name}.goal: {found} values, where its {kind} state has {expected}")]
     GoalWidth {
@@ -145,14 +177,17 @@ impl Kitchen {
         let settings = settings::SECTION.of(study).ok_or(KitchenError::Missing)??;
         let scene = &study.scene.mjcf;
         let bodies = mjcf::jointed_bodies(scene)?;
+        let joint_kinds = mjcf::joint_kinds(scene)?;
         let mut objects = Vec::new();
         let mut column = 0;
         for name in &settings.sequence {
+            let object = &settings.objects[name];
+            let body_name = object.body.as_ref().unwrap_or(name);
             let body = bodies
                 .iter()
-                .find(|body| &body.name == name)
+                .find(|body| &body.name == body_name)
                 .ok_or_else(|| KitchenError::NoBody {
-                    name: name.clone(),
+                    name: body_name.clone(),
                     scene: scene.display().to_string(),
                     bodies: bodies.iter().map(|body| body.name.clone()).collect(),
                 })?;
@@ -167,15 +202,44 @@ impl Kitchen {
                     });
                 }
             };
-            let object = &settings.objects[name];
-            if !body.geoms.contains(&object.handle) {
+            if !body.geoms.contains(&object.handle) && !body.welded_geoms.contains(&object.handle) {
                 return Err(KitchenError::NoHandle {
-                    name: name.clone(),
+                    name: body_name.clone(),
                     handle: object.handle.clone(),
                     scene: scene.display().to_string(),
-                    geoms: body.geoms.clone(),
+                    geoms: [body.geoms.clone(), body.welded_geoms.clone()].concat(),
                 });
             }
+            let (kind, expected, dragged) = if object.joints.is_empty() {
+                (kind, expected, 0)
+            } else {
+                let mut width = 0;
+                let mut dragged = None;
+                for joint in &object.joints {
+                    let found = joint_kinds.iter().find(|(n, _)| n == joint);
+                    let joint_width = match found.map(|(_, kind)| *kind) {
+                        Some(JointKind::Free) => 7,
+                        Some(JointKind::Hinge | JointKind::Slide) => 1,
+                        _ => {
+                            return Err(KitchenError::NoJoint {
+                                name: name.clone(),
+                                joint: joint.clone(),
+                                scene: scene.display().to_string(),
+                            });
+                        }
+                    };
+                    if body.joint.as_ref() == Some(joint) {
+                        dragged = Some(width);
+                    }
+                    width += joint_width;
+                }
+                let dragged = dragged.ok_or_else(|| KitchenError::DraggedUnobserved {
+                    name: name.clone(),
+                    joint: body.joint.clone().unwrap_or_default(),
+                    body: body_name.clone(),
+                })?;
+                ("joints'", width, dragged)
+            };
             if object.goal.len() != expected {
                 return Err(KitchenError::GoalWidth {
                     name: name.clone(),
@@ -186,11 +250,18 @@ impl Kitchen {
             }
             objects.push(KitchenObject {
                 name: name.clone(),
+                body: body_name.clone(),
+                joints: object.joints.clone(),
                 handle: object.handle.clone(),
                 free,
                 goal: object.goal.clone(),
                 tolerance: object.tolerance,
                 column,
+                dragged,
+                grasp_offset_m: object.grasp_offset_m,
+                overshoot: object.overshoot.unwrap_or(settings.drag_overshoot),
+                wrist: object.wrist,
+                push_lead: object.push_lead,
             });
             column += expected;
         }
@@ -223,6 +294,7 @@ impl Kitchen {
             .collect();
         Ok(Self {
             names: objects.iter().map(|o| o.name.clone()).collect(),
+            wrist: mjcf::action_dim(scene)? > crate::engine::ACTION_DIM,
             objects,
             difficulties,
             settings,
@@ -234,9 +306,31 @@ impl Kitchen {
         &self.objects
     }
 
-    /// Their body names, in observation order.
+    /// Their names, in observation order.
     pub fn names(&self) -> &[String] {
         &self.names
+    }
+
+    /// The scene's action toward `position` with `gripper`, and the wrist angle `wrist` (rad)
+    /// where the scene's controller takes one.
+    pub fn action(
+        &self,
+        position: crate::engine::Vec3,
+        gripper: f64,
+        wrist: f64,
+    ) -> crate::engine::Action {
+        crate::engine::action(position, gripper, self.wrist.then_some(wrist))
+    }
+
+    /// The objects as the simulator observes them: each body, with its joints.
+    pub fn observed(&self) -> Vec<crate::engine::SceneObject> {
+        self.objects
+            .iter()
+            .map(|object| crate::engine::SceneObject {
+                body: object.body.clone(),
+                joints: object.joints.clone(),
+            })
+            .collect()
     }
 
     /// The width of the observation's object part.
@@ -342,9 +436,105 @@ mod tests {
     }
 
     fn kitchen() -> Kitchen {
-        let path =
-            std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/studies/kitchen.toml"));
-        Kitchen::of_study(&crate::tasks::registry::load_study(path).unwrap()).unwrap()
+        kitchen_of("studies/kitchen.toml")
+    }
+
+    fn kitchen_of(study: &str) -> Kitchen {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(study);
+        Kitchen::of_study(&crate::tasks::registry::load_study(&path).unwrap()).unwrap()
+    }
+
+    /// studies/franka_kitchen.toml, with `edit` applied to its text (its scene made absolute).
+    fn franka_kitchen_with(edit: impl Fn(String) -> String) -> Result<Kitchen, String> {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let text = std::fs::read_to_string(root.join("studies/franka_kitchen.toml"))
+            .unwrap()
+            .replace(
+                "mjcf = \"scenes/franka_kitchen.xml\"",
+                &format!(
+                    "mjcf = \"{}\"",
+                    root.join("studies/scenes/franka_kitchen.xml").display()
+                ),
+            );
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("study.toml");
+        std::fs::write(&path, edit(text)).unwrap();
+        let study = crate::tasks::registry::load_study(&path).map_err(|e| e.to_string())?;
+        Kitchen::of_study(&study).map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn franka_kitchens_objects_are_d4rls_elements_and_its_actions_have_the_wrist() {
+        let kitchen = franka_kitchen_with(|text| text).unwrap();
+        let widths: Vec<usize> = kitchen.objects().iter().map(KitchenObject::width).collect();
+        assert_eq!(widths, [1, 7, 2, 2, 2, 1, 2], "D4RL's OBS_ELEMENT_INDICES");
+        assert_eq!(kitchen.objects_dim(), 17);
+        let named = |name: &str| kitchen.objects().iter().find(|o| o.name == name).unwrap();
+        let hinge = named("hinge_cabinet");
+        assert_eq!((hinge.body.as_str(), hinge.dragged), ("hingerightdoor", 1));
+        let kettle = named("kettle");
+        assert!(kettle.free && kettle.column == 1);
+        assert!((kettle.wrist + std::f64::consts::FRAC_PI_2).abs() < 1e-4);
+        let burner = named("bottom_burner");
+        assert_eq!(
+            (burner.dragged, burner.push_lead, burner.overshoot),
+            (0, 0.6, 0.0)
+        );
+        // D4RL's check: the knob at -0.6 with its burner coupled (knob / 174) is within 0.3 of
+        // (-0.88, -0.01); at -0.55 it is not.
+        let at = |knob: f64| {
+            let mut objects = vec![0.0; 17];
+            objects[burner.column] = knob;
+            objects[burner.column + 1] = knob / 174.0;
+            burner.at_goal(&objects)
+        };
+        assert!(at(-0.6) && !at(-0.55));
+        assert_eq!(
+            kitchen.action([0.1, 0.2, 0.3], 1.0, -0.5),
+            [0.1, 0.2, 0.3, 1.0, -0.5]
+        );
+        let primitive = kitchen_of("studies/kitchen.toml");
+        assert_eq!(
+            primitive.action([0.1, 0.2, 0.3], 1.0, -0.5),
+            [0.1, 0.2, 0.3, 1.0]
+        );
+    }
+
+    #[test]
+    fn an_objects_joints_must_exist_and_hold_the_joint_its_demonstrator_moves() {
+        let error = franka_kitchen_with(|text| {
+            text.replace("joints = [\"microwave\"]", "joints = [\"microwave_door\"]")
+        })
+        .unwrap_err();
+        assert!(
+            error.contains("kitchen.objects.microwave.joints: \"microwave_door\" is not a free, hinge or slide joint of"),
+            "{error}"
+        );
+        let error = franka_kitchen_with(|text| {
+            text.replace(
+                "joints = [\"left_hinge_cabinet\", \"right_hinge_cabinet\"]",
+                "joints = [\"left_hinge_cabinet\"]",
+            )
+        })
+        .unwrap_err();
+        assert!(
+            error.contains("kitchen.objects.hinge_cabinet.joints: they must include \"right_hinge_cabinet\", the joint of body \"hingerightdoor\""),
+            "{error}"
+        );
+        let error = franka_kitchen_with(|text| text.replace("goal = [0.0, 1.45]", "goal = [1.45]"))
+            .unwrap_err();
+        assert!(
+            error.contains(
+                "kitchen.objects.hinge_cabinet.goal: 1 values, where its joints' state has 2"
+            ),
+            "{error}"
+        );
+        let error = franka_kitchen_with(|text| text.replace("standoff_m = 0.10", "")).unwrap_err();
+        assert!(
+            error.contains("kitchen.standoff_m")
+                && error.contains("approach = \"front\" needs standoff_m"),
+            "{error}"
+        );
     }
 
     #[test]

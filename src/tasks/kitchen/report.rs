@@ -467,9 +467,10 @@ pub fn write_timelines(
             ),
             panels,
             objects: colours.clone(),
-            o_star,
-            o_minus,
+            o_star: Some(o_star),
+            o_minus: Some(o_minus),
             steps: steps.max(first.t_max),
+            row_name: "rollout",
             t_max: first.t_max,
         };
         written.extend(plot::save(

@@ -22,6 +22,7 @@
 
 use rand::Rng;
 
+use super::settings::Approach;
 use super::{Kitchen, KitchenObject};
 use crate::demos::noise::correlated_noise;
 use crate::demos::timing::{MINIMUM_JERK_PEAK_SPEED, minimum_jerk_steps, steps_of, via_bump};
@@ -48,10 +49,11 @@ pub struct Start {
 }
 
 /// Where each joint object's handle lies at the given joint positions (object index,
-/// positions → world points), as the simulator puts it.
+/// positions → world points), as the simulator puts it; for a free object, one point: where
+/// its handle sits from the body's origin (world axes, at home).
 pub type HandlePath<'a> = dyn FnMut(usize, &[f64]) -> Result<Vec<Vec3>, EngineError> + 'a;
 
-/// The actions `(T, 4)` of a demo doing the objects `order` (indices in sequence order) one
+/// The actions `(T, D_a)` of a demo doing the objects `order` (indices in sequence order) one
 /// after the other. Draws every duration, via-point and the noise from `rng`.
 pub fn script(
     kitchen: &Kitchen,
@@ -61,6 +63,9 @@ pub fn script(
     handle_path: &mut HandlePath<'_>,
     rng: &mut impl Rng,
 ) -> Result<Vec<Action>, EngineError> {
+    if kitchen.settings().approach == Approach::Front {
+        return script_front(kitchen, order, start, study, handle_path, rng);
+    }
     let settings = kitchen.settings();
     let demos = &study.demos;
     let dt = study.scene.control_dt();
@@ -86,11 +91,12 @@ pub fn script(
                 for axis in 0..3 {
                     point[axis] += fade * noise[k][axis];
                 }
-                push(&mut actions, point, GRIPPER_OPEN);
+                push(kitchen, &mut actions, point, GRIPPER_OPEN);
             }
         }
         // 2. descend, 3. close.
         let mut end = move_to(
+            kitchen,
             &mut actions,
             above,
             grasp,
@@ -99,7 +105,7 @@ pub fn script(
             GRIPPER_OPEN,
         );
         for _ in 0..steps_for(demos.close_s, 0.0, dt) {
-            push(&mut actions, grasp, GRIPPER_CLOSED);
+            push(kitchen, &mut actions, grasp, GRIPPER_CLOSED);
         }
         // 4. drag the handle, or carry the kettle.
         if object.free {
@@ -108,6 +114,7 @@ pub fn script(
             let carried = [goal[0], goal[1], lifted[2]];
             let put = [goal[0], goal[1], goal[2] + 0.005];
             end = move_to(
+                kitchen,
                 &mut actions,
                 end,
                 lifted,
@@ -116,8 +123,24 @@ pub fn script(
                 GRIPPER_CLOSED,
             );
             let carry = uniform(settings.carry_s, rng);
-            end = move_to(&mut actions, end, carried, carry, dt, GRIPPER_CLOSED);
-            end = move_to(&mut actions, end, put, demos.descend_s, dt, GRIPPER_CLOSED);
+            end = move_to(
+                kitchen,
+                &mut actions,
+                end,
+                carried,
+                carry,
+                dt,
+                GRIPPER_CLOSED,
+            );
+            end = move_to(
+                kitchen,
+                &mut actions,
+                end,
+                put,
+                demos.descend_s,
+                dt,
+                GRIPPER_CLOSED,
+            );
         } else {
             let from = object.state(&start.objects)[0];
             let to = object.goal[0] * (1.0 + settings.drag_overshoot);
@@ -131,15 +154,156 @@ pub fn script(
             let lift = grasp[2] - ends[0][2];
             for point in handle_path(index, &positions)? {
                 end = [point[0], point[1], point[2] + lift];
-                push(&mut actions, end, GRIPPER_CLOSED);
+                push(kitchen, &mut actions, end, GRIPPER_CLOSED);
             }
         }
         // 5. release, 6. rise.
         for _ in 0..steps_for(settings.release_s, 0.0, dt) {
-            push(&mut actions, end, GRIPPER_OPEN);
+            push(kitchen, &mut actions, end, GRIPPER_OPEN);
         }
         let risen = [end[0], end[1], settings.transit_height_m];
-        at = move_to(&mut actions, end, risen, settings.rise_s, dt, GRIPPER_OPEN);
+        at = move_to(
+            kitchen,
+            &mut actions,
+            end,
+            risen,
+            settings.rise_s,
+            dt,
+            GRIPPER_OPEN,
+        );
+    }
+    Ok(actions)
+}
+
+/// The direction a front approach moves in onto a handle: +y, toward Franka Kitchen's wall.
+pub const FRONT: Vec3 = [0.0, 1.0, 0.0];
+
+/// `kitchen.approach = "front"` (Franka Kitchen): for each object, the same six motions with
+/// the gripper coming at the handle along [`FRONT`] instead of down, wherever the handle is:
+///
+/// 1. **transit** (as above, raised and noisy) to `standoff_m` in front of the grasp point,
+///    the wrist turning from where it was to the object's `wrist`;
+/// 2. **approach** along +y to the grasp point: the handle's centre plus the object's
+///    `grasp_offset_m` along +y (the kettle: its handle, where it sits on the body at the
+///    start);
+/// 3. **close**; 4. **drag** the handle along its path to the goal plus the object's overshoot
+///    (the dragged joint: the handle body's), or lift the kettle by `carry_height_m`, carry
+///    its handle above where it is at the goal and set it down; an object with `push_lead`
+///    is pushed instead, the fingers closed from the approach on and following the handle's
+///    path that far behind it;
+/// 5. **release**; 6. **back off** `standoff_m` along −y.
+///
+/// Motions are paced by `kitchen.max_step_m` (default [`MAX_STEP_M`]).
+fn script_front(
+    kitchen: &Kitchen,
+    order: &[usize],
+    start: &Start,
+    study: &Study,
+    handle_path: &mut HandlePath<'_>,
+    rng: &mut impl Rng,
+) -> Result<Vec<Action>, EngineError> {
+    let settings = kitchen.settings();
+    let demos = &study.demos;
+    let dt = study.scene.control_dt();
+    let standoff = settings
+        .standoff_m
+        .expect("validated: a front approach has standoff_m");
+    let pace = settings.max_step_m.unwrap_or(MAX_STEP_M);
+    let steps_for = |duration: f64, distance: f64| paced_steps(duration, distance, dt, pace);
+    let along = |point: Vec3, distance: f64| -> Vec3 {
+        std::array::from_fn(|axis| point[axis] + distance * FRONT[axis])
+    };
+    let mut actions = Vec::new();
+    let mut at = start.ee_position;
+    let mut wrist = 0.0;
+    for &index in order {
+        let object = &kitchen.objects()[index];
+        let state = object.state(&start.objects);
+        // A pushed handle: the closed fingers follow its path `lead` behind it.
+        let pushed = !object.free && object.push_lead != 0.0;
+        let (from, to) = (
+            state[object.dragged],
+            object.goal[object.dragged] * (1.0 + object.overshoot),
+        );
+        let lead = if pushed {
+            object.push_lead * (to - from).signum()
+        } else {
+            0.0
+        };
+        let handle = if object.free {
+            let offset = handle_path(index, &[])?[0];
+            std::array::from_fn(|axis| state[axis] + offset[axis])
+        } else {
+            handle_path(index, &[from - lead])?[0]
+        };
+        let grasp = along(handle, object.grasp_offset_m);
+        let front = along(grasp, -standoff);
+        let closing = if pushed { GRIPPER_CLOSED } else { GRIPPER_OPEN };
+
+        // 1. transit, the wrist turning.
+        if distance(at, front) > SKIPPED_TRANSIT_M || wrist != object.wrist {
+            let steps = steps_for(uniform(demos.transit_s, rng), distance(at, front));
+            let via_fraction = uniform(demos.via_fraction, rng);
+            let raise = uniform(settings.raise_m, rng);
+            let noise = correlated_noise(steps, dt, demos.noise_m, demos.noise_time_s, rng);
+            for (k, u) in minimum_jerk_steps(steps).enumerate() {
+                let fade = (std::f64::consts::PI * (k + 1) as f64 / steps as f64).sin();
+                let mut point = lerp(at, front, u);
+                point[2] += via_bump(u, via_fraction) * raise;
+                for axis in 0..3 {
+                    point[axis] += fade * noise[k][axis];
+                }
+                let turned = wrist + u * (object.wrist - wrist);
+                actions.push(kitchen.action(point, GRIPPER_OPEN, turned));
+            }
+        }
+        wrist = object.wrist;
+        let moving = |actions: &mut Vec<Action>, from: Vec3, to: Vec3, s: f64, g: f64| {
+            for u in minimum_jerk_steps(steps_for(s, distance(from, to))) {
+                actions.push(kitchen.action(lerp(from, to, u), g, wrist));
+            }
+            to
+        };
+        let hold = |actions: &mut Vec<Action>, point: Vec3, s: f64, g: f64| {
+            for _ in 0..steps_for(s, 0.0) {
+                actions.push(kitchen.action(point, g, wrist));
+            }
+        };
+        // 2. approach (closed already for a push), 3. close.
+        let mut end = moving(&mut actions, front, grasp, demos.descend_s, closing);
+        hold(&mut actions, grasp, demos.close_s, GRIPPER_CLOSED);
+        // 4. drag or push the handle, or carry the kettle by it.
+        if object.free {
+            let offset: Vec3 = std::array::from_fn(|axis| grasp[axis] - state[axis]);
+            let put: Vec3 = std::array::from_fn(|axis| object.goal[axis] + offset[axis]);
+            let lifted: Vec3 = [grasp[0], grasp[1], grasp[2] + settings.carry_height_m];
+            let carried: Vec3 = [put[0], put[1], put[2] + settings.carry_height_m];
+            end = moving(&mut actions, end, lifted, demos.descend_s, GRIPPER_CLOSED);
+            let carry = uniform(settings.carry_s, rng);
+            end = moving(&mut actions, end, carried, carry, GRIPPER_CLOSED);
+            end = moving(&mut actions, end, put, demos.descend_s, GRIPPER_CLOSED);
+        } else {
+            let duration = uniform(settings.drag_s, rng);
+            let ends = handle_path(index, &[from, to])?;
+            let steps = steps_for(duration, distance(ends[0], ends[1]) * 1.6);
+            let positions: Vec<f64> = minimum_jerk_steps(steps)
+                .map(|u| from + u * (to - from) - lead)
+                .collect();
+            for point in handle_path(index, &positions)? {
+                end = along(point, object.grasp_offset_m);
+                actions.push(kitchen.action(end, GRIPPER_CLOSED, wrist));
+            }
+        }
+        // 5. release (a push stays closed), 6. back off.
+        let releasing = if pushed { GRIPPER_CLOSED } else { GRIPPER_OPEN };
+        hold(&mut actions, end, settings.release_s, releasing);
+        at = moving(
+            &mut actions,
+            end,
+            along(end, -standoff),
+            settings.rise_s,
+            releasing,
+        );
     }
     Ok(actions)
 }
@@ -164,6 +328,7 @@ pub(super) fn grasp_point(
 /// A minimum-jerk motion from `from` to `to` over `duration_s` (longer if the distance needs
 /// it); returns where it ends.
 fn move_to(
+    kitchen: &Kitchen,
     actions: &mut Vec<Action>,
     from: Vec3,
     to: Vec3,
@@ -172,7 +337,7 @@ fn move_to(
     gripper: f64,
 ) -> Vec3 {
     for u in minimum_jerk_steps(steps_for(duration_s, distance(from, to), dt)) {
-        push(actions, lerp(from, to, u), gripper);
+        push(kitchen, actions, lerp(from, to, u), gripper);
     }
     to
 }
@@ -180,12 +345,17 @@ fn move_to(
 /// Control steps for a motion of `duration_s` covering `distance_m`: at least one, and at
 /// least enough that a minimum-jerk profile's peak step stays under [`MAX_STEP_M`].
 pub fn steps_for(duration_s: f64, distance_m: f64, dt: f64) -> usize {
-    let paced = (distance_m * MINIMUM_JERK_PEAK_SPEED / MAX_STEP_M).ceil() as usize;
+    paced_steps(duration_s, distance_m, dt, MAX_STEP_M)
+}
+
+/// [`steps_for`] with the peak step `max_step_m` instead of [`MAX_STEP_M`].
+fn paced_steps(duration_s: f64, distance_m: f64, dt: f64, max_step_m: f64) -> usize {
+    let paced = (distance_m * MINIMUM_JERK_PEAK_SPEED / max_step_m).ceil() as usize;
     steps_of(duration_s, dt).max(paced)
 }
 
-fn push(actions: &mut Vec<Action>, point: Vec3, gripper: f64) {
-    actions.push(crate::engine::action(point, gripper, None));
+fn push(kitchen: &Kitchen, actions: &mut Vec<Action>, point: Vec3, gripper: f64) {
+    actions.push(kitchen.action(point, gripper, 0.0));
 }
 
 fn distance(a: Vec3, b: Vec3) -> f64 {

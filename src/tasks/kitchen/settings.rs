@@ -53,6 +53,34 @@ pub struct KitchenSettings {
     pub difficulties: BTreeMap<String, Difficulty>,
     /// The difficulty `legible sweep` runs on (the paper's ablation: Kitchen Medium).
     pub sweep_difficulty: String,
+    /// How the gripper comes onto a handle: `down` from `transit_height_m` to `grasp_height_m`
+    /// (our primitive kitchen, gripper down); `front`, along +y from `standoff_m` in front of
+    /// the handle, wherever it is (Franka Kitchen, gripper pointing at the kitchen).
+    #[serde(skip_serializing_if = "Approach::is_down")]
+    pub approach: Approach,
+    /// With `approach = "front"`: how far in front of a handle (m) each approach starts and
+    /// each back-off ends.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub standoff_m: Option<f64>,
+    /// The largest displacement a scripted motion asks of one control step at its peak (m);
+    /// none: [`super::script::MAX_STEP_M`]. The controller moves at most 0.04 m a step.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_step_m: Option<f64>,
+}
+
+/// How the demonstrator's gripper comes onto a handle ([`KitchenSettings::approach`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Approach {
+    #[default]
+    Down,
+    Front,
+}
+
+impl Approach {
+    fn is_down(&self) -> bool {
+        *self == Self::Down
+    }
 }
 
 /// One object of the kitchen.
@@ -65,6 +93,36 @@ pub struct ObjectSettings {
     pub goal: Vec<f64>,
     /// Done when its state is within this L2 distance of the goal (the object's units).
     pub tolerance: f64,
+    /// The scene body the handle is on, whose first joint the demonstrator drags (a free
+    /// body: carries); none: the body named as the object.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub body: Option<String>,
+    /// The joints whose positions are the object's state, in order (D4RL's
+    /// `OBS_ELEMENT_INDICES`; a free joint gives 7: position and quaternion w, x, y, z); none:
+    /// the body's own state (a free body's position, or its first joint's position).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub joints: Vec<String>,
+    /// The demonstrator closes this far past the handle's centre along the approach (m;
+    /// negative: short of it).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub grasp_offset_m: f64,
+    /// The demonstrator drags the handle this fraction past its goal; none:
+    /// `kitchen.drag_overshoot`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub overshoot: Option<f64>,
+    /// The wrist angle (rad) the demonstrator holds on this object (a scene whose controller
+    /// has the wrist: `mujoco_sim`'s `wrist` mode).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub wrist: f64,
+    /// With `approach = "front"`: the demonstrator pushes the handle instead of grasping it,
+    /// the closed fingers following the handle's path this far behind it (in the dragged
+    /// joint's units: Franka Kitchen's knobs, whose bar turns out of a fixed grip); 0: grasps.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub push_lead: f64,
+}
+
+fn is_zero(value: &f64) -> bool {
+    *value == 0.0
 }
 
 /// Which order a demo does its objects in.
@@ -151,6 +209,9 @@ impl Default for KitchenSettings {
             raise_m: [0.0, 0.08],
             difficulties: BTreeMap::new(),
             sweep_difficulty: "medium".into(),
+            approach: Approach::Down,
+            standoff_m: None,
+            max_step_m: None,
         }
     }
 }
@@ -210,12 +271,48 @@ impl KitchenSettings {
                 this.invalid(
                     "goal",
                     format!(
-                        "must be the object's goal state (1 or 3 numbers), got {:?}",
+                        "must be the object's goal state (its state's numbers), got {:?}",
                         object.goal
                     ),
                 );
             }
             this.positive("tolerance", object.tolerance);
+            if let Some(overshoot) = object.overshoot {
+                this.non_negative("overshoot", overshoot);
+            }
+            if !object.grasp_offset_m.is_finite() || object.grasp_offset_m.abs() > 0.1 {
+                this.invalid(
+                    "grasp_offset_m",
+                    format!("must lie within ±0.1 m, got {}", object.grasp_offset_m),
+                );
+            }
+            if !object.wrist.is_finite() || object.wrist.abs() > std::f64::consts::PI {
+                this.invalid(
+                    "wrist",
+                    format!("must lie within ±π rad, got {}", object.wrist),
+                );
+            }
+        }
+        match (self.approach, self.standoff_m) {
+            (Approach::Front, None) => problems.invalid(
+                "standoff_m",
+                "approach = \"front\" needs standoff_m, the distance in front of a handle (m)",
+            ),
+            (Approach::Front, Some(standoff)) => problems.positive("standoff_m", standoff),
+            (Approach::Down, Some(_)) => {
+                problems.invalid("standoff_m", "is read only with approach = \"front\"")
+            }
+            (Approach::Down, None) => {}
+        }
+        if let Some(step) = self.max_step_m
+            && !(step.is_finite() && (1e-3..=0.04).contains(&step))
+        {
+            problems.invalid(
+                "max_step_m",
+                format!(
+                    "must lie within [0.001, 0.04] m (the controller's largest step), got {step}"
+                ),
+            );
         }
         let m = self.sequence.len();
         if self.goal_size == 0 || self.goal_size > m {

@@ -57,14 +57,23 @@ impl TaskKind for Kitchen {
         self.names()
     }
 
-    /// Each object's handle and goal state.
+    fn observed_objects(&self) -> Vec<crate::engine::SceneObject> {
+        self.observed()
+    }
+
+    /// Each object's body, handle and the goal of the body's own joint (a free body's
+    /// position; the dragged joint's position where the state has several joints).
     fn scene_objects(&self) -> Vec<crate::scene::fitness::TaskObject> {
         Kitchen::objects(self)
             .iter()
             .map(|object| crate::scene::fitness::TaskObject {
-                name: object.name.clone(),
+                name: object.body.clone(),
                 point: Some(object.handle.clone()),
-                goal: Some(object.goal.clone()),
+                goal: Some(if object.free {
+                    object.goal[..3].to_vec()
+                } else {
+                    vec![object.goal[object.dragged]]
+                }),
             })
             .collect()
     }
