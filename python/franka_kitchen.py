@@ -31,7 +31,8 @@ What `compose` changes, and nothing else (studies/README.md, "Franka Kitchen's o
   joint states its `type` and `range`, so the task reads them without MuJoCo's defaults.
 - The `home` keyframe: the arm at `HOME_ARM_Q`, its end effector in front of the knobs pointing
   at the kitchen (the orientation the controller holds), the fingers open as in kitchen.xml,
-  then the objects as Franka Kitchen's own keyframe has them.
+  then the objects as Franka Kitchen's own keyframe has them, but for the kettle, raised by the
+  3.2 mm it starts inside the stove's collision box (`_rested`).
 - `<custom><text name="legible:controller" data="clamp-limits wrist"/>`: the controller holds
   a joint at its limit and moves the others (mujoco_sim), where the table scenes' controller
   scales its whole step back; and its action has a fifth number, the wrist angle, which turns
@@ -274,6 +275,36 @@ def _collides_with_arm(value: str | None) -> str | None:
     return str(bits | 2) if bits & 1 else value
 
 
+def _rested(original) -> "np.ndarray":
+    """The original model's keyframe qpos with every free body raised (z) by the depth it
+    penetrates anything else there, plus 0.1 mm: Franka Kitchen's kettle starts 3.2 mm inside
+    the stove's collision box, which MuJoCo would push it out of in its first steps."""
+    import mujoco
+
+    m, d = original, mujoco.MjData(original)
+    mujoco.mj_resetDataKeyframe(m, d, 0)
+    mujoco.mj_forward(m, d)
+    qpos = m.key_qpos[0].copy()
+    for joint in range(m.njnt):
+        if m.jnt_type[joint] != mujoco.mjtJoint.mjJNT_FREE:
+            continue
+        root = int(m.jnt_bodyid[joint])
+
+        def inside(body: int) -> bool:
+            while body:
+                if body == root:
+                    return True
+                body = int(m.body_parentid[body])
+            return False
+
+        depth = max((-c.dist for c in d.contact[:d.ncon]
+                     if inside(int(m.geom_bodyid[c.geom1])) != inside(int(m.geom_bodyid[c.geom2]))),
+                    default=0.0)
+        if depth > 0:
+            qpos[m.jnt_qposadr[joint] + 2] += depth + 1e-4
+    return qpos
+
+
 def compose(mjcf_folder: pathlib.Path, arm_scene: pathlib.Path) -> str:
     """The Franka Kitchen scene, as the module doc describes, from the package's MJCF folder
     (`assets_folder(...)/package`) and the study's arm scene."""
@@ -368,8 +399,9 @@ def compose(mjcf_folder: pathlib.Path, arm_scene: pathlib.Path) -> str:
     root.insert(2, custom)
 
     # The home keyframe: our arm at HOME_ARM_Q with the study's open fingers, then Franka
-    # Kitchen's objects as its keyframe has them.
-    objects = [f"{v:.9g}" for v in original.key_qpos[0][9:]]
+    # Kitchen's objects as its keyframe has them, each free body raised out of what it sinks
+    # into there.
+    objects = [f"{v:.9g}" for v in _rested(original)[9:]]
     home = HOME_ARM_Q.split()
     keyframe = ET.SubElement(root, "keyframe")
     ET.SubElement(keyframe, "key", {"name": "home",

@@ -96,8 +96,19 @@ def test_the_kitchen_is_the_packages_body_for_body(assets):
         np.testing.assert_allclose(ours.jnt_axis[mine.id], original.jnt_axis[j])
         np.testing.assert_allclose(ours.jnt_range[mine.id], original.jnt_range[j])
         assert ours.jnt_qposadr[mine.id] == original.jnt_qposadr[j]
-    np.testing.assert_allclose(ours.key("home").qpos[robot_joints:],
-                               original.key_qpos[0][robot_joints:])
+    # The home keyframe's objects are Franka Kitchen's, but for the kettle raised out of the
+    # stove by the 3.2 mm it starts inside it.
+    expected = original.key_qpos[0][robot_joints:].copy()
+    kettle_z = original.joint("kettle").qposadr[0] + 2 - robot_joints
+    expected[kettle_z] += 0.0031786 + 1e-4
+    np.testing.assert_allclose(ours.key("home").qpos[robot_joints:], expected, atol=1e-7)
+    d = mujoco.MjData(ours)
+    mujoco.mj_resetDataKeyframe(ours, d, ours.key("home").id)
+    mujoco.mj_forward(ours, d)
+    kettle = ours.body("kettle").id
+    assert all(c.dist >= 0 for c in d.contact[:d.ncon]
+               if kettle in (ours.geom_bodyid[c.geom1], ours.body_parentid[ours.geom_bodyid[c.geom1]],
+                             ours.geom_bodyid[c.geom2], ours.body_parentid[ours.geom_bodyid[c.geom2]]))
 
 
 def test_the_arm_stands_where_franka_kitchens_panda_stands_and_touches_the_kitchen(assets):

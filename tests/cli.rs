@@ -162,22 +162,46 @@ fn scene_check_of_franka_kitchen_makes_its_assets_ready_and_the_engines_agree() 
     assert_eq!(result["pass"], true, "{result}");
 }
 
+/// Franka Kitchen's scene holds its study's task: its keyframe's knobs 1e-5 to 8e-5 rad past
+/// their ranges are within the check's slack, its kettle rests (raised out of the stove by
+/// `compose`), and its handles are within the study's `scene.reach_tolerance_m`; with the
+/// default 1 cm four of their points are not (the microwave's at home and at its goal, the
+/// kettle's and the slide cabinet's at their goals).
+#[test]
+fn franka_kitchens_scene_holds_its_study_and_names_the_handles_beyond_one_centimetre() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let study = root.join("studies/franka_kitchen.toml");
+    let output = legible()
+        .args(["scene", "check", "--study", &study.display().to_string()])
+        .output()
+        .unwrap();
+    assert_success(&output);
+    let text = String::from_utf8(output.stdout).unwrap();
+    assert!(text.contains("the kitchen task can use it"), "{text}");
+    let strict = common::study_text_of("franka_kitchen").replace("reach_tolerance_m = 0.04", "");
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("strict.toml");
+    std::fs::write(&path, strict).unwrap();
+    let output = legible()
+        .args(["scene", "check", "--study", &path.display().to_string()])
+        .output()
+        .unwrap();
+    let text = String::from_utf8(output.stdout).unwrap();
+    assert!(!output.status.success(), "{text}");
+    assert_eq!(text.matches("out of the arm's reach").count(), 4, "{text}");
+    assert!(
+        !text.contains("outside its") && !text.contains("overlaps"),
+        "{text}"
+    );
+}
+
 /// Franka Kitchen's study records its demos: seven (one of each of the first seven subsets), every
 /// one done by D4RL's threshold, their actions five numbers wide (the wrist), with the
 /// completions figure. Slow-ish: one batch of seven environments, about 15 s.
 #[test]
 fn franka_kitchens_demos_do_their_four_objects_with_the_wrist_in_the_action() {
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(root.join("studies/franka_kitchen.toml"))
-        .unwrap()
-        .replace(
-            "mjcf = \"scenes/franka_kitchen.xml\"",
-            &format!(
-                "mjcf = \"{}\"",
-                root.join("studies/scenes/franka_kitchen.xml").display()
-            ),
-        )
-        .replace("environments = 21", "environments = 7");
+    let text =
+        common::study_text_of("franka_kitchen").replace("environments = 21", "environments = 7");
     let dir = tempfile::tempdir().unwrap();
     let study = dir.path().join("franka_kitchen.toml");
     std::fs::write(&study, text).unwrap();

@@ -5,9 +5,9 @@
 //! | rule | what it refuses |
 //! |---|---|
 //! | a hinge's or slide's range is enforced | MuJoCo does not limit the joint (`range="0 0"` is its "none"; `limited`, or the compiler's `autolimits` with a range) |
-//! | the object starts within its range | its keyframe state outside `[lo, hi]` |
-//! | the goal lies within its range | a goal state the joint cannot reach |
-//! | the arm reaches it | the controller's IK (holding home's orientation) ends more than [`REACH_TOLERANCE`] from the object's point (its handle, or its origin), at home or at its goal |
+//! | the object starts within its range | its keyframe state outside `[lo, hi]` by more than [`RANGE_SLACK`] |
+//! | the goal lies within its range | a goal state the joint cannot reach (the same slack) |
+//! | the arm reaches it | the controller's IK (holding home's orientation) ends more than `scene.reach_tolerance_m` (default 1 cm) from the object's point (its handle, or its origin), at home or at its goal |
 //! | nothing overlaps | a contact deeper than 1 mm at home between an object and anything not part of it (another object, the arm, the support) |
 //! | free objects rest on a support | one that moves more than [`SETTLE_LIMIT`] in its first [`SETTLE_S`] of physics (floating, or pushed out of an overlap) |
 
@@ -16,8 +16,10 @@ use std::path::PathBuf;
 use crate::engine::{EngineError, MujocoSim};
 use crate::settings::Study;
 
-/// How far the controller's IK may stay from an object's point (m).
-pub const REACH_TOLERANCE: f64 = 0.01;
+/// How far a state may lie past its joint's range and still count as within it (rad or m):
+/// MuJoCo's limits are soft, and Franka Kitchen's own keyframe starts its knobs and light
+/// switch 1e-5 to 8e-5 rad past theirs.
+pub const RANGE_SLACK: f64 = 1e-4;
 /// How far a free object may move while the scene settles (m).
 pub const SETTLE_LIMIT: f64 = 0.01;
 /// How long the scene settles (s).
@@ -99,7 +101,7 @@ pub fn check(study: &Study, task: &str, objects: &[TaskObject]) -> Result<(), Fi
         call: "mujoco_sim.SceneSim.task_facts".into(),
         message: format!("its answer does not parse: {error}"),
     })?;
-    let problems = problems(objects, &facts);
+    let problems = problems(objects, &facts, study.scene.reach_tolerance_m);
     if problems.is_empty() {
         Ok(())
     } else {
@@ -112,12 +114,12 @@ pub fn check(study: &Study, task: &str, objects: &[TaskObject]) -> Result<(), Fi
     }
 }
 
-fn problems(objects: &[TaskObject], facts: &Facts) -> Vec<String> {
+fn problems(objects: &[TaskObject], facts: &Facts, reach_tolerance: f64) -> Vec<String> {
     let mut found = Vec::new();
     for (object, fact) in objects.iter().zip(&facts.objects) {
         let name = &fact.name;
         let [low, high] = fact.range;
-        let within = |value: f64| (low..=high).contains(&value);
+        let within = |value: f64| (low - RANGE_SLACK..=high + RANGE_SLACK).contains(&value);
         if matches!(fact.joint.as_str(), "hinge" | "slide") {
             if !fact.limited {
                 found.push(format!(
@@ -149,7 +151,7 @@ fn problems(objects: &[TaskObject], facts: &Facts) -> Vec<String> {
             .point
             .as_ref()
             .map_or("its origin".to_string(), |geom| format!("geom {geom}"));
-        if fact.reach_error > REACH_TOLERANCE {
+        if fact.reach_error > reach_tolerance {
             found.push(format!(
                 "object {name}: {point} at {} is out of the arm's reach (the gripper, held as \
                  at home, stays {:.3} m from it)",
@@ -158,7 +160,7 @@ fn problems(objects: &[TaskObject], facts: &Facts) -> Vec<String> {
             ));
         }
         if let (Some(goal_point), Some(error)) = (fact.goal_point, fact.goal_reach_error)
-            && error > REACH_TOLERANCE
+            && error > reach_tolerance
         {
             found.push(format!(
                 "object {name}: at its goal, {point} at {} is out of the arm's reach (the \

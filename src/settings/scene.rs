@@ -26,6 +26,18 @@ pub struct SceneSettings {
     pub t_max_s: f64,
     /// Success: the target block lifted at least this far above its start (m).
     pub lift_m: f64,
+    /// The study's fitness check (`crate::scene::fitness`): how far the controller's IK may
+    /// stay from an object's point (m). Franka Kitchen's handles lie at the edge of the arm's
+    /// reach, where the demonstrator grasps deeper or the goal's tolerance takes the rest.
+    #[serde(skip_serializing_if = "is_default_reach")]
+    pub reach_tolerance_m: f64,
+}
+
+/// How far the controller's IK may stay from an object's point by default (m).
+pub const REACH_TOLERANCE_M: f64 = 0.01;
+
+fn is_default_reach(value: &f64) -> bool {
+    *value == REACH_TOLERANCE_M
 }
 
 impl Default for SceneSettings {
@@ -37,6 +49,7 @@ impl Default for SceneSettings {
             jitter_m: 0.02,
             t_max_s: 10.0,
             lift_m: 0.04,
+            reach_tolerance_m: REACH_TOLERANCE_M,
         }
     }
 }
@@ -60,6 +73,7 @@ impl SceneSettings {
         problems.positive("control_hz", self.control_hz);
         problems.positive("t_max_s", self.t_max_s);
         problems.positive("lift_m", self.lift_m);
+        problems.positive("reach_tolerance_m", self.reach_tolerance_m);
         problems.non_negative("jitter_m", self.jitter_m);
         if self.jitter_m >= MAX_JITTER_M {
             problems.invalid(

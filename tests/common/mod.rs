@@ -52,14 +52,19 @@ pub fn json_of(output: Output) -> serde_json::Value {
 /// `studies/block_reach.toml`'s text with the scene by absolute path, so that the study can
 /// be written (and edited) anywhere.
 pub fn study_text() -> String {
+    study_text_of("block_reach")
+}
+
+/// `studies/<name>.toml`'s text with its scene `scenes/<name>.xml` by absolute path.
+pub fn study_text_of(name: &str) -> String {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    std::fs::read_to_string(root.join("studies/block_reach.toml"))
+    std::fs::read_to_string(root.join(format!("studies/{name}.toml")))
         .unwrap()
         .replace(
-            "mjcf = \"scenes/block_reach.xml\"",
+            &format!("mjcf = \"scenes/{name}.xml\""),
             &format!(
                 "mjcf = \"{}\"",
-                root.join("studies/scenes/block_reach.xml").display()
+                root.join(format!("studies/scenes/{name}.xml")).display()
             ),
         )
 }

@@ -248,7 +248,8 @@ pub fn plan_all(
     let sim = simulator(study, kitchen, 1)?;
     let start = sim.reset(&[0])?;
     let grasps = grasp_points(kitchen, &start.objects[0], &sim)?;
-    let arm = Arc::new(DrakeArm::load(&study.scene.mjcf, kitchen.names())?);
+    let bodies: Vec<String> = kitchen.objects().iter().map(|o| o.body.clone()).collect();
+    let arm = Arc::new(DrakeArm::load(&study.scene.mjcf, &bodies)?);
     for (difficulty, path) in kitchen
         .difficulties()
         .iter()
