@@ -80,17 +80,7 @@ pub fn script(
         // oracle's optimized reach ends there).
         if distance(at, above) > SKIPPED_TRANSIT_M {
             let steps = steps_for(uniform(demos.transit_s, rng), distance(at, above), dt);
-            let via_fraction = uniform(demos.via_fraction, rng);
-            let raise = uniform(settings.raise_m, rng);
-            let noise = correlated_noise(steps, dt, demos.noise_m, demos.noise_time_s, rng);
-            for (k, u) in minimum_jerk_steps(steps).enumerate() {
-                let fade = (std::f64::consts::PI * (k + 1) as f64 / steps as f64).sin();
-                let bump = via_bump(u, via_fraction);
-                let mut point = lerp(at, above, u);
-                point[2] += bump * raise;
-                for axis in 0..3 {
-                    point[axis] += fade * noise[k][axis];
-                }
+            for (_, point) in transit(at, above, steps, study, settings, rng) {
                 push(kitchen, &mut actions, point, GRIPPER_OPEN);
             }
         }
@@ -175,6 +165,38 @@ pub fn script(
     Ok(actions)
 }
 
+/// A transit of `steps` control steps from `from` to `to`, as both approaches make it: along
+/// the straight line on a minimum-jerk profile, plus `b(u) r ẑ` (a via-point at fraction u_v
+/// raised by r, both drawn from `rng` in that order) and correlated noise (drawn next) faded in
+/// and out. Returns (u, point) per step.
+fn transit(
+    from: Vec3,
+    to: Vec3,
+    steps: usize,
+    study: &Study,
+    settings: &super::KitchenSettings,
+    rng: &mut impl Rng,
+) -> Vec<(f64, Vec3)> {
+    let demos = &study.demos;
+    let dt = study.scene.control_dt();
+    let via_fraction = uniform(demos.via_fraction, rng);
+    let raise = uniform(settings.raise_m, rng);
+    let noise = correlated_noise(steps, dt, demos.noise_m, demos.noise_time_s, rng);
+    minimum_jerk_steps(steps)
+        .enumerate()
+        .map(|(k, u)| {
+            let fade = (std::f64::consts::PI * (k + 1) as f64 / steps as f64).sin();
+            let bump = via_bump(u, via_fraction);
+            let mut point = lerp(from, to, u);
+            point[2] += bump * raise;
+            for axis in 0..3 {
+                point[axis] += fade * noise[k][axis];
+            }
+            (u, point)
+        })
+        .collect()
+}
+
 /// The direction a front approach moves in onto a handle: +y, toward Franka Kitchen's wall.
 pub const FRONT: Vec3 = [0.0, 1.0, 0.0];
 
@@ -243,16 +265,7 @@ fn script_front(
         // 1. transit, the wrist turning.
         if distance(at, front) > SKIPPED_TRANSIT_M || wrist != object.wrist {
             let steps = steps_for(uniform(demos.transit_s, rng), distance(at, front));
-            let via_fraction = uniform(demos.via_fraction, rng);
-            let raise = uniform(settings.raise_m, rng);
-            let noise = correlated_noise(steps, dt, demos.noise_m, demos.noise_time_s, rng);
-            for (k, u) in minimum_jerk_steps(steps).enumerate() {
-                let fade = (std::f64::consts::PI * (k + 1) as f64 / steps as f64).sin();
-                let mut point = lerp(at, front, u);
-                point[2] += via_bump(u, via_fraction) * raise;
-                for axis in 0..3 {
-                    point[axis] += fade * noise[k][axis];
-                }
+            for (u, point) in transit(at, front, steps, study, settings, rng) {
                 let turned = wrist + u * (object.wrist - wrist);
                 actions.push(kitchen.action(point, GRIPPER_OPEN, turned));
             }
